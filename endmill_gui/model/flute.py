@@ -1,0 +1,393 @@
+"""The flute cross-section at the reference radius R_K (thesis ch. 3.3, eq. 3.1-3.17).
+
+One tooth gap runs A → B → C → D → E → F: the rake face AB (straight), the flute B → C → D,
+the secondary clearance DE and the primary relief land EF up to the next tooth tip F. The flute
+is a degree-4 rational B-spline that interpolates C (knot of full multiplicity there), i.e. two
+rational quartic Bézier pieces with control points
+
+    B, P6, P3, P5, C      and      C, P4, P2, P1, D
+
+so that it is tangent to AB at B (P6 on the extension of AB), to the core circle at C (P5 and
+P4 on the tangent at C) and to DE at D (P1 on the extension of ED); P2 and P3 are free
+(thesis eq. 3.8-3.13). B, C and D have weight 1; P_k has weight w_k (eq. 3.14).
+
+Automatic control points (a field left ``None``): on each piece the end tangents meet at a
+corner K; the handles P6, P5 (P4, P1) are placed halfway from the end points to K and the free
+point at (B + 4K + C)/6, which is the quadratic Bézier B-K-C raised to degree 4: a parabolic arc
+inside the triangle B-K-C, tangent at both ends. When the two tangents do not meet ahead of
+both ends, or the corner is outside the tool circle, the handles are a third of the chord and
+the free point puts the curve's midpoint on the bisector of the end points' polar angles at
+their mean radius.
+
+Frames: the thesis draws the gap seen from the tip, tooth A on +x and the flute counter-
+clockwise of it (the "thesis frame" here). A right-hand-cut tool in the tool frame (seen from
++z) is that drawing mirrored y → -y; a left-hand tool is the drawing itself. All public
+functions return tool-frame coordinates unless they say otherwise.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .design import ToolDesign
+from .errors import DesignError
+
+PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
+_CHECK_SAMPLES = 48  # samples per flute piece for the validity checks
+_EPS = 1e-9
+
+
+@dataclass(frozen=True)
+class FluteProfile:
+    """Points, control points and weights of one tooth gap, in the tool frame (mm).
+
+    Attributes
+    ----------
+    points : dict of str to (2,) ndarray
+        ``"A"`` .. ``"F"`` (eq. 3.1-3.7).
+    control : dict of str to (2,) ndarray
+        ``"P1"`` .. ``"P6"`` (eq. 3.8-3.13).
+    weights : dict of str to float
+        ``"P1"`` .. ``"P6"`` (eq. 3.14).
+    lines : dict of str to (origin, direction)
+        Constraint lines of P1, P4, P5 and P6 (unit directions).
+    mirror : float
+        -1 when the tool frame mirrors the thesis's drawing (right hand), else 1.
+    """
+
+    points: dict[str, np.ndarray]
+    control: dict[str, np.ndarray]
+    weights: dict[str, float]
+    lines: dict[str, tuple[np.ndarray, np.ndarray]]
+    mirror: float
+
+    def pieces(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+        """The two rational quartic Bézier pieces B→C and C→D as (control (5, 2), weights (5,))."""
+        p, c, w = self.points, self.control, self.weights
+        first = np.array([p["B"], c["P6"], c["P3"], c["P5"], p["C"]])
+        second = np.array([p["C"], c["P4"], c["P2"], c["P1"], p["D"]])
+        w_first = np.array([1.0, w["P6"], w["P3"], w["P5"], 1.0])
+        w_second = np.array([1.0, w["P4"], w["P2"], w["P1"], 1.0])
+        return (first, w_first), (second, w_second)
+
+    def constraint(self, name: str) -> tuple[np.ndarray, np.ndarray] | None:
+        """Line a control point is bound to, as (origin, unit direction); ``None`` if free.
+
+        The field ``p{k}_distance`` is the distance of the point from the origin along the
+        direction.
+        """
+        return self.lines.get(name)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _polar(radius: float, angle: float) -> np.ndarray:
+    return np.array([radius * math.cos(angle), radius * math.sin(angle)])
+
+
+def _corner(p: np.ndarray, u: np.ndarray, q: np.ndarray, v: np.ndarray) -> tuple[float, float]:
+    """Parameters (s, t) with p + s·u = q + t·v; (nan, nan) for parallel lines."""
+    m = np.column_stack([u, -v])
+    det = float(np.linalg.det(m))
+    if abs(det) < 1e-12:
+        return math.nan, math.nan
+    s, t = np.linalg.solve(m, q - p)
+    return float(s), float(t)
+
+
+def _auto_piece(
+    start: np.ndarray, u_start: np.ndarray, end: np.ndarray, u_end: np.ndarray, rk: float
+) -> tuple[float, float, np.ndarray]:
+    """Automatic handle lengths and free point of one flute piece (module docstring rule).
+
+    ``u_start`` points from ``start`` into the piece, ``u_end`` from ``end`` into the piece.
+    Returns (start handle length, end handle length, free control point).
+    """
+    s, t = _corner(start, u_start, end, u_end)
+    if s > _EPS and t > _EPS:
+        corner = start + s * u_start
+        if np.linalg.norm(corner) <= rk:
+            return s / 2, t / 2, (start + 4 * corner + end) / 6
+    chord = float(np.linalg.norm(end - start))
+    h = chord / 3
+    p_start, p_end = start + h * u_start, end + h * u_end
+    phi0, phi1 = math.atan2(start[1], start[0]), math.atan2(end[1], end[0])
+    dphi = math.remainder(phi1 - phi0, 2 * math.pi)
+    mid = _polar((np.linalg.norm(start) + np.linalg.norm(end)) / 2, phi0 + dphi / 2)
+    # quartic Bézier midpoint = (Q0 + 4 Q1 + 6 Q2 + 4 Q3 + Q4) / 16
+    free = (16 * mid - start - 4 * p_start - 4 * p_end - end) / 6
+    return h, h, free
+
+
+def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
+    """Points A-F, P1-P6, weights and the constraint lines, all in the thesis frame."""
+    rk, n = d.reference_radius, d.flutes
+    spacing = 2 * math.pi / n
+    a1, a2, a3 = (math.radians(v) for v in (d.rake_angle, d.relief_angle, d.clearance_angle))
+    alpha0 = math.radians(d.core_contact_angle)
+
+    a = np.array([rk, 0.0])  # eq. 3.1
+    f = _polar(rk, spacing)
+    zeta_fe = spacing - math.pi / 2 - a2  # eq. 3.2
+    e = f + d.land_length * np.array([math.cos(zeta_fe), math.sin(zeta_fe)])  # eq. 3.3
+    zeta_ed = spacing - math.pi / 2 - a3  # eq. 3.4
+    u_ed = np.array([math.cos(zeta_ed), math.sin(zeta_ed)])
+    dd = e + d.clearance_length * u_ed  # eq. 3.5
+    b = np.array([rk - d.rake_length * math.cos(a1), -d.rake_length * math.sin(a1)])  # eq. 3.6
+    c = _polar(d.core_radius, alpha0)  # eq. 3.7
+    points = {"A": a, "B": b, "C": c, "D": dd, "E": e, "F": f}
+
+    u_ab = np.array([-math.cos(a1), -math.sin(a1)])  # beyond B on AB
+    t_to_b = np.array([math.sin(alpha0), -math.cos(alpha0)])  # core tangent at C toward B
+    h6, h5, p3 = _auto_piece(b, u_ab, c, t_to_b, rk)
+    h4, h1, p2 = _auto_piece(c, -t_to_b, dd, u_ed, rk)
+
+    def given(value, auto):
+        return auto if value is None else value
+
+    def given_point(radius, angle_deg, auto):
+        if radius is None or angle_deg is None:
+            return auto
+        return _polar(radius, math.radians(angle_deg))
+
+    control = {
+        "P1": dd + given(d.p1_distance, h1) * u_ed,
+        "P2": given_point(d.p2_radius, d.p2_angle, p2),
+        "P3": given_point(d.p3_radius, d.p3_angle, p3),
+        "P4": c - given(d.p4_distance, h4) * t_to_b,
+        "P5": c + given(d.p5_distance, h5) * t_to_b,
+        "P6": b + given(d.p6_distance, h6) * u_ab,
+    }
+    weights = {f"P{k}": float(getattr(d, f"w{k}")) for k in range(1, 7)}
+    lines = {"P1": (dd, u_ed), "P4": (c, -t_to_b), "P5": (c, t_to_b), "P6": (b, u_ab)}
+    return points, control, weights, lines
+
+
+@functools.lru_cache(maxsize=256)
+def profile(d: ToolDesign) -> FluteProfile:
+    """Points A-F, control points P1-P6 and weights of tooth 0's gap, in the tool frame."""
+    points, control, weights, lines = _thesis_profile(d)
+    mirror = -1.0 if d.hand == "right" else 1.0
+    flip = np.array([1.0, mirror])
+    return FluteProfile(
+        points={k: v * flip for k, v in points.items()},
+        control={k: v * flip for k, v in control.items()},
+        weights=weights,
+        lines={k: (o * flip, u * flip) for k, (o, u) in lines.items()},
+        mirror=mirror,
+    )
+
+
+def bezier(control: np.ndarray, weights: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Points of a rational Bézier curve (eq. 3.16) at parameters ``u`` in [0, 1], (N, 2)."""
+    u = np.asarray(u, dtype=float)[:, None]
+    deg = len(weights) - 1
+    basis = np.hstack([math.comb(deg, i) * u**i * (1 - u) ** (deg - i) for i in range(deg + 1)])
+    basis = basis * weights
+    return (basis @ control) / basis.sum(axis=1, keepdims=True)
+
+
+def _adaptive(control: np.ndarray, weights: np.ndarray, tol: float) -> np.ndarray:
+    """Parameters on [0, 1] whose polyline is within ``tol`` (mm) of the curve.
+
+    Every interval is split until the curve point at its middle, and at its quarter points,
+    is within ``tol`` of the chord.
+    """
+    u = np.linspace(0.0, 1.0, 9)
+    for _ in range(30):
+        lo, hi = u[:-1], u[1:]
+        p_lo, p_hi = bezier(control, weights, lo), bezier(control, weights, hi)
+        chord = p_hi - p_lo
+        length = np.maximum(np.linalg.norm(chord, axis=1), 1e-300)
+        worst = np.zeros(len(lo))
+        for frac in (0.25, 0.5, 0.75):
+            q = bezier(control, weights, lo + frac * (hi - lo)) - p_lo
+            worst = np.maximum(worst, np.abs(np.cross(chord, q)) / length)
+        bad = worst > tol
+        if not bad.any():
+            return u
+        u = np.sort(np.concatenate([u, (lo[bad] + hi[bad]) / 2]))
+    return u
+
+
+def gap_polyline(d: ToolDesign, tol: float = PROFILE_TOLERANCE) -> np.ndarray:
+    """Tooth 0's gap A → B → (flute) → C → (flute) → D → E in the thesis frame, (M, 2).
+
+    F, the next tooth's A, is left out; coincident neighbours (zero lengths) are dropped.
+    """
+    prof = profile(d)
+    flip = np.array([1.0, prof.mirror])
+    (c1, w1), (c2, w2) = prof.pieces()
+    c1, c2 = c1 * flip, c2 * flip
+    first = bezier(c1, w1, _adaptive(c1, w1, tol))
+    second = bezier(c2, w2, _adaptive(c2, w2, tol))
+    p = {k: v * flip for k, v in prof.points.items()}
+    pts = np.vstack([p["A"], first, second[1:], p["E"], p["F"]])
+    keep = np.ones(len(pts), dtype=bool)
+    keep[1:] = np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-12
+    pts = pts[keep]
+    return pts[:-1] if np.linalg.norm(pts[-1] - p["F"]) < 1e-12 else pts
+
+
+def _rotation(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def _to_tool_frame(d: ToolDesign, thesis_polygon: np.ndarray) -> np.ndarray:
+    """Mirror a CCW thesis-frame section for a right-hand tool, keeping it CCW from tooth 0."""
+    if d.hand == "left":
+        return thesis_polygon
+    mirrored = thesis_polygon * np.array([1.0, -1.0])
+    return np.vstack([mirrored[:1], mirrored[:0:-1]])
+
+
+@functools.lru_cache(maxsize=64)
+def reference_polygon(d: ToolDesign, tol: float = PROFILE_TOLERANCE) -> np.ndarray:
+    """The whole section at the reference radius R_K: n gaps turned by 2π/n, (M, 2) in mm.
+
+    Counter-clockwise in the tool frame, not closed (last point ≠ first), a simple polygon,
+    within ``tol`` mm of the exact curves; vertex 0 is tooth 0's tip A at (R_K, 0).
+    """
+    gap = gap_polyline(d, tol)
+    spacing = 2 * math.pi / d.flutes
+    thesis = np.vstack([gap @ _rotation(k * spacing).T for k in range(d.flutes)])
+    poly = _to_tool_frame(d, thesis)
+    poly.setflags(write=False)
+    return poly
+
+
+# --- validity --------------------------------------------------------------------------------
+_PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
+
+
+def _segments_cross(p: np.ndarray, q: np.ndarray, skip_adjacent: bool) -> bool:
+    """Whether any segment of polyline ``p`` properly crosses any segment of polyline ``q``."""
+    a0, a1 = p[:-1, None, :], p[1:, None, :]
+    b0, b1 = q[None, :-1, :], q[None, 1:, :]
+
+    def orient(o, s, t):
+        return (s[..., 0] - o[..., 0]) * (t[..., 1] - o[..., 1]) - (s[..., 1] - o[..., 1]) * (
+            t[..., 0] - o[..., 0]
+        )
+
+    d1, d2 = orient(a0, a1, b0), orient(a0, a1, b1)
+    d3, d4 = orient(b0, b1, a0), orient(b0, b1, a1)
+    cross = (d1 * d2 < 0) & (d3 * d4 < 0)
+    if skip_adjacent:
+        i, j = np.indices(cross.shape)
+        cross &= np.abs(i - j) > 1
+    return bool(cross.any())
+
+
+def check_profile(d: ToolDesign) -> None:
+    """Raise `DesignError` naming the fields to change if the gap profile cannot be built.
+
+    Checks, in order: E and D inside the tool circle, the core below B and D, the flute inside
+    the annulus r0 .. R_K, the gap progressing counter-clockwise without crossing itself, and
+    neighbouring gaps not overlapping.
+    """
+    points, control, weights, _ = _thesis_profile(d)
+    rk, r0 = d.reference_radius, d.core_radius
+    radius = {k: float(np.linalg.norm(v)) for k, v in points.items()}
+
+    if radius["E"] > rk + _EPS:
+        raise DesignError(
+            f"point E lies outside the tool circle (|OE| = {radius['E']:.3f} mm > R_K = "
+            f"{rk:.3f} mm); increase relief_angle (α2) or shorten land_length (l_EF)",
+            ("relief_angle", "land_length"),
+        )
+    if radius["D"] > rk + _EPS:
+        raise DesignError(
+            f"point D lies outside the tool circle (|OD| = {radius['D']:.3f} mm > R_K = "
+            f"{rk:.3f} mm); increase clearance_angle (α3) or shorten clearance_length (l_ED)",
+            ("clearance_angle", "clearance_length"),
+        )
+    if radius["B"] >= rk:
+        raise DesignError(
+            "point B lies outside the tool circle; decrease |rake_angle| (α1) or change "
+            "rake_length (l_AB)",
+            ("rake_angle", "rake_length"),
+        )
+    for name, length_field in (("B", "rake_length"), ("D", "clearance_length")):
+        if r0 >= radius[name] - _EPS:
+            raise DesignError(
+                f"core_radius (r0) = {r0:g} mm reaches point {name} (|O{name}| = "
+                f"{radius[name]:.3f} mm); make the core smaller or {length_field} shorter",
+                ("core_radius", length_field),
+            )
+    angle = {k: math.atan2(v[1], v[0]) for k, v in points.items()}
+    spacing = 2 * math.pi / d.flutes
+    if not angle["B"] < math.radians(d.core_contact_angle) < angle["D"]:
+        raise DesignError(
+            f"core_contact_angle (α0) = {d.core_contact_angle:g}° must lie between the polar "
+            f"angles of B ({math.degrees(angle['B']):.1f}°) and D "
+            f"({math.degrees(angle['D']):.1f}°)",
+            ("core_contact_angle",),
+        )
+    if not angle["D"] <= angle["E"] + _EPS or not angle["E"] <= spacing + _EPS:
+        raise DesignError(
+            "the clearance DE and land EF run backwards; increase relief_angle (α2) and "
+            "clearance_angle (α3) or shorten land_length and clearance_length",
+            ("relief_angle", "clearance_angle", "land_length", "clearance_length"),
+        )
+    ctrl_fields = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
+                   "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
+                   "w6", "core_contact_angle", "core_radius")  # fmt: skip
+    pieces = (
+        (np.array([points["B"], control["P6"], control["P3"], control["P5"], points["C"]]),
+         np.array([1.0, weights["P6"], weights["P3"], weights["P5"], 1.0])),
+        (np.array([points["C"], control["P4"], control["P2"], control["P1"], points["D"]]),
+         np.array([1.0, weights["P4"], weights["P2"], weights["P1"], 1.0])),
+    )  # fmt: skip
+    u = np.linspace(0.0, 1.0, _CHECK_SAMPLES)
+    curve = np.vstack([bezier(c, w, u) for c, w in pieces])
+    r = np.linalg.norm(curve, axis=1)
+    if r.min() < r0 * (1 - 1e-6) or r.max() > rk * (1 + 1e-9):
+        where = "into the core" if r.min() < r0 * (1 - 1e-6) else "outside the tool circle"
+        raise DesignError(
+            f"the flute NURBS runs {where} (radius {r.min():.3f} .. {r.max():.3f} mm, allowed "
+            f"{r0:g} .. {rk:.3f} mm); move the flute control points P1-P6, change their "
+            "weights or the core contact angle (α0)",
+            ctrl_fields,
+        )
+    gap = np.vstack([points["A"], curve, points["E"], points["F"]])
+    if _segments_cross(gap, gap, skip_adjacent=True):
+        raise DesignError(
+            "the flute profile crosses itself; move the flute control points P1-P6 or change "
+            "the rake, clearance and land lengths",
+            ctrl_fields + ("rake_length", "clearance_length", "land_length"),
+        )
+    neighbour = gap @ _rotation(spacing).T
+    if _segments_cross(gap[:-1], neighbour[1:], skip_adjacent=False):
+        raise DesignError(
+            f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a smaller "
+            "rake_length or land_length, or move the control points",
+            ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
+        )
+
+
+def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
+    """Field values that move control point ``name`` (``"P1"``..``"P6"``) toward ``xy``.
+
+    ``xy`` is a tool-frame position (mm) in tooth 0's gap; constrained points are projected
+    onto their line (distance clipped at 0), free points take its polar coordinates.
+    """
+    prof = profile(d)
+    xy = np.asarray(xy, dtype=float)
+    k = name[1]
+    line = prof.constraint(name)
+    if line is None:
+        thesis = xy * np.array([1.0, prof.mirror])
+        return {
+            f"p{k}_radius": float(np.linalg.norm(thesis)),
+            f"p{k}_angle": math.degrees(math.atan2(thesis[1], thesis[0])),
+        }
+    origin, direction = line
+    return {f"p{k}_distance": max(0.0, float((xy - origin) @ direction))}

@@ -216,23 +216,57 @@ def _adaptive(control: np.ndarray, weights: np.ndarray, tol: float) -> np.ndarra
     return u
 
 
-def gap_polyline(d: ToolDesign, tol: float = PROFILE_TOLERANCE) -> np.ndarray:
-    """Tooth 0's gap A → B → (flute) → C → (flute) → D → E in the thesis frame, (M, 2).
+# Face labels of the section's edges (the 3D body's faces inherit them).
+RAKE_FACE, FLUTE, CLEARANCE, LAND = 0, 1, 2, 3
+EDGE_LABELS = ("rake face", "flute", "clearance", "land")
 
-    F, the next tooth's A, is left out; coincident neighbours (zero lengths) are dropped.
+
+def _line(p: np.ndarray, q: np.ndarray, max_edge: float) -> np.ndarray:
+    """Points from ``p`` up to (not including) ``q`` on a straight segment, edges <= max_edge."""
+    count = max(1, math.ceil(np.linalg.norm(q - p) / max_edge))
+    return p + np.linspace(0.0, 1.0, count, endpoint=False)[:, None] * (q - p)
+
+
+def gap_polyline(
+    d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Tooth 0's gap A → B → (flute) → C → (flute) → D → E in the thesis frame.
+
+    Parameters
+    ----------
+    d : ToolDesign
+    tol : float
+        Largest distance (mm) of the polyline from the flute NURBS.
+    max_edge : float, optional
+        Longest edge (mm) on the straight faces; default R_K / 100, so that the section's
+        vertices are spread evenly enough to also describe the neck and shank circles.
+
+    Returns
+    -------
+    points : (M, 2) ndarray
+        From A up to, not including, F (the next tooth's A); zero-length edges dropped.
+    labels : (M,) ndarray of int
+        Face label of the edge from point i to point i + 1 (`EDGE_LABELS`).
     """
+    max_edge = d.reference_radius / 100 if max_edge is None else max_edge
     prof = profile(d)
     flip = np.array([1.0, prof.mirror])
+    p = {k: v * flip for k, v in prof.points.items()}
     (c1, w1), (c2, w2) = prof.pieces()
     c1, c2 = c1 * flip, c2 * flip
-    first = bezier(c1, w1, _adaptive(c1, w1, tol))
-    second = bezier(c2, w2, _adaptive(c2, w2, tol))
-    p = {k: v * flip for k, v in prof.points.items()}
-    pts = np.vstack([p["A"], first, second[1:], p["E"], p["F"]])
-    keep = np.ones(len(pts), dtype=bool)
-    keep[1:] = np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-12
-    pts = pts[keep]
-    return pts[:-1] if np.linalg.norm(pts[-1] - p["F"]) < 1e-12 else pts
+    first = bezier(c1, w1, _adaptive(c1, w1, tol))[:-1]
+    second = bezier(c2, w2, _adaptive(c2, w2, tol))[:-1]
+    parts = [
+        (_line(p["A"], p["B"], max_edge), RAKE_FACE),
+        (first, FLUTE),
+        (second, FLUTE),
+        (_line(p["D"], p["E"], max_edge), CLEARANCE),
+        (_line(p["E"], p["F"], max_edge), LAND),
+    ]
+    pts = np.vstack([part for part, _ in parts])
+    labels = np.concatenate([np.full(len(part), label) for part, label in parts])
+    keep = np.linalg.norm(np.diff(pts, axis=0, append=p["F"][None]), axis=1) > 1e-12
+    return pts[keep], labels[keep]
 
 
 def _rotation(angle: float) -> np.ndarray:
@@ -240,27 +274,34 @@ def _rotation(angle: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def _to_tool_frame(d: ToolDesign, thesis_polygon: np.ndarray) -> np.ndarray:
-    """Mirror a CCW thesis-frame section for a right-hand tool, keeping it CCW from tooth 0."""
-    if d.hand == "left":
-        return thesis_polygon
-    mirrored = thesis_polygon * np.array([1.0, -1.0])
-    return np.vstack([mirrored[:1], mirrored[:0:-1]])
-
-
 @functools.lru_cache(maxsize=64)
-def reference_polygon(d: ToolDesign, tol: float = PROFILE_TOLERANCE) -> np.ndarray:
+def labelled_reference_polygon(
+    d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """`reference_polygon` with the face label of each edge i → i + 1, both read-only."""
+    gap, gap_labels = gap_polyline(d, tol, max_edge)
+    spacing = 2 * math.pi / d.flutes
+    poly = np.vstack([gap @ _rotation(k * spacing).T for k in range(d.flutes)])
+    labels = np.tile(gap_labels, d.flutes)
+    if d.hand == "right":
+        # mirror y -> -y and reverse the order to stay counter-clockwise from tooth 0's tip;
+        # edge i of the reversed polygon is edge -(i + 1) of the original
+        poly = np.vstack([poly[:1], poly[:0:-1]]) * np.array([1.0, -1.0])
+        labels = labels[::-1]
+    poly.setflags(write=False)
+    labels.setflags(write=False)
+    return poly, labels
+
+
+def reference_polygon(
+    d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
+) -> np.ndarray:
     """The whole section at the reference radius R_K: n gaps turned by 2π/n, (M, 2) in mm.
 
     Counter-clockwise in the tool frame, not closed (last point ≠ first), a simple polygon,
     within ``tol`` mm of the exact curves; vertex 0 is tooth 0's tip A at (R_K, 0).
     """
-    gap = gap_polyline(d, tol)
-    spacing = 2 * math.pi / d.flutes
-    thesis = np.vstack([gap @ _rotation(k * spacing).T for k in range(d.flutes)])
-    poly = _to_tool_frame(d, thesis)
-    poly.setflags(write=False)
-    return poly
+    return labelled_reference_polygon(d, tol, max_edge)[0]
 
 
 # --- validity --------------------------------------------------------------------------------

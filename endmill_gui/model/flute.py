@@ -208,7 +208,8 @@ def _adaptive(control: np.ndarray, weights: np.ndarray, tol: float) -> np.ndarra
         worst = np.zeros(len(lo))
         for frac in (0.25, 0.5, 0.75):
             q = bezier(control, weights, lo + frac * (hi - lo)) - p_lo
-            worst = np.maximum(worst, np.abs(np.cross(chord, q)) / length)
+            area = chord[:, 0] * q[:, 1] - chord[:, 1] * q[:, 0]
+            worst = np.maximum(worst, np.abs(area) / length)
         bad = worst > tol
         if not bad.any():
             return u

@@ -1,0 +1,39 @@
+"""Entry point of the GUI: ``endmill-studio [--preset NAME] [DESIGN.endmill.json]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+APP_NAME = "EndMill Studio"
+ORGANIZATION = "endmill-studio"
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    """Command-line options of the GUI."""
+    from ..model.presets import PRESETS
+
+    parser = argparse.ArgumentParser(prog="endmill-studio", description=APP_NAME)
+    parser.add_argument("design", nargs="?", help="design file (.endmill.json) to open")
+    parser.add_argument("--preset", choices=sorted(PRESETS), help="start from a preset")
+    return parser.parse_args(argv)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Open the main window with the default design (or a preset or a file); returns 0."""
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    from PySide6.QtWidgets import QApplication
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setOrganizationName(ORGANIZATION)
+    app.setApplicationName(APP_NAME)
+
+    from ..model import ToolDesign
+    from .main_window import MainWindow
+
+    design = ToolDesign.preset(args.preset) if args.preset else ToolDesign()
+    window = MainWindow(design)
+    if args.design:
+        window.open_path(args.design)
+    window.show()
+    return app.exec()

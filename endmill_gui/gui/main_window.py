@@ -1,0 +1,289 @@
+"""The designer's window: parameter panel (left), 3D viewport (centre), plot docks, menus."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from PySide6.QtCore import QSettings, Qt, Signal
+from PySide6.QtGui import QCloseEvent
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QFileDialog,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ..model import DesignError, ToolDesign
+from . import dialogs, export, files
+from .controller import DesignController
+from .parameter_panel import ParameterPanel
+from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
+from .plots import style as plot_style
+from .rebuild import Frame, Rebuilder, default_sweep
+from .viewport import Viewport
+
+APP_NAME = "EndMill Studio"
+_BANNER_STYLE = (
+    "QLabel { background: #fdecea; color: #8b1a1a; border: 1px solid #d32f2f;"
+    " border-radius: 4px; padding: 6px 10px; font-weight: bold; }"
+)
+
+
+class MainWindow(QMainWindow):
+    """Main window; ``frameApplied(Frame)`` after every frame reached the views."""
+
+    frameApplied = Signal(object)
+
+    def __init__(self, design: ToolDesign | None = None, parent: QWidget | None = None):
+        super().__init__(parent)
+        plot_style.configure()
+        self.setWindowTitle(APP_NAME)
+        self.controller = DesignController(design)
+        self.rebuilder = Rebuilder(self)
+        self.path: Path | None = None
+        self.frame: Frame | None = None
+        d = self.controller.design
+        self.section_z = 0.5 * (d.tip_z + d.flute_end)
+
+        # --- central: error banner over the viewport ---------------------------------------
+        central = QWidget()
+        column = QVBoxLayout(central)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.setSpacing(0)
+        self.banner = QLabel()
+        self.banner.setWordWrap(True)
+        self.banner.setStyleSheet(_BANNER_STYLE)
+        self.banner.hide()
+        column.addWidget(self.banner)
+        self.viewport = Viewport()
+        column.addWidget(self.viewport, 1)
+        self.setCentralWidget(central)
+
+        # --- docks ----------------------------------------------------------------------
+        self.panel = ParameterPanel(self.controller)
+        self.section_view = SectionView(self.controller)
+        self.along_z = AlongZPlot()
+        self.versus = VersusPlot()
+        self.spline = SplinePanel()
+        self.docks: dict[str, QDockWidget] = {}
+        area = Qt.DockWidgetArea
+        self._dock("parameters", "Parameters", self.panel, area.LeftDockWidgetArea)
+        self._dock("section", "Section", self.section_view, area.RightDockWidgetArea)
+        self._dock("along_z", "Inertia along z", self.along_z, area.RightDockWidgetArea)
+        self._dock("versus", "Inertia versus a parameter", self.versus, area.BottomDockWidgetArea)
+        self._dock("spline", "Edge spline", self.spline, area.BottomDockWidgetArea)
+        self.splitDockWidget(self.docks["section"], self.docks["along_z"], Qt.Orientation.Vertical)
+        self.splitDockWidget(self.docks["versus"], self.docks["spline"], Qt.Orientation.Horizontal)
+        self.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
+        self.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
+
+        # --- status bar -----------------------------------------------------------------
+        self.rebuild_label = QLabel("")
+        self.statusBar().addPermanentWidget(self.rebuild_label)
+
+        # --- wiring ---------------------------------------------------------------------
+        c = self.controller
+        c.designChanged.connect(self._design_changed)
+        c.dragFinished.connect(lambda: self.request("full"))
+        c.designRejected.connect(self._rejected)
+        c.draftCleared.connect(self.banner.hide)
+        c.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
+        self.rebuilder.frameReady.connect(self._apply_frame)
+        self.rebuilder.rebuildFailed.connect(
+            lambda msg: self.statusBar().showMessage(f"Rebuild failed: {msg}", 10000)
+        )
+        self.along_z.zMoved.connect(lambda z: self.set_section_z(z, "preview"))
+        self.along_z.zReleased.connect(lambda z: self.set_section_z(z, "full"))
+        self.versus.fieldChosen.connect(lambda _name: self.request("full"))
+
+        from .menus import build_menus
+
+        self.actions = build_menus(self)
+        self._restore_layout()
+        self._update_title()
+        self.request("full")
+
+    # --- layout -------------------------------------------------------------------------
+    def _dock(self, key: str, title: str, widget: QWidget, area) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(f"dock_{key}")
+        dock.setWidget(widget)
+        self.addDockWidget(area, dock)
+        self.docks[key] = dock
+        return dock
+
+    def _restore_layout(self) -> None:
+        settings = QSettings()
+        geometry = settings.value("window/geometry")
+        if geometry is not None:
+            self.restoreGeometry(geometry)
+        else:
+            self.resize(1600, 1000)
+        state = settings.value("window/state")
+        if state is not None:
+            self.restoreState(state)
+
+    def save_layout(self) -> None:
+        """Persist window geometry and dock layout in QSettings."""
+        settings = QSettings()
+        settings.setValue("window/geometry", self.saveGeometry())
+        settings.setValue("window/state", self.saveState())
+
+    def _update_title(self) -> None:
+        name = self.path.name if self.path is not None else "untitled"
+        dirty = "" if self.controller.undo_stack.isClean() else " *"
+        self.setWindowTitle(f"{name}{dirty} — {APP_NAME}")
+
+    # --- regeneration -------------------------------------------------------------------
+    def request(self, quality: str | None = None) -> None:
+        """Ask for a frame of the current design (preview while dragging, else full)."""
+        if quality is None:
+            quality = "preview" if self.controller.dragging else "full"
+        d = self.controller.design
+        self.rebuilder.request(d, quality, self.section_z, default_sweep(d, self.versus.field))
+
+    def _design_changed(self, d: ToolDesign) -> None:
+        self.banner.hide()
+        self.section_z = min(max(self.section_z, d.tip_z), d.shank_end)
+        self.request()
+
+    def set_section_z(self, z: float, quality: str = "full") -> None:
+        """Move the section plane to height ``z`` (mm), clipped to the tool."""
+        d = self.controller.design
+        self.section_z = min(max(float(z), d.tip_z), d.shank_end)
+        self.request(quality)
+
+    def _apply_frame(self, frame: Frame) -> None:
+        self.frame = frame
+        self.viewport.show_frame(frame)
+        self.section_view.show_frame(frame)
+        self.along_z.show_frame(frame)
+        self.versus.show_frame(frame)
+        self.spline.show_frame(frame)
+        self.rebuild_label.setText(
+            f"{frame.quality} rebuild {1000 * frame.seconds:.0f} ms · "
+            f"{len(frame.body.points)} points · {len(frame.body.triangles)} triangles"
+        )
+        self.frameApplied.emit(frame)
+
+    def _rejected(self, error: DesignError) -> None:
+        self.banner.setText(f"⚠ Invalid design — {error}. The last valid design stays shown.")
+        self.banner.show()
+
+    # --- files --------------------------------------------------------------------------
+    def confirm_discard(self) -> bool:
+        """Ask whether unsaved changes may be discarded (``True`` when there are none)."""
+        if self.controller.undo_stack.isClean():
+            return True
+        answer = QMessageBox.question(
+            self, APP_NAME, "The design has unsaved changes. Save them first?",
+            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
+            | QMessageBox.StandardButton.Cancel,
+        )  # fmt: skip
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        return answer == QMessageBox.StandardButton.Discard
+
+    def new(self) -> None:
+        """Start a new default design."""
+        if not self.confirm_discard():
+            return
+        self.path = None
+        self.controller.load(ToolDesign())
+        self._update_title()
+
+    def open_path(self, path: str | os.PathLike) -> bool:
+        """Open a design file; a damaged file is reported and the current design stays."""
+        try:
+            d = files.load_design(path)
+        except DesignError as exc:
+            self.report(f"Cannot open {os.fspath(path)}", str(exc))
+            return False
+        self.path = Path(path)
+        self.controller.load(d)
+        files.remember(path)
+        self.actions.refresh_recent()
+        self._update_title()
+        return True
+
+    def open_dialog(self) -> None:
+        """File > Open."""
+        if not self.confirm_discard():
+            return
+        path, _ = QFileDialog.getOpenFileName(
+            self, "Open design", files.last_folder(), files.FILE_FILTER
+        )
+        if path:
+            self.open_path(path)
+
+    def save_path(self, path: str | os.PathLike) -> bool:
+        """Save the current design to ``path`` (atomic write)."""
+        try:
+            written = files.save_design(self.controller.design, path)
+        except (OSError, DesignError) as exc:
+            self.report("Cannot save the design", str(exc))
+            return False
+        self.path = written
+        self.controller.undo_stack.setClean()
+        files.remember(written)
+        self.actions.refresh_recent()
+        self._update_title()
+        self.statusBar().showMessage(f"Saved {written}", 5000)
+        return True
+
+    def save(self) -> bool:
+        """File > Save (Save As when the design has no file yet)."""
+        return self.save_path(self.path) if self.path is not None else self.save_as()
+
+    def save_as(self) -> bool:
+        """File > Save As."""
+        start = os.fspath(Path(files.last_folder()) / f"design{files.SUFFIX}")
+        path, _ = QFileDialog.getSaveFileName(self, "Save design", start, files.FILE_FILTER)
+        return self.save_path(path) if path else False
+
+    def load_preset(self, name: str) -> None:
+        """Presets menu: replace the design by a preset (one undo step)."""
+        self.controller.replace(ToolDesign.preset(name), f"Preset {name}")
+
+    def report(self, title: str, message: str) -> None:
+        """Show a non-blocking warning box and the message in the status bar."""
+        self.statusBar().showMessage(f"{title}: {message}", 15000)
+        box = QMessageBox(QMessageBox.Icon.Warning, title, message, parent=self)
+        box.setAttribute(Qt.WidgetAttribute.WA_DeleteOnClose)
+        box.open()
+        self.last_report = box
+
+    # --- exports ------------------------------------------------------------------------
+    def export_viewport(self, path, scale: int = 1, transparent: bool = False) -> Path:
+        """Save the viewport image (PNG/JPEG) at ``scale`` x its size."""
+        files.set_last_folder(path)
+        image = export.image_from_array(self.viewport.image(scale, transparent))
+        return export.save_image(image, path)
+
+    def export_window(self, path) -> Path:
+        """Save an image of the whole window (the viewport composited in)."""
+        files.set_last_folder(path)
+        return export.save_image(export.window_image(self), path)
+
+    # --- closing ------------------------------------------------------------------------
+    def closeEvent(self, event: QCloseEvent) -> None:
+        """Ask about unsaved changes, persist the layout, stop the worker, close VTK."""
+        if not self.confirm_discard():
+            event.ignore()
+            return
+        self.save_layout()
+        self.rebuilder.shutdown()
+        self.viewport.close()
+        event.accept()
+
+    def parameter_reference(self) -> None:
+        """Help > Parameter reference."""
+        dialogs.ParameterReference(self).show()
+
+    def about(self) -> None:
+        """Help > About."""
+        dialogs.about(self)

@@ -1,0 +1,86 @@
+"""Inertia along z: Ix, Iy, i1, i2 over the whole tool, with the 80 % rule of thumb.
+
+The curves cover the fluted part, the neck and the shank; the effective-radius approximation
+(thesis ch. 1.4) is dashed; a draggable marker sets the section height.
+"""
+
+from __future__ import annotations
+
+import pyqtgraph as pg
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import QVBoxLayout, QWidget
+
+from ..rebuild import Frame
+from . import style
+
+CURVES = (
+    ("ix", "Ix (about x)"),
+    ("iy", "Iy (about y)"),
+    ("i1", "i1 (major principal)"),
+    ("i2", "i2 (minor principal)"),
+)
+
+
+class AlongZPlot(QWidget):
+    """Second moments of area versus z; `zMoved` when the user drags the marker."""
+
+    zMoved = Signal(float)
+    zReleased = Signal(float)
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(parent)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        self.plot = style.plot_widget("Area moment of inertia along z", "z [mm]", "I [mm⁴]")
+        layout.addWidget(self.plot)
+        item = self.plot.getPlotItem()
+        item.legend.setOffset((10, 10))
+        self.curves = {}
+        for key, label in CURVES:
+            width = 2.5 if key in ("i1", "i2") else 1.5
+            self.curves[key] = item.plot(pen=style.pen(key, width), name=label)
+        self.curves["approx"] = item.plot(
+            pen=style.pen("approx", 1.5, dashed=True), name="π(0.8 r)⁴/4 rule of thumb"
+        )
+        self.flute_end = pg.InfiniteLine(
+            angle=90, pen=style.pen("envelope", 1, dashed=True), label="flute end",
+            labelOpts={"position": 0.95, "color": style.COLORS["envelope"]},
+        )  # fmt: skip
+        self.neck_end = pg.InfiniteLine(
+            angle=90, pen=style.pen("envelope", 1, dashed=True), label="shank",
+            labelOpts={"position": 0.85, "color": style.COLORS["envelope"]},
+        )  # fmt: skip
+        item.addItem(self.flute_end, ignoreBounds=True)
+        item.addItem(self.neck_end, ignoreBounds=True)
+        self.marker = pg.InfiniteLine(
+            angle=90, movable=True, pen=pg.mkPen("#000000", width=2),
+            hoverPen=pg.mkPen(style.COLORS["highlight"], width=3), label="z = {value:.2f}",
+            labelOpts={"position": 0.85, "color": "#000000", "fill": "#ffffffc0"},
+        )  # fmt: skip
+        self._quiet = False
+        self.marker.sigPositionChanged.connect(self._marker_moved)
+        self.marker.sigPositionChangeFinished.connect(
+            lambda line: self.zReleased.emit(line.value())
+        )
+        item.addItem(self.marker, ignoreBounds=True)
+
+    def _marker_moved(self, line: pg.InfiniteLine) -> None:
+        if not self._quiet:
+            self.zMoved.emit(line.value())
+
+    def show_frame(self, frame: Frame) -> None:
+        """Update the curves and the marker from ``frame`` in place."""
+        data = frame.along_z
+        for key, curve in self.curves.items():
+            curve.setData(data["z"], data[key])
+        d = frame.design
+        self.marker.setBounds((d.tip_z, d.shank_end))
+        self.set_marker(frame.z)
+        self.flute_end.setValue(d.flute_end)
+        self.neck_end.setValue(d.neck_end)
+
+    def set_marker(self, z: float) -> None:
+        """Move the marker without emitting `zMoved`."""
+        self._quiet = True
+        self.marker.setValue(z)
+        self._quiet = False

@@ -1,0 +1,82 @@
+"""Edge-spline panel: the B-spline conversion of tooth 0's cutting edge (thesis ch. 2.5).
+
+The chosen fit method and tolerance come from the design (Spline conversion group); the table
+sets the thesis's Taylor method, the interpolation baseline and the least-squares fit side by
+side, as in the thesis's Table 2.3, and marks the chosen one.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtGui import QFont
+from PySide6.QtWidgets import (
+    QHeaderView,
+    QLabel,
+    QTableWidget,
+    QTableWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ..rebuild import SPLINE_METHODS, Frame
+
+METHOD_LABELS = {
+    "taylor": "Taylor series (thesis)",
+    "interpolate": "Interpolation (baseline)",
+    "lsq": "Least squares",
+}
+COLUMNS = ("Method", "Control points", "Max error [mm]", "Pieces torus / cone")
+
+
+class SplinePanel(QWidget):
+    """A table of control-point counts and errors for every fit method."""
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(parent)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(6, 6, 6, 6)
+        self.summary = QLabel()
+        self.summary.setWordWrap(True)
+        layout.addWidget(self.summary)
+        self.table = QTableWidget(len(SPLINE_METHODS), len(COLUMNS))
+        self.table.setHorizontalHeaderLabels(list(COLUMNS))
+        self.table.verticalHeader().setVisible(False)
+        header = self.table.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        self.setMinimumWidth(420)
+        self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        layout.addWidget(self.table)
+        self.rows: dict[str, dict] = {}
+
+    def show_frame(self, frame: Frame) -> None:
+        """Fill the table from ``frame.splines`` (full frames only)."""
+        if frame.splines is None:
+            return
+        d = frame.design
+        self.rows = frame.splines
+        bold = QFont()
+        bold.setBold(True)
+        for row, method in enumerate(SPLINE_METHODS):
+            result = frame.splines[method]
+            chosen = method == d.spline_method
+            label = METHOD_LABELS[method] + ("  ◀ chosen" if chosen else "")
+            if "error" in result:
+                cells = (label, "—", result["error"], "—")
+            else:
+                torus, cone = result["pieces"]
+                cells = (
+                    label,
+                    str(result["n_control_points"]),
+                    f"{result['max_error']:.2e}",
+                    f"{torus} / {cone}",
+                )
+            for col, text in enumerate(cells):
+                cell = QTableWidgetItem(text)
+                cell.setFont(bold if chosen else QFont())
+                if "error" in result:
+                    cell.setToolTip(result["error"])
+                self.table.setItem(row, col, cell)
+        self.summary.setText(
+            f"Cutting edge of tooth 0 as a B-spline, tolerance ε = {d.spline_tolerance:g} mm"
+            f" (Taylor order {d.taylor_order}). Fewer control points for the same error is better."
+        )

@@ -1,0 +1,301 @@
+"""Regeneration off the UI thread: a `Frame` of everything the views draw, for one design.
+
+`compute_frame` is a pure function of an immutable `ToolDesign` snapshot (plus the section
+height and the swept field), so it runs on a worker thread. `Rebuilder` schedules it: while
+a slider is dragged it computes `preview` frames at most every `PREVIEW_INTERVAL_MS` (the
+latest request wins, stale ones are dropped); after the drag a `full` frame. Results come
+back to the UI thread through a queued signal, where the views update their items in place.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from PySide6.QtCore import QElapsedTimer, QObject, QThread, QTimer, Signal, Slot
+
+from ..model import DesignError, ToolDesign, edge_spline, edges, flute, inertia, section, solid
+
+PREVIEW_INTERVAL_MS = 30
+ALONG_Z_SAMPLES = {"preview": 120, "full": 400}
+EDGE_SAMPLES = {"preview": 120, "full": 400}
+SPLINE_METHODS = ("taylor", "interpolate", "lsq")
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """Which field the "inertia versus a parameter" plot sweeps, and over which values."""
+
+    field: str
+    values: tuple[float, ...]
+
+
+@dataclass
+class Frame:
+    """Everything the views draw for one design (tool frame, mm, mm², mm⁴).
+
+    Attributes
+    ----------
+    design : ToolDesign
+    quality : str
+        ``"preview"`` or ``"full"``.
+    z : float
+        Height of the section plane (mm).
+    body : solid.BodyMesh
+        The tool body: points, triangles and face labels.
+    edges : list of (N, 3) ndarray
+        Cutting edges, one per tooth.
+    section : (M, 2) ndarray
+        The section polygon at ``z``.
+    properties : SectionProperties
+        Area, centroid and moments of the section at ``z``.
+    placement : (float, float)
+        (scale S, turn ψ in rad) that carry the reference profile to the section at ``z``;
+        ``None`` above the fluted part, where control points do not apply.
+    along_z : dict of str to ndarray
+        ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool.
+    sweep : dict or None
+        ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``.
+    splines : dict of str to dict or None
+        Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``.
+    seconds : float
+        Time spent computing the frame.
+    """
+
+    design: ToolDesign
+    quality: str
+    z: float
+    body: Any
+    edges: list
+    section: np.ndarray
+    properties: Any
+    placement: tuple[float, float] | None
+    along_z: dict[str, np.ndarray]
+    sweep: dict | None = None
+    splines: dict | None = None
+    seconds: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+def default_sweep(d: ToolDesign, name: str) -> SweepSpec:
+    """Sweep values for a field: whole numbers over a useful range, else around the value.
+
+    Flute count gives 2..8 (thesis Table 4.1); an angle ±10° around its value; a length or a
+    weight half to one and a half times its value; always within the field's valid range.
+    """
+    info = ToolDesign.field_info(name)
+    value = getattr(d, name)
+    if value is None:
+        from .parameter_panel import automatic_value
+
+        value = automatic_value(d, name)
+    if info.integer:
+        lo, hi = (2, 8) if name == "flutes" else (info.minimum, info.maximum)
+        return SweepSpec(name, tuple(float(v) for v in range(int(lo), int(hi) + 1)))
+    half = 10.0 if info.unit == "deg" else max(0.5 * abs(value), 10 * info.step)
+    lo, hi = max(info.minimum, value - half), min(info.maximum, value + half)
+    return SweepSpec(name, tuple(float(v) for v in np.linspace(lo, hi, 11)))
+
+
+def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
+    """(S, ψ) of the fluted section at ``z``: the tip of tooth 0 is S·R_K at angle ψ."""
+    if not d.tip_z <= z <= d.flute_end:
+        return None
+    x, y, _ = edges.edge_points(d, [max(z, d.tip_z + 1e-9)])[0]
+    return math.hypot(x, y) / d.reference_radius, math.atan2(y, x)
+
+
+def _along_z(d: ToolDesign, quality: str) -> dict[str, np.ndarray]:
+    z = np.linspace(d.tip_z, d.shank_end, ALONG_Z_SAMPLES[quality])
+    z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
+    records = inertia.along_z(d, z)
+    out = {"z": z}
+    for name in ("ix", "iy", "i1", "i2"):
+        out[name] = np.asarray(records[name], dtype=float)
+    out["approx"] = np.asarray(inertia.effective_radius_approximation(d, z), dtype=float)
+    return out
+
+
+def _sweep(d: ToolDesign, spec: SweepSpec) -> dict:
+    points = inertia.versus(d, spec.field, list(spec.values))
+    i1 = [p.properties.i1 if p.valid else math.nan for p in points]
+    i2 = [p.properties.i2 if p.valid else math.nan for p in points]
+    errors = [p.error or "" for p in points]
+    return {
+        "field": spec.field,
+        "values": np.array(spec.values, dtype=float),
+        "i1": np.array(i1),
+        "i2": np.array(i2),
+        "errors": errors,
+    }
+
+
+def _splines(d: ToolDesign) -> dict:
+    out = {}
+    for method in SPLINE_METHODS:
+        try:
+            fit = edge_spline.fit(d, d.spline_tolerance, method)
+        except DesignError as exc:
+            out[method] = {"error": str(exc)}
+            continue
+        out[method] = {
+            "n_control_points": fit.n_control_points,
+            "max_error": fit.max_error,
+            "pieces": (fit.pieces_torus, fit.pieces_cone),
+        }
+    return out
+
+
+def compute_frame(d: ToolDesign, quality: str, z: float, sweep: SweepSpec, previous=None):
+    """Build the `Frame` of ``d`` at ``quality``; runs on the worker thread.
+
+    The sweep and the spline fits are computed for full frames only; a preview frame reuses
+    those of ``previous`` (the last frame), which the views keep showing meanwhile.
+    """
+    start = time.perf_counter()
+    z = min(max(z, d.tip_z), d.shank_end)
+    polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)
+    frame = Frame(
+        design=d,
+        quality=quality,
+        z=z,
+        body=solid.body_mesh(d, quality),
+        edges=edges.cutting_edges(d, EDGE_SAMPLES[quality]),
+        section=polygon,
+        properties=section.properties(polygon),
+        placement=placement_at(d, z),
+        along_z=_along_z(d, quality),
+    )
+    if quality == "full":
+        frame.sweep = _sweep(d, sweep)
+        frame.splines = _splines(d)
+    elif previous is not None:
+        frame.sweep, frame.splines = previous.sweep, previous.splines
+    frame.seconds = time.perf_counter() - start
+    return frame
+
+
+def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
+    """Points A-F and P1-P6 of tooth 0's gap carried to a section: name -> (2,) ndarray."""
+    scale, turn = placement
+    prof = flute.profile(d)
+    c, s = math.cos(turn), math.sin(turn)
+    rot = scale * np.array([[c, -s], [s, c]])
+    return {k: rot @ v for k, v in {**prof.points, **prof.control}.items()}
+
+
+def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
+    """Inverse of `reference_profile_at` for one point: section coordinates -> reference."""
+    scale, turn = placement
+    c, s = math.cos(-turn), math.sin(-turn)
+    return np.array([[c, -s], [s, c]]) @ np.asarray(xy, dtype=float) / scale
+
+
+class _Worker(QObject):
+    """Lives on the worker thread; computes one frame per `job`."""
+
+    done = Signal(object, int)
+    failed = Signal(str, int)
+
+    @Slot(object, int)
+    def run(self, job, serial):
+        d, quality, z, sweep, previous = job
+        try:
+            frame = compute_frame(d, quality, z, sweep, previous)
+        except Exception as exc:  # reported in the status bar, never lost
+            self.failed.emit(f"{type(exc).__name__}: {exc}", serial)
+            return
+        self.done.emit(frame, serial)
+
+
+class Rebuilder(QObject):
+    """Schedules `compute_frame` on a worker thread; latest request wins.
+
+    Signals
+    -------
+    frameReady(Frame)
+        A frame for the latest design (or an intermediate one during a drag) is ready.
+    rebuildFailed(str)
+        The computation raised; the views keep the last frame.
+    """
+
+    frameReady = Signal(object)
+    rebuildFailed = Signal(str)
+    _job = Signal(object, int)
+
+    def __init__(self, parent: QObject | None = None):
+        super().__init__(parent)
+        self._thread = QThread()
+        self._thread.setObjectName("endmill-rebuild")
+        self._worker = _Worker()
+        self._worker.moveToThread(self._thread)
+        self._job.connect(self._worker.run)
+        self._worker.done.connect(self._finished)
+        self._worker.failed.connect(self._failed)
+        self._thread.start()
+        self._pending: tuple | None = None
+        self._busy = False
+        self._serial = 0
+        self._clock = QElapsedTimer()
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.timeout.connect(self._start_pending)
+        self.last: Frame | None = None
+
+    @property
+    def busy(self) -> bool:
+        """Whether a frame is being computed or waiting to be."""
+        return self._busy or self._pending is not None
+
+    def request(self, d: ToolDesign, quality: str, z: float, sweep: SweepSpec) -> None:
+        """Ask for a frame; previews are throttled, a newer request replaces a waiting one."""
+        self._pending = (d, quality, z, sweep)
+        if self._busy:
+            return
+        wait = 0
+        if quality == "preview" and self._clock.isValid():
+            wait = max(0, PREVIEW_INTERVAL_MS - self._clock.elapsed())
+        if wait == 0:
+            self._start_pending()
+        elif not self._timer.isActive():
+            self._timer.start(wait)
+
+    def _start_pending(self) -> None:
+        if self._busy or self._pending is None:
+            return
+        d, quality, z, sweep = self._pending
+        self._pending = None
+        self._busy = True
+        self._serial += 1
+        self._clock.start()
+        self._job.emit((d, quality, z, sweep, self.last), self._serial)
+
+    def _finished(self, frame: Frame, _serial: int) -> None:
+        self._busy = False
+        self.last = frame
+        self.frameReady.emit(frame)
+        self._next()
+
+    def _failed(self, message: str, _serial: int) -> None:
+        self._busy = False
+        self.rebuildFailed.emit(message)
+        self._next()
+
+    def _next(self) -> None:
+        if self._pending is None:
+            return
+        if self._pending[1] == "full":
+            self._start_pending()
+        else:
+            wait = max(0, PREVIEW_INTERVAL_MS - self._clock.elapsed())
+            self._timer.start(wait)
+
+    def shutdown(self) -> None:
+        """Stop the worker thread (waits for the frame in progress)."""
+        self._timer.stop()
+        self._pending = None
+        self._thread.quit()
+        self._thread.wait()

@@ -37,7 +37,6 @@ from .design import ToolDesign
 from .errors import DesignError
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
-_CHECK_SAMPLES = 48  # samples per flute piece for the validity checks
 _EPS = 1e-9
 
 
@@ -188,33 +187,41 @@ def bezier(control: np.ndarray, weights: np.ndarray, u: np.ndarray) -> np.ndarra
     """Points of a rational Bézier curve (eq. 3.16) at parameters ``u`` in [0, 1], (N, 2)."""
     u = np.asarray(u, dtype=float)[:, None]
     deg = len(weights) - 1
-    basis = np.hstack([math.comb(deg, i) * u**i * (1 - u) ** (deg - i) for i in range(deg + 1)])
-    basis = basis * weights
+    k = np.arange(deg + 1)
+    basis = _BINOMIAL[deg] * weights * u**k * (1.0 - u) ** (deg - k)
     return (basis @ control) / basis.sum(axis=1, keepdims=True)
+
+
+_BINOMIAL = {deg: np.array([math.comb(deg, i) for i in range(deg + 1)], float) for deg in (1, 4)}
 
 
 def _adaptive(control: np.ndarray, weights: np.ndarray, tol: float) -> np.ndarray:
     """Parameters on [0, 1] whose polyline is within ``tol`` (mm) of the curve.
 
-    Every interval is split until the curve point at its middle, and at its quarter points,
-    is within ``tol`` of the chord.
+    Every interval is halved until the curve points at its quarter points and middle are
+    within ``tol`` of the chord; only the new halves are checked again.
     """
-    u = np.linspace(0.0, 1.0, 9)
+    accepted = [np.linspace(0.0, 1.0, 17)]
+    lo, hi = accepted[0][:-1], accepted[0][1:]
     for _ in range(30):
-        lo, hi = u[:-1], u[1:]
-        p_lo, p_hi = bezier(control, weights, lo), bezier(control, weights, hi)
+        h = hi - lo
+        pts = bezier(
+            control, weights, np.concatenate([lo, hi, lo + h / 4, lo + h / 2, lo + 3 * h / 4])
+        )
+        p_lo, p_hi, *quarters = np.split(pts, 5)
         chord = p_hi - p_lo
-        length = np.maximum(np.linalg.norm(chord, axis=1), 1e-300)
+        length = np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)
         worst = np.zeros(len(lo))
-        for frac in (0.25, 0.5, 0.75):
-            q = bezier(control, weights, lo + frac * (hi - lo)) - p_lo
-            area = chord[:, 0] * q[:, 1] - chord[:, 1] * q[:, 0]
-            worst = np.maximum(worst, np.abs(area) / length)
-        bad = worst > tol
+        for q in quarters:
+            q = q - p_lo
+            worst = np.maximum(worst, np.abs(chord[:, 0] * q[:, 1] - chord[:, 1] * q[:, 0]))
+        bad = worst > tol * length
         if not bad.any():
-            return u
-        u = np.sort(np.concatenate([u, (lo[bad] + hi[bad]) / 2]))
-    return u
+            break
+        mid = (lo[bad] + hi[bad]) / 2
+        accepted.append(mid)
+        lo, hi = np.concatenate([lo[bad], mid]), np.concatenate([mid, hi[bad]])
+    return np.unique(np.concatenate(accepted))
 
 
 # Face labels of the section's edges (the 3D body's faces inherit them).
@@ -228,6 +235,7 @@ def _line(p: np.ndarray, q: np.ndarray, max_edge: float) -> np.ndarray:
     return p + np.linspace(0.0, 1.0, count, endpoint=False)[:, None] * (q - p)
 
 
+@functools.lru_cache(maxsize=64)
 def gap_polyline(
     d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -248,6 +256,8 @@ def gap_polyline(
         From A up to, not including, F (the next tooth's A); zero-length edges dropped.
     labels : (M,) ndarray of int
         Face label of the edge from point i to point i + 1 (`EDGE_LABELS`).
+
+    Both arrays are read-only (the result is cached).
     """
     max_edge = d.reference_radius / 100 if max_edge is None else max_edge
     prof = profile(d)
@@ -267,7 +277,10 @@ def gap_polyline(
     pts = np.vstack([part for part, _ in parts])
     labels = np.concatenate([np.full(len(part), label) for part, label in parts])
     keep = np.linalg.norm(np.diff(pts, axis=0, append=p["F"][None]), axis=1) > 1e-12
-    return pts[keep], labels[keep]
+    pts, labels = pts[keep], labels[keep]
+    pts.setflags(write=False)
+    labels.setflags(write=False)
+    return pts, labels
 
 
 def _rotation(angle: float) -> np.ndarray:
@@ -310,22 +323,40 @@ _PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
 
 
 def _segments_cross(p: np.ndarray, q: np.ndarray, skip_adjacent: bool) -> bool:
-    """Whether any segment of polyline ``p`` properly crosses any segment of polyline ``q``."""
-    a0, a1 = p[:-1, None, :], p[1:, None, :]
-    b0, b1 = q[None, :-1, :], q[None, 1:, :]
+    """Whether any segment of polyline ``p`` properly crosses any segment of polyline ``q``.
+
+    Only pairs whose bounding boxes overlap are tested; touching at a shared end point is
+    not a crossing. ``skip_adjacent`` ignores neighbouring segments of one polyline.
+    """
+    a0, a1, b0, b1 = p[:-1], p[1:], q[:-1], q[1:]
+    alo, ahi = np.minimum(a0, a1), np.maximum(a0, a1)
+    blo, bhi = np.minimum(b0, b1), np.maximum(b0, b1)
+    boxes = (alo[:, None, 0] <= bhi[None, :, 0]) & (blo[None, :, 0] <= ahi[:, None, 0])
+    boxes &= (alo[:, None, 1] <= bhi[None, :, 1]) & (blo[None, :, 1] <= ahi[:, None, 1])
+    i, j = np.nonzero(boxes)
+    if skip_adjacent:
+        far = np.abs(i - j) > 1
+        i, j = i[far], j[far]
+    if not i.size:
+        return False
 
     def orient(o, s, t):
-        return (s[..., 0] - o[..., 0]) * (t[..., 1] - o[..., 1]) - (s[..., 1] - o[..., 1]) * (
-            t[..., 0] - o[..., 0]
-        )
+        return (s[:, 0] - o[:, 0]) * (t[:, 1] - o[:, 1]) - (s[:, 1] - o[:, 1]) * (t[:, 0] - o[:, 0])
 
-    d1, d2 = orient(a0, a1, b0), orient(a0, a1, b1)
-    d3, d4 = orient(b0, b1, a0), orient(b0, b1, a1)
-    cross = (d1 * d2 < 0) & (d3 * d4 < 0)
-    if skip_adjacent:
-        i, j = np.indices(cross.shape)
-        cross &= np.abs(i - j) > 1
-    return bool(cross.any())
+    d1, d2 = orient(a0[i], a1[i], b0[j]), orient(a0[i], a1[i], b1[j])
+    d3, d4 = orient(b0[j], b1[j], a0[i]), orient(b0[j], b1[j], a1[i])
+    return bool(np.any((d1 * d2 < 0) & (d3 * d4 < 0)))
+
+
+def _overlapping_gaps(chain: np.ndarray, n: int) -> list[int]:
+    """Gaps k (1 <= k <= n/2) whose polar-angle range can meet gap 0's (thesis frame).
+
+    Gaps in disjoint angular sectors cannot cross; gap n - k meets gap 0 as gap k does.
+    """
+    phi = np.unwrap(np.arctan2(chain[:, 1], chain[:, 0]))
+    span = float(phi.max() - phi.min())
+    turns = [(2 * math.pi * k / n) % (2 * math.pi) for k in range(1, n // 2 + 1)]
+    return [k for k, t in enumerate(turns, 1) if min(t, 2 * math.pi - t) <= span + _EPS]
 
 
 def check_profile(d: ToolDesign) -> None:
@@ -382,15 +413,10 @@ def check_profile(d: ToolDesign) -> None:
     ctrl_fields = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
                    "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
                    "w6", "core_contact_angle", "core_radius")  # fmt: skip
-    pieces = (
-        (np.array([points["B"], control["P6"], control["P3"], control["P5"], points["C"]]),
-         np.array([1.0, weights["P6"], weights["P3"], weights["P5"], 1.0])),
-        (np.array([points["C"], control["P4"], control["P2"], control["P1"], points["D"]]),
-         np.array([1.0, weights["P4"], weights["P2"], weights["P1"], 1.0])),
-    )  # fmt: skip
-    u = np.linspace(0.0, 1.0, _CHECK_SAMPLES)
-    curve = np.vstack([bezier(c, w, u) for c, w in pieces])
-    r = np.linalg.norm(curve, axis=1)
+    # the checks below run on the polyline that `reference_polygon` is made of
+    gap, labels = gap_polyline(d)
+    chain = np.vstack([gap, points["F"][None]])  # thesis frame, A .. F
+    r = np.hypot(*chain[:-1][labels == FLUTE].T)
     if r.min() < r0 * (1 - 1e-6) or r.max() > rk * (1 + 1e-9):
         where = "into the core" if r.min() < r0 * (1 - 1e-6) else "outside the tool circle"
         raise DesignError(
@@ -399,20 +425,19 @@ def check_profile(d: ToolDesign) -> None:
             "weights or the core contact angle (α0)",
             ctrl_fields,
         )
-    gap = np.vstack([points["A"], curve, points["E"], points["F"]])
-    if _segments_cross(gap, gap, skip_adjacent=True):
+    if _segments_cross(chain, chain, skip_adjacent=True):
         raise DesignError(
             "the flute profile crosses itself; move the flute control points P1-P6 or change "
             "the rake, clearance and land lengths",
             ctrl_fields + ("rake_length", "clearance_length", "land_length"),
         )
-    neighbour = gap @ _rotation(spacing).T
-    if _segments_cross(gap[:-1], neighbour[1:], skip_adjacent=False):
-        raise DesignError(
-            f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a smaller "
-            "rake_length or land_length, or move the control points",
-            ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
-        )
+    for k in _overlapping_gaps(chain, d.flutes):
+        if _segments_cross(chain, chain @ _rotation(k * spacing).T, skip_adjacent=False):
+            raise DesignError(
+                f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a "
+                "smaller rake_length or land_length, or move the control points",
+                ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
+            )
 
 
 def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:

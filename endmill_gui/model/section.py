@@ -15,12 +15,17 @@ Three zones along z (all in mm, tool frame):
 - shank: the circle of the shank radius.
 
 Every section of one design has the same vertices in the same order (the mesh sweeps them).
+
+`properties` gives the area, centroid and second moments of a polygon exactly by Green's
+theorem (DESIGN.md); `properties_stack` does the same for many polygons with one vertex count
+at once and returns a record array with the same field names.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -105,3 +110,168 @@ def polygon_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) ->
     At a ball tip (z = -R, Rs = 0) the section shrinks to the axis point.
     """
     return rings(d, [z], tol)[0]
+
+
+# --- section properties (Green's theorem) -----------------------------------------------------
+PROPERTY_FIELDS = ("area", "cx", "cy", "ix", "iy", "ixy", "i1", "i2", "angle")
+_ISOTROPY = 1e-10  # i1 - i2 below this fraction of (i1 + i2) leaves the principal angle at 0
+
+
+@dataclass(frozen=True)
+class SectionProperties:
+    """Area properties of one cross-section (mm, mm², mm⁴, rad).
+
+    Attributes
+    ----------
+    area : float
+        Area A (mm²).
+    cx, cy : float
+        Centroid (mm).
+    ix, iy, ixy : float
+        ∫y² dA, ∫x² dA and ∫xy dA about the tool axis (the origin), mm⁴ (thesis eq. 4.5-4.7).
+    i1, i2 : float
+        Principal second moments about the centroid, i1 >= i2 (mm⁴); the tool bends most
+        easily about the i2 axis.
+    angle : float
+        Direction of the i1 axis (rad, counter-clockwise from +x, in (-π/2, π/2]); the i2
+        axis is perpendicular to it. 0 when the section is isotropic (i1 = i2 to 1e-10
+        relative, as every section with n >= 3 flutes is), where any direction is principal.
+    """
+
+    area: float
+    cx: float
+    cy: float
+    ix: float
+    iy: float
+    ixy: float
+    i1: float
+    i2: float
+    angle: float
+
+    @classmethod
+    def from_moments(cls, area, sx, sy, ix, iy, ixy) -> SectionProperties:
+        """Properties from the area, first moments (sx = ∫x dA, sy = ∫y dA) and second moments.
+
+        The centroidal moments follow by the parallel-axis theorem, the principal ones from
+        Mohr's circle.
+        """
+        cx, cy = sx / area, sy / area
+        ixc, iyc, ixyc = ix - area * cy * cy, iy - area * cx * cx, ixy - area * cx * cy
+        mean, half = (ixc + iyc) / 2, (ixc - iyc) / 2
+        radius = math.hypot(half, ixyc)
+        # I about the axis at angle φ through the centroid: mean + half·cos2φ - ixyc·sin2φ
+        angle = 0.5 * math.atan2(-ixyc, half) if radius > _ISOTROPY * mean else 0.0
+        if angle <= -math.pi / 2:
+            angle += math.pi
+        return cls(*(float(v) for v in (area, cx, cy, ix, iy, ixy)), mean + radius, mean - radius,
+                   angle)  # fmt: skip
+
+    def as_tuple(self) -> tuple[float, ...]:
+        """The fields in `PROPERTY_FIELDS` order."""
+        return tuple(getattr(self, name) for name in PROPERTY_FIELDS)
+
+
+def _principal_stack(area, sx, sy, ix, iy, ixy) -> tuple[np.ndarray, ...]:
+    """`SectionProperties.from_moments` on arrays, columns in `PROPERTY_FIELDS` order."""
+    cx, cy = sx / area, sy / area
+    ixc, iyc, ixyc = ix - area * cy**2, iy - area * cx**2, ixy - area * cx * cy
+    mean, half = (ixc + iyc) / 2, (ixc - iyc) / 2
+    radius = np.hypot(half, ixyc)
+    angle = np.where(radius > _ISOTROPY * mean, 0.5 * np.arctan2(-ixyc, half), 0.0)
+    angle = np.where(angle <= -math.pi / 2, angle + math.pi, angle)
+    return area, cx, cy, ix, iy, ixy, mean + radius, mean - radius, angle
+
+
+def _green_moments(polygons: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Area, first and second moments of closed polygons (..., M, 2) by Green's theorem.
+
+    With z = x + iy, each edge z_i → z_{i+1} and the origin span a triangle of signed area
+    c_i/2, c_i = Im(conj(z_i)·z_{i+1}) = x_i y_{i+1} - x_{i+1} y_i; summing the triangles'
+    ∫z dA = c_i (z_i + z_{i+1})/6, ∫z² dA = c_i (z_i² + z_i z_{i+1} + z_{i+1}²)/12 =
+    (Iy - Ix) + 2i·Ixy and ∫|z|² dA = c_i (|z_i|² + Re(conj(z_i) z_{i+1}) + |z_{i+1}|²)/12 =
+    Ix + Iy gives the DESIGN.md formulas in few array operations.
+    """
+    z = np.ascontiguousarray(polygons, dtype=float).view(np.complex128)[..., 0]
+    z1 = np.concatenate((z[..., 1:], z[..., :1]), axis=-1)
+    w = z.conj() * z1
+    cross = w.imag
+    s = z + z1
+    square = s * s - z * z1
+    polar = s.real**2 + s.imag**2 - w.real
+    area = cross.sum(axis=-1) / 2
+    first = (cross * s).sum(axis=-1) / 6 if z.ndim > 1 else (cross @ s) / 6
+    second = (cross * square).sum(axis=-1) / 12 if z.ndim > 1 else (cross @ square) / 12
+    polar = (cross * polar).sum(axis=-1) / 12 if z.ndim > 1 else (cross @ polar) / 12
+    ix, iy = (polar - second.real) / 2, (polar + second.real) / 2
+    return area, first.real, first.imag, ix, iy, second.imag / 2
+
+
+def _check_polygons(polygons) -> np.ndarray:
+    """The polygons as a float array (..., M, 2); raises `DesignError` on a bad shape."""
+    polygons = np.asarray(polygons, dtype=float)
+    if polygons.ndim < 2 or polygons.shape[-1] != 2 or polygons.shape[-2] < 3:
+        raise DesignError(f"a polygon must be an (M >= 3, 2) array, got {polygons.shape}", ())
+    return polygons
+
+
+def _check_moments(moments: tuple) -> None:
+    """Raise `DesignError` for non-finite moments or a polygon without positive area."""
+    if not all(np.isfinite(m).all() for m in moments):
+        raise DesignError("a section polygon has non-finite coordinates", ())
+    if np.any(moments[0] <= 0.0):
+        raise DesignError(
+            "a section polygon has zero or negative area; it must be counter-clockwise and "
+            "not degenerate (at a ball tip, z = -R, the section is a point)",
+            (),
+        )
+
+
+def properties(polygon) -> SectionProperties:
+    """Area, centroid and second moments of a simple polygon by Green's theorem (exact).
+
+    Parameters
+    ----------
+    polygon : (M, 2) array_like
+        Vertices in mm, counter-clockwise, not closed (the last edge returns to vertex 0).
+
+    Returns
+    -------
+    SectionProperties
+        Moments about the tool axis and principal moments about the centroid. Ix is
+        (1/12) Σ (y_i² + y_i y_{i+1} + y_{i+1}²)(x_i y_{i+1} - x_{i+1} y_i), Iy likewise, Ixy
+        (1/24) Σ (x_i y_{i+1} + 2 x_i y_i + 2 x_{i+1} y_{i+1} + x_{i+1} y_i)(...).
+
+    Raises
+    ------
+    DesignError
+        For a clockwise or degenerate polygon (zero area).
+    """
+    poly = _check_polygons(polygon)
+    if poly.ndim != 2:
+        raise DesignError(f"properties needs one (M, 2) polygon, got {poly.shape}", ())
+    moments = [float(m) for m in _green_moments(poly)]
+    if not all(map(math.isfinite, moments)) or moments[0] <= 0.0:
+        _check_moments(moments)
+    return SectionProperties.from_moments(*moments)
+
+
+def properties_stack(polygons) -> np.recarray:
+    """`properties` of K polygons with the same vertex count at once (e.g. `rings` output).
+
+    Parameters
+    ----------
+    polygons : (K, M, 2) array_like
+        Vertices in mm, each polygon counter-clockwise, not closed.
+
+    Returns
+    -------
+    (K,) numpy.recarray
+        Fields `PROPERTY_FIELDS` (``area``, ``cx``, ``cy``, ``ix``, ``iy``, ``ixy``, ``i1``,
+        ``i2``, ``angle``), same meaning and units as `SectionProperties`.
+    """
+    poly = _check_polygons(polygons)
+    if poly.ndim != 3:
+        raise DesignError(f"properties_stack needs a (K, M, 2) array, got {poly.shape}", ())
+    moments = _green_moments(poly)
+    _check_moments(moments)
+    return np.rec.fromarrays(_principal_stack(*moments), names=PROPERTY_FIELDS)

@@ -45,9 +45,12 @@ def _torus_lag(d: ToolDesign, z: np.ndarray) -> np.ndarray:
     atanh for Rs < R.
     """
     rs, r_corner = d.fillet_center_radius, d.corner_radius
-    eta = np.arcsin(np.clip(z / r_corner, -1.0, 1.0))
+    # t = tan(η/2) = sin η / (1 + cos η), from z directly: arcsin(z/R) would lose half the
+    # digits of η near the tip, where dη/dz is infinite.
+    root = np.sqrt(np.maximum((r_corner - z) * (r_corner + z), 0.0))
+    t = z / (r_corner + root)
     k = (rs - r_corner) / (rs + r_corner)
-    g = _arctan_family(k, np.tan(eta / 2)) - _arctan_family(k, np.array(-1.0))
+    g = _arctan_family(k, t) - _arctan_family(k, np.array(-1.0))
     return np.tan(d.helix_rad) * r_corner * 2.0 / (rs + r_corner) * g
 
 
@@ -86,7 +89,9 @@ def _right_hand_lag(d: ToolDesign, z: np.ndarray) -> np.ndarray:
 def lag_rate(d: ToolDesign, z) -> np.ndarray:
     """dψ/dz in rad/mm (eq. 2.13 on the torus, 2.23 on the cone; sign by hand).
 
-    Infinite only at a ball tip. Outside the fluted part the rate at the nearer end is used.
+    With the constant-helix law it is infinite at the corner tip z = -R, where the meridian
+    is horizontal (dL/dz infinite); ψ itself stays finite there unless Rs = 0. Outside the
+    fluted part the rate at the nearer end is used.
     """
     z = np.clip(np.asarray(z, dtype=float), *envelope.z_range(d))
     tan_theta = np.tan(d.helix_rad)
@@ -150,8 +155,10 @@ def cutting_edges(d: ToolDesign, n_points: int = 400) -> list[np.ndarray]:
     z = edge_z(d, n_points)
     r = envelope.radius(d, z)
     psi = lag_angle(d, z)
+    x, y = r * np.cos(psi), r * np.sin(psi)
     edges = []
     for k in range(d.flutes):
-        phi = psi + 2.0 * np.pi * k / d.flutes
-        edges.append(np.column_stack([r * np.cos(phi), r * np.sin(phi), z]))
+        turn = 2.0 * np.pi * k / d.flutes
+        c, s = np.cos(turn), np.sin(turn)
+        edges.append(np.column_stack([c * x - s * y, s * x + c * y, z]))
     return edges

@@ -262,7 +262,10 @@ class ToolDesign:
     # --------------------------------------------------------------------------------------
     def __post_init__(self):
         for f in dataclasses.fields(self):
-            _check_field(f.name, getattr(self, f.name), f.metadata["info"])
+            info = f.metadata["info"]
+            _check_field(f.name, getattr(self, f.name), info)
+            if info.integer:  # 4.0 from a file or a spin box is the whole number 4
+                object.__setattr__(self, f.name, int(getattr(self, f.name)))
         _check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
         # module itself works on designs.
@@ -455,10 +458,10 @@ def _check_field(name: str, value: Any, info: FieldInfo) -> None:
         return
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise DesignError(f"{what} must be a number, got {value!r}", (name,))
-    if info.integer and value != int(value):
-        raise DesignError(f"{what} must be a whole number, got {value!r}", (name,))
     if not math.isfinite(value):
         raise DesignError(f"{what} must be a finite number, got {value!r}", (name,))
+    if info.integer and value != int(value):
+        raise DesignError(f"{what} must be a whole number, got {value!r}", (name,))
     if not info.minimum <= value <= info.maximum:
         unit = f" {info.unit}" if info.unit else ""
         raise DesignError(

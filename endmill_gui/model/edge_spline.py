@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
@@ -284,7 +285,8 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
                 break
             if over[0] > 0:
                 lo, hi = grid[over[0] - 1], grid[over[0]]
-                end = brentq(lambda v: deviation(coef, b, [v])[0] - tol, lo, hi, xtol=1e-14)
+                excess = partial(_excess, deviation, coef, b, tol)
+                end = brentq(excess, lo, hi, xtol=1e-14)
                 break
             reach = grid[0] - b
             if reach <= span_floor:
@@ -302,6 +304,11 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
                 ("spline_tolerance", "taylor_order"),
             )
     return pieces
+
+
+def _excess(deviation, coef: np.ndarray, b: float, tol: float, v: float) -> float:
+    """Deviation of a Taylor piece from the edge at v, minus ε (root = break point)."""
+    return float(deviation(coef, b, [v])[0]) - tol
 
 
 def _bezier(coef: np.ndarray, width: float) -> np.ndarray:

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from endmill_gui.model import ToolDesign
-from endmill_gui.model import edges, envelope
+from endmill_gui.model import ToolDesign, edges, envelope
 
 CASES = {
     "Rs>R (eq 2.27, Table 2.1)": dict(preset="thesis-table-2.1"),
@@ -200,7 +199,8 @@ def test_tooth_k_is_tooth_0_turned(flutes):
 def test_edge_runs_from_tip_to_end_of_flutes_evenly_in_meridian_length():
     d = ToolDesign.preset("thesis-table-2.1")
     z = edges.edge_z(d, 2001)
-    assert z[0] == pytest.approx(d.tip_z) and z[-1] == pytest.approx(d.flute_end)
+    assert z[0] == pytest.approx(d.tip_z)
+    assert z[-1] == pytest.approx(d.flute_end)
     r = radius_reference(d, z)
     steps = np.hypot(np.diff(z), np.diff(r))
     np.testing.assert_allclose(steps, steps.mean(), rtol=1e-5)

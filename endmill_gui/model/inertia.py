@@ -60,7 +60,8 @@ def _fluted(ref: SectionProperties, scale: np.ndarray, psi: np.ndarray) -> list[
     s2, s4 = scale**2, scale**4
     cos, sin = np.cos(psi), np.sin(psi)
     ix, iy, ixy = rotated(ref.ix, ref.iy, ref.ixy, psi)
-    angle = np.zeros_like(psi) if ref.i1 == ref.i2 or ref.angle == 0.0 else ref.angle + psi
+    isotropic = ref.i1 == ref.i2 or ref.angle == 0.0
+    angle = np.where((scale == 0.0) | isotropic, 0.0, ref.angle + psi)
     return [
         s2 * ref.area,  # eq. 4.27-4.30: dA' = S² dA
         scale * (ref.cx * cos - ref.cy * sin),
@@ -96,7 +97,8 @@ def along_z(d: ToolDesign, z) -> np.recarray:
         Fields ``z`` and `PROPERTY_FIELDS` (as `section.SectionProperties`, tool frame) and
         ``zone`` (`FLUTED`, `NECK` or `SHANK`, names in `ZONE_NAMES`). Fluted part: eq.
         4.27-4.39 from the reference section; neck: each section by Green's theorem; shank:
-        the exact circle. At a ball tip (S = 0) every property is 0.
+        the exact circle. At a ball tip (S = 0) every property is 0. The neck's moments rise
+        toward the shank's when the shank is at least as wide as the end of the flutes.
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     if z.ndim != 1:

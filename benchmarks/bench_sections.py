@@ -1,0 +1,112 @@
+"""Benchmark of the cross-section and inertia core (issue 4); prints medians.
+
+Targets: reference section + properties <= 2 ms, along_z at 400 levels (neck included)
+<= 10 ms, versus(d, "flutes", 2..8) <= 15 ms, Green's theorem >= 1000x faster than the
+thesis's differential method at (100, 1000) with a smaller error.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+
+from endmill_gui.model import ToolDesign, flute, inertia, section
+
+
+def median_ms(func, repeat: int = 30) -> float:
+    """Median wall time of ``func()`` in ms."""
+    times = []
+    for i in range(repeat):
+        t0 = time.perf_counter()
+        func(i)
+        times.append(time.perf_counter() - t0)
+    return 1e3 * statistics.median(times)
+
+
+def clear_caches() -> None:
+    """Drop every cached section so that each run builds it again."""
+    for cached in (flute.labelled_reference_polygon, flute.gap_polyline, flute.profile):
+        cached.cache_clear()
+    section._polar_reference.cache_clear()
+
+
+def main() -> None:
+    d = ToolDesign()
+
+    def reference(i):
+        # a fresh design each time (validation included): nothing comes from a cache
+        fresh = d.with_changes(rake_angle=8.0 + 1e-6 * i)
+        section.properties(flute.reference_polygon(fresh))
+
+    print(
+        f"reference section + properties (design built):  {median_ms(reference):7.3f} ms  "
+        "(target <= 2 ms)"
+    )
+
+    z = np.linspace(d.tip_z, d.shank_end, 400)
+
+    def along(i):
+        clear_caches()
+        inertia.along_z(d, z)
+
+    print(
+        f"along_z, 400 levels, neck included (uncached):  {median_ms(along):7.3f} ms  "
+        f"(target <= 10 ms; {int((inertia.along_z(d, z).zone == inertia.NECK).sum())} "
+        "neck levels)"
+    )
+
+    def study(i):
+        clear_caches()
+        inertia.versus(d.with_changes(rake_angle=8.0 + 1e-6 * i), "flutes", range(2, 9))
+
+    print(
+        f"versus(d, 'flutes', 2..8) (uncached):           {median_ms(study):7.3f} ms  "
+        "(target <= 15 ms)"
+    )
+
+    # Green's theorem against the thesis's differential method
+    for name, design in (
+        ("default 4 flutes", d),
+        ("2 flutes", d.with_changes(flutes=2)),
+        ("thesis Table 4.3 (R = 10)", ToolDesign.preset("thesis-table-4.3")),
+    ):
+        exact = section.properties(flute.reference_polygon(design, tol=1e-5))  # 0.01 µm
+        poly = flute.reference_polygon(design)
+        green = section.properties(poly)
+        t_green = median_ms(lambda i, p=poly: section.properties(p), repeat=200)
+        t_thesis = median_ms(lambda i, x=design: inertia.thesis_differential(x, 100, 1000), 7)
+        thesis = inertia.thesis_differential(design, 100, 1000)
+
+        def error(p, ex=exact):
+            return max(abs(p.ix - ex.ix), abs(p.iy - ex.iy), abs(p.ixy - ex.ixy)) / ex.ix
+
+        print(
+            f"\n{name}: I = {exact.ix:.4f} / {exact.iy:.4f} / {exact.ixy:.4f} mm⁴ "
+            "(Ix / Iy / Ixy, exact curve)"
+        )
+        print(
+            f"  Green's theorem, {len(poly)}-gon at 1 µm: {1e3 * t_green:8.1f} µs, "
+            f"error {error(green):.2e}"
+        )
+        print(
+            f"  thesis method (100, 1000):     {1e3 * t_thesis:8.1f} µs, "
+            f"error {error(thesis):.2e}   -> Green's {t_thesis / t_green:.0f}x faster"
+        )
+
+    # Table 4.1-like study for the default design
+    print(f"\nflute count study, default design (R_K = {d.reference_radius:g} mm):")
+    print("   n     Ix mm⁴     Iy mm⁴    Ixy mm⁴     i1 mm⁴     i2 mm⁴   area mm²   0.8-rule mm⁴")
+    rule = math.pi * (0.8 * d.reference_radius) ** 4 / 4
+    for p in inertia.versus(d, "flutes", range(2, 9)):
+        q = p.properties
+        print(
+            f"  {p.value:2d} {q.ix:10.3f} {q.iy:10.3f} {q.ixy:10.3f} {q.i1:10.3f} "
+            f"{q.i2:10.3f} {q.area:10.3f} {rule:12.3f}"
+        )
+
+
+if __name__ == "__main__":
+    main()

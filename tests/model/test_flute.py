@@ -1,4 +1,4 @@
-"""Flute profile: accuracy of the reference polygon, validity rules, random sweep, control points."""
+"""Flute profile: polygon accuracy, validity rules, random sweep, control points."""
 
 import dataclasses
 import math
@@ -44,7 +44,8 @@ def test_reference_polygon_within_1_micron(d):
 def test_default_design_valid_for_every_flute_count(n):
     d = ToolDesign(flutes=n)
     poly = Polygon(flute.reference_polygon(d))
-    assert poly.is_valid and poly.exterior.is_ccw
+    assert poly.is_valid
+    assert poly.exterior.is_ccw
     assert flute.reference_polygon(d)[0] == pytest.approx([d.reference_radius, 0.0])
 
 
@@ -148,22 +149,27 @@ def random_design(rng):
 def test_random_sweep_never_gives_a_self_intersecting_section():
     rng = np.random.default_rng(20111)
     valid = invalid = 0
+    refused = []
     for _ in range(300):
         kw = random_design(rng)
         try:
             d = ToolDesign(**kw)
         except DesignError as exc:
-            assert exc.fields, str(exc)
+            refused.append(exc)
             invalid += 1
             continue
         valid += 1
         poly = Polygon(flute.reference_polygon(d))
-        assert poly.is_valid and poly.exterior.is_ccw, kw
+        assert poly.is_valid, kw
+        assert poly.exterior.is_ccw, kw
         neck = np.linspace(d.flute_end, d.neck_end, 7)
         for ring in section.rings(d, neck):
             shape = Polygon(ring)
-            assert shape.is_valid and shape.exterior.is_ccw, kw
-    assert valid > 40 and invalid > 40  # the sweep exercises both outcomes
+            assert shape.is_valid, kw
+            assert shape.exterior.is_ccw, kw
+    assert all(exc.fields for exc in refused)  # every refusal names fields to change
+    assert valid > 40
+    assert invalid > 40
 
 
 @pytest.mark.parametrize("name", ["P1", "P4", "P5", "P6"])

@@ -55,7 +55,8 @@ def test_neck_rises_monotonically_to_the_shank_circle(name):
     d = DESIGNS[name]
     z = np.linspace(d.flute_end, d.neck_end, 60)
     rec = inertia.along_z(d, z)
-    assert rec.zone[0] == inertia.FLUTED and rec.zone[-1] == inertia.SHANK
+    assert rec.zone[0] == inertia.FLUTED
+    assert rec.zone[-1] == inertia.SHANK
     assert (rec.zone[1:-1] == inertia.NECK).all()
     shank = math.pi * d.shank_radius**4 / 4
     for field in ("i1", "i2", "area"):
@@ -101,7 +102,8 @@ def test_versus_flutes_is_table_4_1_like():
 def test_versus_reports_invalid_values():
     points = inertia.versus(ToolDesign(), "core_radius", [3.0, 5.5, 3.6])
     assert [p.valid for p in points] == [True, False, True]
-    assert "core_radius" in points[1].fields and "reaches point B" in points[1].error
+    assert "core_radius" in points[1].fields
+    assert "reaches point B" in points[1].error
     assert points[1].properties is None
     assert points[0].properties.ix > points[2].properties.ix * 0  # a number, not NaN
 

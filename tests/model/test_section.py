@@ -1,4 +1,4 @@
-"""Section properties (Green's theorem) against sectionproperties, closed forms and eq. 4.21-4.39."""
+"""Green's theorem against sectionproperties, closed forms and eq. 4.21-4.39."""
 
 import math
 
@@ -175,5 +175,6 @@ def test_polygon_at_is_ccw_and_simple(name):
     for z in np.linspace(d.tip_z + 0.05, d.shank_end, 25):
         poly = section.polygon_at(d, z)
         shape = Polygon(poly)
-        assert shape.is_valid and shape.exterior.is_simple
+        assert shape.is_valid
+        assert shape.exterior.is_simple
         assert shape.exterior.is_ccw

@@ -1,0 +1,99 @@
+"""Cutting edges and their B-spline conversion: thesis Table 2.3 side by side, and timings.
+
+Run ``python benchmarks/bench_edges.py``; `main()` returns the figures for `run_all.py`.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from endmill_gui.model import ToolDesign, edge_spline, edges
+
+# Thesis Table 2.3: (tolerance mm, CATIA points, CATIA control points, CATIA error mm,
+#                    converted control points, converted error mm)
+THESIS_TABLE_2_3 = [
+    (1.5, 4, 12, 0.1783, 10, 0.1746),
+    (0.2, 6, 17, 0.0219, 15, 0.0200),
+    (0.05, 7, 20, 0.0095, 20, 0.0042),
+    (0.01, 11, 30, 0.0016, 30, 0.0008),
+    (0.005, 13, 35, 0.0009, 35, 0.0005),
+]
+
+
+def median_ms(func, repeat: int) -> float:
+    """Median wall time of ``func()`` in ms over ``repeat`` runs (after one warm-up run)."""
+    func()
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return 1e3 * statistics.median(times)
+
+
+def table_2_3() -> list[dict]:
+    """Control points and max errors of the three methods at the tolerances of Table 2.3."""
+    d = ToolDesign.preset("thesis-table-2.1")
+    rows = []
+    for tol, _, catia_cp, catia_err, thesis_cp, thesis_err in THESIS_TABLE_2_3:
+        row = {
+            "tol": tol,
+            "catia_cp": catia_cp,
+            "catia_err": catia_err,
+            "thesis_cp": thesis_cp,
+            "thesis_err": thesis_err,
+        }
+        for method in ("taylor", "interpolate", "lsq"):
+            fit = edge_spline.fit(d, tol, method)
+            row[f"{method}_cp"] = fit.n_control_points
+            row[f"{method}_err"] = fit.max_error
+            row[f"{method}_k"] = fit.degree
+        rows.append(row)
+    return rows
+
+
+def timings(repeat: int = 30) -> dict[str, float]:
+    """Median ms of cutting_edges (8 teeth x 2000 points) and of lsq at 0.01 mm."""
+    d8 = ToolDesign().with_changes(flutes=8)
+    default = ToolDesign()
+    t21 = ToolDesign.preset("thesis-table-2.1")
+    return {
+        "cutting_edges 8x2000 (default, 8 flutes)": median_ms(
+            lambda: edges.cutting_edges(d8, 2000), 10 * repeat
+        ),
+        "lsq fit 0.01 mm (default design)": median_ms(
+            lambda: edge_spline.fit(default, 0.01), repeat
+        ),
+        "lsq fit 0.01 mm (thesis-table-2.1)": median_ms(lambda: edge_spline.fit(t21, 0.01), repeat),
+    }
+
+
+def main() -> dict:
+    """Print the Table 2.3 comparison and the timing medians; return both."""
+    rows = table_2_3()
+    print("Table 2.3, tool of Table 2.1: control points (error mm); error = max distance from")
+    print("10,000 analytic edge points to the spline (thesis: 100 points)")
+    header = (
+        f"{'tol mm':>7} | {'CATIA (thesis)':>14} | {'Taylor (thesis)':>14} | "
+        f"{'taylor k=5':>14} | {'interpolate':>14} | {'lsq':>17}"
+    )
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        print(
+            f"{r['tol']:>7g} | {r['catia_cp']:>3d} ({r['catia_err']:.2e}) | "
+            f"{r['thesis_cp']:>3d} ({r['thesis_err']:.2e}) | "
+            f"{r['taylor_cp']:>3d} ({r['taylor_err']:.2e}) | "
+            f"{r['interpolate_cp']:>3d} ({r['interpolate_err']:.2e}) | "
+            f"{r['lsq_cp']:>3d} ({r['lsq_err']:.2e}) k{r['lsq_k']}"
+        )
+    times = timings()
+    print()
+    for name, value in times.items():
+        print(f"{name:<45} median {value:8.3f} ms")
+    return {"table_2_3": rows, "timings_ms": times}
+
+
+if __name__ == "__main__":
+    main()

@@ -302,7 +302,8 @@ def thesis_differential(d: ToolDesign, nt: int = 100, nl: int = 1000) -> Section
        vertical bands of width Δr = |Δx|, each cut into ``nl`` elements of height |y|/nl
        (eq. 4.8-4.10), turned by 2π/n into B' (the same hollow in front of the next tooth's
        rake face, which lies inside portion A) and subtracted (eq. 4.11-4.18).
-    4. The tooth's moments are turned by 2π/n for each further tooth and summed (eq. 4.24-4.26);
+    4. The tooth's moments are turned by 2πm/n for tooth m and summed (eq. 4.24-4.26, whose
+       recursion by 2π/n is the same turn applied m times);
        area and first moments are summed the same way (the thesis gives only Ix, Iy, Ixy).
     5. The result is mirrored into the tool frame like `flute.reference_polygon`.
 

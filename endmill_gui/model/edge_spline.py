@@ -67,7 +67,8 @@ class EdgeSplineFit:
     max_error : float
         Largest distance (mm) from 10,000 analytic edge points to the curve.
     pieces_torus, pieces_cone : int
-        Polynomial pieces (knot spans) on the torus and on the cone.
+        Polynomial pieces (knot spans) on the torus and on the cone; for ``taylor`` the
+        numbers of Taylor series of Table 2.2. A span across the tangency counts for both.
     method : str
         ``"lsq"``, ``"taylor"`` or ``"interpolate"``.
     tolerance : float
@@ -224,13 +225,15 @@ def _max_error(spline: BSpline, reference: tuple[np.ndarray, np.ndarray], u_star
 
 
 def _pieces(knots: np.ndarray, u_t: float, has_torus: bool) -> tuple[int, int]:
-    """Number of nonempty knot spans on the torus (u < u_t) and on the cone."""
+    """Knot spans overlapping the torus (u < u_t) and the cone (u > u_t).
+
+    A span that straddles the tangency (only ``interpolate`` has them) counts for both.
+    """
     breaks = np.unique(knots)
-    left = breaks[:-1]
+    left, right = breaks[:-1], breaks[1:]
     if not has_torus:
         return 0, int(left.size)
-    torus = int(np.count_nonzero(left < u_t - 1e-12))
-    return torus, int(left.size) - torus
+    return int(np.count_nonzero(left < u_t)), int(np.count_nonzero(right > u_t))
 
 
 def _check_arguments(tol, method: str, degree) -> None:

@@ -2,7 +2,8 @@
 
 The constant-helix law integrates dψ/dz = tanθ·|dL/dz| / r(z) (eq. 2.13 on the torus, 2.23 on
 the cone) in closed form for every envelope: Rs > R (eq. 2.27), Rs = R, Rs < R, the ball
-(Rs = 0, refused by `ToolDesign` because ψ is infinite at its tip) and the cone (eq. 2.30),
+(Rs = 0: `ToolDesign` refuses it with this law, because ψ is infinite at its tip; use the
+constant-lead law) and the cone (eq. 2.30),
 whose α → 0 limit is taken with ``log1p`` so that no precision is lost. The constant-lead law
 is ψ = tanθ·(z + R) / R_K. A right-hand helix has ψ increasing with z; a left-hand one is its
 mirror, ψ → -ψ.

@@ -203,3 +203,14 @@ def test_invalid_arguments_raise_design_error(kwargs, field):
 def test_lsq_needs_degree_three():
     with pytest.raises(DesignError, match="lsq"):
         edge_spline.fit(ToolDesign(), 0.1, "lsq", degree=2)
+
+
+def test_piece_counts_split_at_the_tangency(t21):
+    lsq = edge_spline.fit(t21, 0.001)
+    spans = np.unique(lsq.spline.t).size - 1
+    assert lsq.pieces_torus + lsq.pieces_cone == spans
+    short = ToolDesign().with_changes(flute_length=0.5, corner_radius=0.5)
+    interp = edge_spline.fit(short, 0.01, "interpolate")
+    spans = np.unique(interp.spline.t).size - 1
+    # a span across the tangency counts on both surfaces
+    assert interp.pieces_torus + interp.pieces_cone == spans + 1

@@ -1,0 +1,278 @@
+"""The 3D tool body: one closed triangle mesh swept from the sections (thesis ch. 4.4-4.5).
+
+The sections of `section.rings` have the same vertices in the same order at every height, so
+the body is a stack of rings joined by quads (two triangles each), closed at the tip and at
+the shank's end:
+
+1. z levels. The fluted part runs from the tip to the end of the flutes at steps small in
+   meridian angle on the torus (the vertices ride on scaled copies of the meridian, so the
+   chord sag is R·Δη²/8) and in lag angle (between two rings a vertex moves on a chord of its
+   helix: the interpolated section is the true one scaled by √(1 - 2t(1-t)(1 - cos Δψ)), off by
+   at most ρ·Δψ²/8). The neck adds levels at steps in ψ and in the depth fraction g; the shank
+   is one band of quads up to its end face.
+2. Tip. A flat or bull-nose end has a section of finite size at z = -R: it is triangulated
+   (earcut on the reference polygon; the triangulation is scale invariant). A ball or tapered
+   ball shrinks to the axis point: the rings start just above the tip and one apex vertex at
+   (0, 0, -R) closes them with a fan.
+3. Shank end: a fan from the centre of the end face.
+
+Vertex 0 of each gap of each ring is the tooth tip, i.e. the exact cutting edge H(z)
+(eq. 2.4) turned by 2πk/n. Triangles are ordered so that their normals point outward.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import mapbox_earcut as earcut
+import numpy as np
+
+from . import edges, envelope, flute, section
+from .design import ToolDesign
+from .errors import DesignError
+
+REGION_NAMES = ("tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face")
+TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(len(REGION_NAMES))
+
+
+@dataclass(frozen=True)
+class Quality:
+    """Resolution of one mesh quality.
+
+    Attributes
+    ----------
+    tolerance : float
+        Polygon tolerance of the reference section (mm).
+    lag_step : float
+        Largest lag-angle step Δψ between two rings (rad).
+    meridian_step : float
+        Largest meridian-angle step Δη between two rings on the torus (rad).
+    depth_step : float
+        Largest step of the neck's depth fraction g between two rings.
+    """
+
+    tolerance: float
+    lag_step: float
+    meridian_step: float
+    depth_step: float
+
+
+QUALITIES = {
+    "preview": Quality(
+        tolerance=flute.PROFILE_TOLERANCE, lag_step=0.05, meridian_step=0.06, depth_step=0.015
+    ),
+    "full": Quality(
+        tolerance=flute.PROFILE_TOLERANCE, lag_step=0.025, meridian_step=0.025, depth_step=0.008
+    ),
+}
+_SAMPLES = 512  # samples of the meridian from which the levels of the fluted part are spaced
+_TIP_SOFTENING = 0.05  # relative radius below which the tip's rings stop getting denser
+_BALL_FIRST_RING = 0.1  # radius of a ball's first ring relative to R_K
+
+
+@dataclass(frozen=True)
+class BodyMesh:
+    """A closed, consistently oriented triangle mesh of the whole tool, in mm.
+
+    Attributes
+    ----------
+    points : (N, 3) ndarray of float
+        Vertices; ring k holds vertices ``k*M .. k*M + M - 1``, then the apex of a ball tip (if
+        any), then the centre of the shank end face.
+    triangles : (T, 3) ndarray of int
+        Vertex indices, counter-clockwise seen from outside.
+    regions : (T,) ndarray of int
+        Face label of each triangle, an index into `REGION_NAMES`.
+    ring_z : (K,) ndarray of float
+        Height of each ring (mm).
+    tooth_tips : (n, K_f) ndarray of int
+        Vertex indices of the tooth tips on the rings of the fluted part, one row per tooth.
+    """
+
+    points: np.ndarray
+    triangles: np.ndarray
+    regions: np.ndarray
+    ring_z: np.ndarray
+    tooth_tips: np.ndarray
+
+    @property
+    def volume(self) -> float:
+        """Enclosed volume (mm³), by the divergence theorem over the triangles."""
+        a, b, c = (self.points[self.triangles[:, i]] for i in range(3))
+        return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def _resample(cost: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Points of ``x`` at equal steps (at most 1) of the increasing cumulative ``cost``."""
+    count = max(1, math.ceil(cost[-1] - 1e-9))
+    return np.interp(np.linspace(0.0, cost[-1], count + 1), cost, x)
+
+
+def fluted_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
+    """Ring heights (mm) on the fluted part, from -R to L - Ls (step 1 of the module doc)."""
+    s_torus, s_cone = envelope.meridian_length(d)
+    s = np.linspace(0.0, s_torus + s_cone, _SAMPLES)
+    z = envelope.z_at_meridian(d, s)
+    psi = edges.lag_angle(d, z)
+    step = np.abs(np.diff(psi)) / quality.lag_step
+    if d.corner_radius > 0.0:
+        on_torus = np.minimum(np.diff(s), np.clip(s_torus - s[:-1], 0.0, None))
+        step = np.maximum(step, on_torus / (d.corner_radius * quality.meridian_step))
+        # near a tip the section grows fast relative to its size: denser rings there
+        grow = np.abs(np.diff(np.log(envelope.radius(d, z) + _TIP_SOFTENING * d.reference_radius)))
+        step = np.maximum(step, grow / quality.meridian_step)
+    cost = np.concatenate([[0.0], np.cumsum(step + 1e-12)])
+    levels = envelope.z_at_meridian(d, _resample(cost, s))
+    levels[0], levels[-1] = d.tip_z, d.flute_end
+    return levels
+
+
+def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
+    """Ring heights (mm) above the flutes up to the shank, excluding L - Ls itself.
+
+    In the neck a vertex turns with ψ and also slides from its profile angle toward its
+    even-by-arc-length angle as the depth fraction g falls (`section` module): its turn per
+    step is at most |Δψ| + |Δg|·(largest slide), measured against ``lag_step``; the change
+    of g itself is measured against ``depth_step``.
+    """
+    ends = section.rings(d, [d.flute_end, d.neck_end], quality.tolerance)
+    turned = np.arctan2(ends[..., 1], ends[..., 0])
+    psi_end = edges.lag_angle(d, np.array([d.flute_end, d.neck_end]))
+    slide = np.abs(np.angle(np.exp(1j * (turned[1] - turned[0] - psi_end[1] + psi_end[0]))))
+    z = np.linspace(d.flute_end, d.neck_end, _SAMPLES)
+    dpsi = np.abs(np.diff(edges.lag_angle(d, z)))
+    dg = np.abs(np.diff(section.depth_fraction(d, z)))
+    step = np.maximum((dpsi + dg * slide.max()) / quality.lag_step, dg / quality.depth_step)
+    cost = np.concatenate([[0.0], np.cumsum(step + 1e-12)])
+    levels = _resample(cost, z)
+    levels[-1] = d.neck_end
+    return levels[1:]
+
+
+@functools.lru_cache(maxsize=16)
+def _side_triangles(rings: int, m: int) -> np.ndarray:
+    """Quads between consecutive rings of ``m`` vertices, two outward triangles each."""
+    k, i = np.meshgrid(np.arange(rings - 1), np.arange(m), indexing="ij")
+    a = k * m + i
+    b = k * m + (i + 1) % m
+    c, e = b + m, a + m
+    tri = np.stack([np.stack([a, b, c], -1), np.stack([a, c, e], -1)], axis=2)
+    tri = tri.reshape(-1, 3)
+    tri.setflags(write=False)
+    return tri
+
+
+def _fan(chain: np.ndarray, apex: int) -> np.ndarray:
+    """Triangles (chain[j], chain[j+1], apex)."""
+    return np.column_stack([chain[:-1], chain[1:], np.full(len(chain) - 1, apex)])
+
+
+@functools.lru_cache(maxsize=64)
+def _cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
+    """Triangulation (T, 3) of the reference section, counter-clockwise, without slivers.
+
+    Points inside a straight face (rake face, clearance, land) are left out of the earcut
+    input, because three collinear points would make a zero-area ear; every triangle on such a
+    face's chord is then replaced by a fan from its third vertex over the face's points.
+    """
+    poly, labels = flute.labelled_reference_polygon(d, tol)
+    m = len(poly)
+    straight = np.isin(labels, (flute.RAKE_FACE, flute.CLEARANCE, flute.LAND))
+    inside = straight & (labels == np.roll(labels, 1))
+    kept = np.flatnonzero(~inside)
+    pts = np.ascontiguousarray(poly[kept], dtype=np.float64)
+    tri = earcut.triangulate_float64(pts, np.array([len(pts)], dtype=np.uint32))
+    tri = kept[np.asarray(tri, dtype=np.int64).reshape(-1, 3)]
+    following = dict(zip(kept, np.roll(kept, -1), strict=True))
+    out = []
+    pending = [tuple(t) for t in tri]
+    while pending:
+        t = pending.pop()
+        for j in range(3):
+            u, v, w = t[j], t[(j + 1) % 3], t[(j + 2) % 3]
+            if following.get(u) == v and (v - u) % m > 1:
+                chain = (u + np.arange((v - u) % m + 1)) % m
+                pending.extend(tuple(f) for f in _fan(chain, w))
+                break
+        else:
+            out.append(t)
+    cap = np.array(out, dtype=np.int64)
+    cap.setflags(write=False)
+    return cap
+
+
+def body_mesh(d: ToolDesign, quality: str = "preview") -> BodyMesh:
+    """The closed triangle mesh of the whole tool (module docstring), in mm.
+
+    Parameters
+    ----------
+    d : ToolDesign
+    quality : {"preview", "full"}
+        ``preview`` for dragging (coarser section and fewer rings), ``full`` otherwise.
+
+    Returns
+    -------
+    BodyMesh
+    """
+    try:
+        q = QUALITIES[quality]
+    except KeyError:
+        raise DesignError(
+            f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
+        ) from None
+    # 1. levels and rings
+    fluted = fluted_levels(d, q)
+    ball = d.is_ball
+    if ball:
+        # the ring at z = -R is the axis point: the apex replaces it, and the first ring is
+        # kept large enough that the nearly flat fan from the apex has no needles
+        fluted = fluted[envelope.radius(d, fluted) >= _BALL_FIRST_RING * d.reference_radius]
+    z = np.concatenate([fluted, neck_levels(d, q), [d.shank_end]])
+    ring = section.rings(d, z, q.tolerance)
+    k_rings, m = ring.shape[:2]
+    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
+    n_ring_points = k_rings * m
+    points = np.empty((n_ring_points + 2, 3))
+    points[:n_ring_points, :2] = ring.reshape(-1, 2)
+    points[:n_ring_points, 2] = np.repeat(z, m)
+    apex, centre = n_ring_points, n_ring_points + 1
+    points[apex] = (0.0, 0.0, d.tip_z)
+    points[centre] = (0.0, 0.0, d.shank_end)
+
+    # 2. sides, labelled by the section's edges on the fluted part, by z above it
+    side = _side_triangles(k_rings, m)
+    n_fluted, n_neck = len(fluted), k_rings - len(fluted) - 1
+    band = np.repeat(np.arange(k_rings - 1), 2 * m)
+    side_regions = np.where(
+        band < n_fluted - 1,
+        np.tile(np.repeat(labels + RAKE_FACE, 2), k_rings - 1),
+        np.where(band < n_fluted - 1 + n_neck, NECK, SHANK),
+    )
+
+    # 3. tip and shank end
+    circle = np.arange(m)
+    if ball:
+        tip = _fan(np.append(circle, 0)[::-1], apex)
+        tip_regions = labels[::-1] + RAKE_FACE
+    else:
+        tip = _cap_triangles(d, q.tolerance)[:, ::-1]
+        tip_regions = np.full(len(tip), TIP)
+        points = points[:-1]  # no apex
+        centre -= 1
+        points[centre] = (0.0, 0.0, d.shank_end)
+    top = n_ring_points - m + circle
+    end = _fan(np.append(top, top[0]), centre)
+    triangles = np.vstack([side, tip, end])
+    regions = np.concatenate([side_regions, tip_regions, np.full(m, END_FACE)])
+
+    per_gap = m // d.flutes
+    tips = np.arange(d.flutes)[:, None] * per_gap + np.arange(n_fluted)[None, :] * m
+    return BodyMesh(
+        points=points,
+        triangles=triangles.astype(np.int64, copy=False),
+        regions=regions.astype(np.int8),
+        ring_z=z,
+        tooth_tips=tips,
+    )

@@ -1,0 +1,224 @@
+"""``endmill``: headless report, exports and screenshots of a design.
+
+Examples::
+
+    endmill report design.json --json
+    endmill export --preset ball --mesh ball.stl --edges edges.json --inertia along_z.csv
+    endmill screenshot design.json tool.png --view tip --size 800x600
+
+Bad input (unreadable or damaged file, invalid field) prints one line on stderr and exits
+with status 2; no output file is left behind.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+
+from .model import edge_spline, edges, inertia, solid
+from .model.design import ToolDesign
+from .model.errors import DesignError
+from .model.exports import write_inertia, write_versus
+
+EXIT_BAD_INPUT = 2
+VERSUS_FLUTES = range(2, 9)
+
+
+def _load(args: argparse.Namespace) -> ToolDesign:
+    if args.preset is not None:
+        if args.design is not None:
+            raise DesignError("give either a design file or --preset, not both")
+        return ToolDesign.preset(args.preset)
+    if args.design is None:
+        raise DesignError("a design file or --preset NAME is required")
+    return ToolDesign.from_json(args.design)
+
+
+def report_data(d: ToolDesign) -> dict:
+    """Everything `report` prints, as plain JSON values (mm, mm², mm⁴, rad, deg)."""
+    summary = inertia.summary(d)
+    ref = summary.reference
+    props = {n: float(getattr(ref, n)) for n in ("area", "ix", "iy", "ixy", "i1", "i2", "angle")}
+    versus = {}
+    for point in inertia.versus(d, "flutes", VERSUS_FLUTES):
+        versus[str(point.value)] = (
+            {"i1": point.properties.i1, "i2": point.properties.i2, "area": point.properties.area}
+            if point.valid
+            else {"error": point.error}
+        )
+    fit = edge_spline.fit(d, d.spline_tolerance, d.spline_method)
+    body = solid.body_mesh(d, "full")
+    lag_end = float(edges.lag_angle(d, d.flute_end))
+    return {
+        "sizes": {
+            "reference_radius": d.reference_radius,
+            "diameter": d.diameter,
+            "top_radius": d.top_radius,
+            "tangency_offset": d.tangency_offset,
+            "flute_end": d.flute_end,
+            "neck_end": d.neck_end,
+            "overall_length": d.shank_end - d.tip_z,
+            "core_ratio": d.core_ratio,
+        },
+        "lag_angle_at_flute_end": {"rad": lag_end, "deg": math.degrees(lag_end)},
+        "reference_section": props,
+        "inertia_along_z": {
+            "i2_min": summary.i2_min,
+            "z_weakest": summary.z_weakest,
+            "i2_max": summary.i2_max,
+            "shank": summary.shank,
+        },
+        "versus_flutes": versus,
+        "edge_spline": {
+            "method": fit.method,
+            "tolerance": fit.tolerance,
+            "degree": fit.degree,
+            "n_control_points": fit.n_control_points,
+            "max_error": fit.max_error,
+        },
+        "mesh": {
+            "points": len(body.points),
+            "triangles": len(body.triangles),
+            "volume": body.volume,
+        },
+    }
+
+
+def _print_report(data: dict) -> None:
+    for group, values in data.items():
+        print(group.replace("_", " "))
+        for key, value in values.items():
+            if isinstance(value, dict):
+                value = ", ".join(
+                    f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}" for k, v in value.items()
+                )
+            elif isinstance(value, float):
+                value = f"{value:.6g}"
+            print(f"  {key.replace('_', ' ')}: {value}")
+
+
+def _report(args: argparse.Namespace) -> None:
+    data = report_data(_load(args))
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        _print_report(data)
+
+
+def _export(args: argparse.Namespace) -> None:
+    d = _load(args)
+    jobs = [args.mesh, args.edges, args.inertia, args.versus, args.design_out]
+    if not any(jobs):
+        raise DesignError(
+            "nothing to export; give --mesh, --edges, --inertia, --versus or --design"
+        )
+    from .render import export  # PyVista only when needed
+
+    if args.mesh:
+        export.mesh(d, args.mesh, args.quality)
+    if args.edges:
+        export.edges(d, args.edges)
+    if args.inertia:
+        write_inertia(d, args.inertia)
+    if args.versus:
+        field = args.field
+        info = ToolDesign.field_info(field) if field in ToolDesign.field_names() else None
+        if info is None or not info.numeric:
+            raise DesignError(f"--field {field!r} is not a numeric design field")
+        if args.values:
+            values = [float(v) for v in args.values.split(",")]
+        else:
+            values = list(VERSUS_FLUTES) if field == "flutes" else _around(getattr(d, field))
+        write_versus(d, args.versus, field, values)
+    if args.design_out:
+        d.to_json(args.design_out)
+
+
+def _around(value) -> list[float]:
+    """Nine values from half to one and a half times ``value`` (or 0 .. 1 for ``None``/0)."""
+    base = float(value or 1.0)
+    return list(np.linspace(0.5 * base, 1.5 * base, 9))
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must look like 1200x900, got {text!r}") from None
+    if not (16 <= w <= 8192 and 16 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size {text!r} must be 16..8192 pixels each way")
+    return w, h
+
+
+def _screenshot(args: argparse.Namespace) -> None:
+    d = _load(args)
+    from .render.screenshot import screenshot
+
+    screenshot(d, args.output, args.view, args.size, args.transparent, args.scale)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors in one line with exit status 2."""
+
+    def error(self, message: str):
+        self.exit(EXIT_BAD_INPUT, f"endmill: error: {message}\n")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command-line parser."""
+    p = _Parser(prog="endmill", description="EndMill Studio, headless.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def design_args(q):
+        q.add_argument("design", nargs="?", help="design JSON file (or --preset)")
+        q.add_argument("--preset", choices=ToolDesign.preset_names(), help="use a preset")
+
+    r = sub.add_parser("report", help="derived sizes, sections, inertia, edge spline")
+    design_args(r)
+    r.add_argument("--json", action="store_true", help="machine-readable output")
+    r.set_defaults(run=_report)
+
+    e = sub.add_parser("export", help="write meshes, edges, tables or the design")
+    design_args(e)
+    e.add_argument("--mesh", help="body mesh: .stl .ply .obj .vtp .gltf .glb")
+    e.add_argument("--quality", choices=tuple(solid.QUALITIES), default="full")
+    e.add_argument("--edges", help="cutting edges: .csv points or .json B-splines")
+    e.add_argument("--inertia", help="section properties along z, CSV")
+    e.add_argument("--versus", help="reference-section properties versus --field, CSV")
+    e.add_argument("--field", default="flutes", help="numeric field for --versus")
+    e.add_argument("--values", help="comma-separated values for --versus")
+    e.add_argument("--design", dest="design_out", help="the design as JSON")
+    e.set_defaults(run=_export)
+
+    s = sub.add_parser("screenshot", help="off-screen render to PNG")
+    s.add_argument("design", nargs="?", help="design JSON file (or --preset)")
+    s.add_argument("output", help="PNG file")
+    s.add_argument("--preset", choices=ToolDesign.preset_names(), help="use a preset")
+    s.add_argument("--view", choices=("iso", "front", "side", "top", "tip"), default="iso")
+    s.add_argument("--size", type=_size, default=(1200, 900), help="WxH pixels")
+    s.add_argument("--scale", type=int, default=1, help="image scale factor")
+    s.add_argument("--transparent", action="store_true", help="transparent background")
+    s.set_defaults(run=_screenshot)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``endmill`` command; returns the exit status (2 for bad input)."""
+    args = parser().parse_args(argv)
+    try:
+        args.run(args)
+    except DesignError as exc:
+        print(f"endmill: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        print(f"endmill: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""Tables, cutting edges and designs as files: CSV and JSON, written atomically.
+
+Pure numpy; meshes are written by `endmill_gui.render.export`.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from . import edge_spline, edges, inertia, section
+from .design import ToolDesign
+from .files import atomic_write_text
+
+EDGE_POINTS = 400  # points per tooth in the CSV export
+
+
+def _csv(header: list[str], rows: np.ndarray) -> str:
+    """CSV text of a header and a 2-D array of numbers (17 significant digits)."""
+    out = io.StringIO()
+    out.write(",".join(header) + "\n")
+    np.savetxt(out, rows, delimiter=",", fmt="%.17g")
+    return out.getvalue()
+
+
+def edges_csv_text(d: ToolDesign, n_points: int = EDGE_POINTS) -> str:
+    """Cutting-edge points (mm) of every tooth, columns ``tooth, x, y, z`` (eq. 2.4)."""
+    rows = [
+        np.column_stack([np.full(len(e), k), e])
+        for k, e in enumerate(edges.cutting_edges(d, n_points))
+    ]
+    return _csv(["tooth", "x", "y", "z"], np.vstack(rows))
+
+
+def edges_json_text(d: ToolDesign) -> str:
+    """The cutting edges as B-splines (thesis ch. 2.5): degree, knots, control points.
+
+    Tooth 0's spline is fitted with the design's method and tolerance; tooth k's control
+    points are tooth 0's turned by 2πk/n (the same knots and degree).
+    """
+    fit = edge_spline.fit(d, d.spline_tolerance, d.spline_method)
+    control = np.asarray(fit.spline.c, dtype=float)
+    teeth = []
+    for k in range(d.flutes):
+        turn = 2 * np.pi * k / d.flutes
+        c, s = np.cos(turn), np.sin(turn)
+        turned = control @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        teeth.append({"tooth": k, "control_points": turned.tolist()})
+    doc = {
+        "units": "mm",
+        "parameter": "u in [0, 1], tip (z = -R) to the end of the flutes",
+        "degree": int(fit.degree),
+        "knots": np.asarray(fit.spline.t, dtype=float).tolist(),
+        "method": fit.method,
+        "tolerance": fit.tolerance,
+        "max_error": fit.max_error,
+        "n_control_points": fit.n_control_points,
+        "teeth": teeth,
+    }
+    return json.dumps(doc, indent=2) + "\n"
+
+
+def inertia_csv_text(d: ToolDesign, n_levels: int = 400) -> str:
+    """Section properties along z (mm, mm², mm⁴, rad) from the tip to the shank end."""
+    z = np.linspace(d.tip_z, d.shank_end, n_levels)
+    table = inertia.along_z(d, z)
+    names = [n for n in table.dtype.names if np.issubdtype(table.dtype[n], np.number)]
+    return _csv(names, np.column_stack([table[n] for n in names]))
+
+
+def versus_csv_text(d: ToolDesign, field: str, values) -> str:
+    """Reference-section properties while ``field`` takes each value; invalid rows are NaN."""
+    points = inertia.versus(d, field, values)
+    names = list(section.PROPERTY_FIELDS)
+    rows = [
+        [p.value] + [getattr(p.properties, n) if p.valid else np.nan for n in names] for p in points
+    ]
+    return _csv([field, *names], np.array(rows, dtype=float))
+
+
+def write_edges(d: ToolDesign, path: str | os.PathLike) -> Path:
+    """Write the cutting edges: ``.json`` as B-splines, anything else as CSV points."""
+    text = edges_json_text(d) if Path(path).suffix.lower() == ".json" else edges_csv_text(d)
+    return atomic_write_text(path, text)
+
+
+def write_inertia(d: ToolDesign, path: str | os.PathLike, n_levels: int = 400) -> Path:
+    """Write `inertia_csv_text` to ``path`` atomically."""
+    return atomic_write_text(path, inertia_csv_text(d, n_levels))
+
+
+def write_versus(d: ToolDesign, path: str | os.PathLike, field: str, values) -> Path:
+    """Write `versus_csv_text` to ``path`` atomically."""
+    return atomic_write_text(path, versus_csv_text(d, field, values))

@@ -1,0 +1,47 @@
+"""Off-screen screenshots drawn by the same `ToolScene` as the GUI viewport."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pyvista as pv
+
+from ..model.design import ToolDesign
+from ..model.files import atomic_write
+from .scene import ToolScene
+
+
+def screenshot(
+    d: ToolDesign,
+    path: str | os.PathLike,
+    view: str = "iso",
+    size: tuple[int, int] = (1200, 900),
+    transparent: bool = False,
+    scale: int = 1,
+    quality: str = "full",
+) -> Path:
+    """Render design ``d`` off-screen to a PNG at ``path`` (written atomically).
+
+    Parameters
+    ----------
+    view : str
+        Camera preset (`scene.VIEWS`).
+    size : (int, int)
+        Window size in pixels; the image is ``scale`` times larger.
+    transparent : bool
+        Transparent background.
+    """
+    plotter = pv.Plotter(off_screen=True, window_size=list(size))
+    try:
+        scene = ToolScene(plotter)
+        scene.update(d, quality)
+        scene.view(view)
+        return atomic_write(
+            path,
+            lambda tmp: plotter.screenshot(
+                str(tmp), transparent_background=transparent, scale=scale
+            ),
+        )
+    finally:
+        plotter.close()

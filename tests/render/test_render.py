@@ -1,0 +1,133 @@
+"""PyVista data, exports read back, the shared scene and off-screen screenshots."""
+
+from __future__ import annotations
+
+import json
+import struct
+
+import meshio
+import numpy as np
+import pytest
+import pyvista as pv
+
+from endmill_gui.model import ToolDesign, edges, solid
+from endmill_gui.render import export, mesh
+from endmill_gui.render.scene import BACKGROUND, ToolScene
+from endmill_gui.render.screenshot import screenshot
+
+PRESETS = ToolDesign.preset_names()
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_body_polydata_is_closed_with_outward_normals(name):
+    d = ToolDesign.preset(name)
+    body = mesh.body_polydata(d, "preview")
+    assert body.n_open_edges == 0
+    assert body.is_manifold
+    assert body.volume > 0
+    # vtk's own consistent outward normals agree with ours
+    vtk_normals = body.compute_normals(
+        cell_normals=False, split_vertices=False, auto_orient_normals=True
+    ).point_data["Normals"]
+    ours = body.point_data["Normals"]
+    assert np.median(np.einsum("ij,ij->i", vtk_normals, ours)) > 0.99
+    names = {solid.REGION_NAMES[r] for r in np.unique(body.cell_data["region"])}
+    assert {"rake face", "flute", "land", "shank", "end face"} <= names
+
+
+def test_edges_envelope_and_section_polydata():
+    d = ToolDesign()
+    lines = mesh.edges_polydata(d, 50)
+    assert lines.n_cells == d.flutes
+    assert np.allclose(lines.points[:50], edges.cutting_edges(d, 50)[0])
+    env = mesh.envelope_polydata(d)
+    r = np.hypot(env.points[:, 0], env.points[:, 1])
+    assert r.max() == pytest.approx(d.reference_radius)
+    outline = mesh.section_polydata(d, 3.0)
+    assert np.allclose(outline.points[:, 2], 3.0)
+
+
+@pytest.mark.parametrize("suffix", [".stl", ".ply", ".obj", ".vtp"])
+def test_mesh_files_read_back_with_the_same_volume(tmp_path, suffix):
+    d = ToolDesign.preset("bull-nose")
+    volume = solid.body_mesh(d, "preview").volume
+    path = export.mesh(d, tmp_path / f"tool{suffix}", "preview")
+    assert [p.name for p in tmp_path.iterdir()] == [path.name]  # no temporary left
+    back = pv.read(path).triangulate()
+    assert back.volume == pytest.approx(volume, rel=1e-5)
+    if suffix == ".vtp":  # meshio reads no VTP
+        return
+    m = meshio.read(path)
+    tri = m.cells_dict["triangle"]
+    a, b, c = (m.points[tri[:, i]] for i in range(3))
+    assert np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6 == pytest.approx(volume, rel=1e-5)
+
+
+def test_stl_is_binary(tmp_path):
+    path = export.mesh(ToolDesign.preset("flat"), tmp_path / "t.stl", "preview")
+    data = path.read_bytes()
+    (count,) = struct.unpack("<I", data[80:84])
+    assert len(data) == 84 + 50 * count
+    assert count == len(solid.body_mesh(ToolDesign.preset("flat"), "preview").triangles)
+
+
+@pytest.mark.parametrize("suffix", [".gltf", ".glb"])
+def test_gltf_parses_with_the_right_counts(tmp_path, suffix):
+    d = ToolDesign.preset("ball")
+    body = solid.body_mesh(d, "preview")
+    path = export.mesh(d, tmp_path / f"tool{suffix}", "preview")
+    data = path.read_bytes()
+    if suffix == ".glb":
+        magic, version, total = struct.unpack("<4sII", data[:12])
+        assert (magic, version, total) == (b"glTF", 2, len(data))
+        (json_len,) = struct.unpack("<I", data[12:16])
+        doc = json.loads(data[20 : 20 + json_len])
+        bin_len, kind = struct.unpack("<I4s", data[20 + json_len : 28 + json_len])
+        assert kind == b"BIN\0"
+        assert bin_len >= doc["buffers"][0]["byteLength"]
+    else:
+        doc = json.loads(data)
+        assert doc["buffers"][0]["uri"].startswith("data:application/octet-stream;base64,")
+    assert doc["asset"]["version"] == "2.0"
+    acc = doc["accessors"]
+    assert acc[0]["count"] == len(body.points) == acc[1]["count"]
+    prims = doc["meshes"][0]["primitives"]
+    assert sum(acc[p["indices"]]["count"] for p in prims) == 3 * len(body.triangles)
+    assert np.allclose(acc[0]["min"], body.points.min(0), atol=1e-5)
+
+
+def test_unknown_mesh_format_raises_and_writes_nothing(tmp_path):
+    with pytest.raises(ValueError, match="not supported"):
+        export.mesh(ToolDesign(), tmp_path / "tool.dxf")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.gui
+def test_scene_updates_in_place_and_keeps_the_camera():
+    plotter = pv.Plotter(off_screen=True, window_size=[200, 150])
+    try:
+        scene = ToolScene(plotter)
+        scene.update(ToolDesign(), "preview")
+        body = scene.body
+        plotter.camera.azimuth = 33.0
+        position = plotter.camera_position
+        scene.update(ToolDesign().with_changes(flutes=3), "preview")
+        assert scene.body is body
+        assert plotter.camera_position == position
+        scene.set_section(5.0)
+        assert scene.section.n_points > 0
+        for view in ("iso", "front", "side", "top", "tip"):
+            scene.view(view)
+    finally:
+        plotter.close()
+
+
+@pytest.mark.gui
+@pytest.mark.parametrize("view", ["iso", "tip"])
+def test_screenshot_shows_the_tool(tmp_path, view):
+    path = screenshot(ToolDesign(), tmp_path / "tool.png", view, (320, 240), quality="preview")
+    image = pv.read(path)
+    rgb = np.asarray(image.point_data.active_scalars)[:, :3].astype(int)
+    background = np.array([int(BACKGROUND[i : i + 2], 16) for i in (1, 3, 5)])
+    differs = np.abs(rgb - background).sum(axis=1) > 30
+    assert 0.01 < differs.mean() < 0.9

@@ -1,0 +1,100 @@
+"""The headless ``endmill`` command: every preset, and bad input handled in one line."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from endmill_gui import cli
+from endmill_gui.model import ToolDesign
+
+
+@pytest.mark.parametrize("name", ToolDesign.preset_names())
+def test_report_runs_on_every_preset(name, capsys):
+    assert cli.main(["report", "--preset", name, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    d = ToolDesign.preset(name)
+    assert data["sizes"]["diameter"] == pytest.approx(d.diameter)
+    assert data["edge_spline"]["max_error"] <= d.spline_tolerance * (1 + 1e-9)
+    assert data["mesh"]["volume"] > 0
+
+
+def test_text_report(capsys):
+    assert cli.main(["report", "--preset", "ball"]) == 0
+    out = capsys.readouterr().out
+    assert "lag angle at flute end" in out
+    assert "versus flutes" in out
+
+
+def test_export_from_a_design_file(tmp_path):
+    design = tmp_path / "d.json"
+    ToolDesign.preset("flat").to_json(design)
+    out = {k: tmp_path / f"out.{k}" for k in ("stl", "json", "csv")}
+    versus = tmp_path / "versus.csv"
+    again = tmp_path / "again.json"
+    argv = ["export", str(design), "--mesh", str(out["stl"]), "--quality", "preview",
+            "--edges", str(out["json"]), "--inertia", str(out["csv"]), "--versus", str(versus),
+            "--design", str(again)]  # fmt: skip
+    assert cli.main(argv) == 0
+    assert out["stl"].stat().st_size > 1000
+    assert json.loads(out["json"].read_text())["teeth"][2]["tooth"] == 2
+    rows = list(csv.reader(out["csv"].open()))
+    assert rows[0][0] == "z"
+    assert len(rows) == 401
+    flutes = [int(float(r[0])) for r in list(csv.reader(versus.open()))[1:]]
+    assert flutes == list(range(2, 9))
+    assert ToolDesign.from_json(again) == ToolDesign.preset("flat")
+
+
+def bad_inputs(tmp_path):
+    corrupt = tmp_path / "corrupt.json"
+    corrupt.write_text('{"schema": "endmill-studio/design", "version": 1, "design": {')
+    invalid = tmp_path / "invalid.json"
+    doc = json.loads(ToolDesign().to_json_text())
+    doc["design"]["core_radius"] = 7.0
+    invalid.write_text(json.dumps(doc))
+    return {"corrupt": corrupt, "missing": tmp_path / "nope.json", "invalid": invalid}
+
+
+@pytest.mark.parametrize("kind", ["corrupt", "missing", "invalid"])
+@pytest.mark.parametrize("command", ["report", "export", "screenshot"])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, kind, command):
+    source = bad_inputs(tmp_path)[kind]
+    out = tmp_path / "out.stl"
+    argv = {
+        "report": ["report", str(source)],
+        "export": ["export", str(source), "--mesh", str(out)],
+        "screenshot": ["screenshot", str(source), str(tmp_path / "out.png")],
+    }[command]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
+    assert err.startswith("endmill: error:")
+    if kind == "invalid":
+        assert "core_radius" in err
+    produced = {p.name for p in tmp_path.iterdir()} - {"corrupt.json", "invalid.json"}
+    assert produced == set()
+
+
+def test_usage_errors_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["report", "--preset", "no-such"])
+    assert exc.value.code == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_failed_export_leaves_no_partial_file(tmp_path, capsys):
+    target = tmp_path / "mesh.xyz"
+    assert cli.main(["export", "--preset", "default", "--mesh", str(target)]) == 2
+    assert list(tmp_path.iterdir()) == []
+    assert "not supported" in capsys.readouterr().err
+
+
+@pytest.mark.gui
+def test_screenshot_command(tmp_path):
+    out = tmp_path / "tool.png"
+    argv = ["screenshot", "--preset", "ball", str(out), "--view", "tip", "--size", "320x240"]
+    assert cli.main(argv) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

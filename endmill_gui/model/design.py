@@ -315,6 +315,11 @@ class ToolDesign:
         return self.core_radius / self.reference_radius
 
     @property
+    def flute_depth(self) -> float:
+        """Flute depth d0 = (R_L / R_K)·(R_K - r0) (mm) at the end of the flutes."""
+        return self.top_radius / self.reference_radius * (self.reference_radius - self.core_radius)
+
+    @property
     def neck_end(self) -> float:
         """z where the run-out ends and the shank begins (mm)."""
         return self.flute_end + self.neck_runout_length
@@ -497,4 +502,12 @@ def _check_combination(d: ToolDesign) -> None:
             f"core_radius (r0) = {d.core_radius:g} mm must be smaller than the tool radius "
             f"R_K = {d.reference_radius:g} mm",
             ("core_radius",),
+        )
+    if d.neck_runout_length < d.flute_depth:
+        raise DesignError(
+            f"neck_runout_length = {d.neck_runout_length:g} mm is shorter than the flute depth "
+            f"at the end of the flutes ({d.flute_depth:.3f} mm): a grinding wheel cannot lift "
+            "out of the flute along its arc that quickly; make the run-out at least that long "
+            "or the core radius larger",
+            ("neck_runout_length", "core_radius"),
         )

@@ -58,6 +58,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "land_length": 0.6 * _T42_SCALE,
         "clearance_length": 1.0 * _T42_SCALE,
         "shank_radius": 10.5,  # R_L = 10.09 mm: the shank is not narrower than the flutes
+        "neck_runout_length": 10.0,  # at least the 6.45 mm flute depth
     },
     # Table 4.3: flat 4-flute end mill of radius 10 mm, gash, flank and neck sections.
     "thesis-table-4.3": {

@@ -35,20 +35,18 @@ from .errors import DesignError
 
 
 def wheel_radius(d: ToolDesign) -> float:
-    """Radius Rw (mm) of the grinding wheel whose arc makes the run-out length."""
-    depth = flute_depth_at_end(d)
+    """Radius Rw = (l² + d0²) / (2 d0) (mm) of the wheel whose arc makes the run-out length l.
+
+    `ToolDesign` keeps l >= d0, so Rw >= d0 and the arc reaches the surface.
+    """
+    depth = d.flute_depth
     return (d.neck_runout_length**2 + depth**2) / (2 * depth)
-
-
-def flute_depth_at_end(d: ToolDesign) -> float:
-    """Flute depth d0 = S·(R_K - r0) (mm) at the end of the flutes."""
-    return d.top_radius / d.reference_radius * (d.reference_radius - d.core_radius)
 
 
 def depth_fraction(d: ToolDesign, z) -> np.ndarray:
     """g(z): flute depth relative to its depth at the end of the flutes, 1 .. 0 (neck)."""
     u = np.clip(np.asarray(z, dtype=float) - d.flute_end, 0.0, d.neck_runout_length)
-    depth, rw = flute_depth_at_end(d), wheel_radius(d)
+    depth, rw = d.flute_depth, wheel_radius(d)
     return np.clip((depth - rw + np.sqrt(np.maximum(rw**2 - u**2, 0.0))) / depth, 0.0, 1.0)
 
 

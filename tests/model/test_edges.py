@@ -29,7 +29,7 @@ CASES = {
     "ball constant-lead": dict(preset="ball"),
     "tapered ball constant-lead": dict(preset="tapered-ball", hand="left"),
     "default": dict(),
-    "steep helix, big taper": dict(helix_angle=60.0, taper_angle=30.0),
+    "steep helix, big taper": dict(helix_angle=60.0, taper_angle=30.0, neck_runout_length=10.0),
 }
 
 

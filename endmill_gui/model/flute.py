@@ -11,13 +11,18 @@ so that it is tangent to AB at B (P6 on the extension of AB), to the core circle
 P4 on the tangent at C) and to DE at D (P1 on the extension of ED); P2 and P3 are free
 (thesis eq. 3.8-3.13). B, C and D have weight 1; P_k has weight w_k (eq. 3.14).
 
-Automatic control points (a field left ``None``): on each piece the end tangents meet at a
-corner K; the handles P6, P5 (P4, P1) are placed halfway from the end points to K and the free
-point at (B + 4K + C)/6, which is the quadratic Bézier B-K-C raised to degree 4: a parabolic arc
-inside the triangle B-K-C, tangent at both ends. When the two tangents do not meet ahead of
-both ends, or the corner is outside the tool circle, the handles are a third of the chord and
-the free point puts the curve's midpoint on the bisector of the end points' polar angles at
-their mean radius.
+Automatic control points (a field left ``None``):
+
+- the hook B → C: the tangents at B (along AB) and at C (along the core) meet at a corner K;
+  P6 and P5 lie halfway from B and C to K and P3 = (B + 4K + C)/6, which is the quadratic
+  Bézier B-K-C raised to degree 4: a parabolic curl inside the triangle B-K-C;
+- the back C → D: the handles P4 and P1 lie a third of the chord CD from C and D along their
+  lines, and P2 puts the curve's midpoint on the bisector of the polar angles of C and D at
+  their mean radius, a spiral-like rise from the core to the heel.
+
+Both are continuous in every design field (the hook falls back to the back's rule only when
+its tangents do not meet ahead of B and C), so the automatic flute and its inertia change
+smoothly while a slider moves.
 
 Frames: the thesis draws the gap seen from the tip, tooth A on +x and the flute counter-
 clockwise of it (the "thesis frame" here). A right-hand-cut tool in the tool frame (seen from
@@ -90,29 +95,31 @@ def _polar(radius: float, angle: float) -> np.ndarray:
     return np.array([radius * math.cos(angle), radius * math.sin(angle)])
 
 
-def _corner(p: np.ndarray, u: np.ndarray, q: np.ndarray, v: np.ndarray) -> tuple[float, float]:
-    """Parameters (s, t) with p + s·u = q + t·v; (nan, nan) for parallel lines."""
-    m = np.column_stack([u, -v])
-    det = float(np.linalg.det(m))
-    if abs(det) < 1e-12:
-        return math.nan, math.nan
-    s, t = np.linalg.solve(m, q - p)
-    return float(s), float(t)
-
-
-def _auto_piece(
-    start: np.ndarray, u_start: np.ndarray, end: np.ndarray, u_end: np.ndarray, rk: float
+def _auto_hook(
+    start: np.ndarray, u_start: np.ndarray, end: np.ndarray, u_end: np.ndarray
 ) -> tuple[float, float, np.ndarray]:
-    """Automatic handle lengths and free point of one flute piece (module docstring rule).
+    """Automatic handles and free point of the hook B → C: a parabolic curl (module docstring).
+
+    Same arguments and result as `_auto_back`, which it falls back to when the tangents do not
+    meet ahead of both ends.
+    """
+    m = np.column_stack([u_start, -u_end])
+    if abs(np.linalg.det(m)) > 1e-12:
+        s, t = np.linalg.solve(m, end - start)
+        if s > _EPS and t > _EPS:
+            corner = start + s * u_start
+            return s / 2, t / 2, (start + 4 * corner + end) / 6
+    return _auto_back(start, u_start, end, u_end)
+
+
+def _auto_back(
+    start: np.ndarray, u_start: np.ndarray, end: np.ndarray, u_end: np.ndarray
+) -> tuple[float, float, np.ndarray]:
+    """Automatic handle lengths and free point of the back C → D (module docstring rule).
 
     ``u_start`` points from ``start`` into the piece, ``u_end`` from ``end`` into the piece.
     Returns (start handle length, end handle length, free control point).
     """
-    s, t = _corner(start, u_start, end, u_end)
-    if s > _EPS and t > _EPS:
-        corner = start + s * u_start
-        if np.linalg.norm(corner) <= rk:
-            return s / 2, t / 2, (start + 4 * corner + end) / 6
     chord = float(np.linalg.norm(end - start))
     h = chord / 3
     p_start, p_end = start + h * u_start, end + h * u_end
@@ -144,8 +151,8 @@ def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
 
     u_ab = np.array([-math.cos(a1), -math.sin(a1)])  # beyond B on AB
     t_to_b = np.array([math.sin(alpha0), -math.cos(alpha0)])  # core tangent at C toward B
-    h6, h5, p3 = _auto_piece(b, u_ab, c, t_to_b, rk)
-    h4, h1, p2 = _auto_piece(c, -t_to_b, dd, u_ed, rk)
+    h6, h5, p3 = _auto_hook(b, u_ab, c, t_to_b)
+    h4, h1, p2 = _auto_back(c, -t_to_b, dd, u_ed)
 
     def given(value, auto):
         return auto if value is None else value

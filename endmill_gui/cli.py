@@ -154,11 +154,23 @@ def _size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def _view(text: str) -> str:
+    """A camera preset of `render.scene.VIEWS` (imported only when ``--view`` is given)."""
+    from .render.scene import VIEWS
+
+    if text not in VIEWS:
+        raise argparse.ArgumentTypeError(f"view {text!r} is unknown; one of {', '.join(VIEWS)}")
+    return text
+
+
 def _screenshot(args: argparse.Namespace) -> None:
     d = _load(args)
     from .render.screenshot import screenshot
 
-    screenshot(d, args.output, args.view, args.size, args.transparent, args.scale)
+    screenshot(
+        d, args.output, args.view, args.size, args.transparent, args.scale,
+        parallel=not args.perspective, axes=args.axes,
+    )  # fmt: skip
 
 
 class _Parser(argparse.ArgumentParser):
@@ -198,7 +210,12 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("design", nargs="?", help="design JSON file (or --preset)")
     s.add_argument("output", help="PNG file")
     s.add_argument("--preset", choices=ToolDesign.preset_names(), help="use a preset")
-    s.add_argument("--view", choices=("iso", "front", "side", "top", "tip"), default="iso")
+    s.add_argument(
+        "--view", type=_view, default="iso",
+        help="camera preset: iso (tip side, true isometric), front, side, top, tip",
+    )  # fmt: skip
+    s.add_argument("--perspective", action="store_true", help="perspective, not parallel")
+    s.add_argument("--axes", action="store_true", help="x-y-z axis triad in the corner")
     s.add_argument("--size", type=_size, default=(1200, 900), help="WxH pixels")
     s.add_argument("--scale", type=int, default=1, help="image scale factor")
     s.add_argument("--transparent", action="store_true", help="transparent background")

@@ -3,6 +3,20 @@
 `ToolScene` adds its actors to a given `pyvista.Plotter` (a pyvistaqt ``QtInteractor`` is one)
 once, and `ToolScene.update` replaces the meshes' contents in place for a new design, so the
 camera stays where the user put it.
+
+Camera presets (`VIEWS`), all in the tool frame (z along the axis toward the shank):
+
+- ``iso``: true isometric direction, the camera at (1, -1, -1)/√3 from the tool, i.e. on the tip
+  side, so the end face, the corner and the flutes all show (a camera on the shank side would
+  look at the plain shank end).
+- ``front``: from -y; ``side``: from +x.
+- ``top``: down the axis from the shank (+z); ``tip``: up the axis from below the tip (-z),
+  framed on the cutting part's diameter so the end geometry fills the frame.
+
+In ``iso``, ``front`` and ``side`` the tool's axis lies along the frame's longer side: in a
+landscape frame horizontal with the tip to the right, in a portrait frame vertical with the tip
+down. Every preset frames the tool tightly: its projection spans `FILL` of the frame in the
+direction that binds, under parallel and perspective projection alike.
 """
 
 from __future__ import annotations
@@ -15,26 +29,126 @@ from ..model import solid
 from ..model.design import ToolDesign
 from . import mesh
 
-# carbide grey body; rake faces and lands a touch lighter so the cutting geometry reads
+# Carbide grey body. Faces that cut or rub (rake face, land) are lighter and tinted, the flute
+# gullet darker, the tip face warm so that the end geometry stands out from the body.
 REGION_COLORS = {
-    "tip": "#8f969e",
-    "rake face": "#c9cfd6",
-    "flute": "#7d848c",
-    "clearance": "#a3aab2",
-    "land": "#e2e6ea",
-    "neck": "#8a9098",
-    "shank": "#9aa0a7",
-    "end face": "#868c94",
+    "tip": "#dccb9f",
+    "rake face": "#9fc0e2",
+    "flute": "#6e7680",
+    "clearance": "#a0a8b1",
+    "land": "#efe3c2",
+    "neck": "#8a929b",
+    "shank": "#b4bbc2",
+    "end face": "#c6cbd1",
 }
-EDGE_COLOR = "#ff8c1a"
-SECTION_COLOR = "#1f9bff"
+EDGE_COLOR = "#ff8000"
+SECTION_COLOR = "#1f8fff"
 ENVELOPE_COLOR = "#6fb7ff"
-BACKGROUND = "#f4f5f7"
+BACKGROUND = "#f4f5f7"  # bottom of the background gradient (and the plain background)
+BACKGROUND_TOP = "#d3dae2"
 VIEWS = ("iso", "front", "side", "top", "tip")
+FILL = 0.82  # fraction of the frame the tool's projection spans where it binds
+EDGE_WIDTH = 3.5  # cutting-edge tube width in pixels at a 1000-pixel frame
+SECTION_WIDTH = 4.5
+_FIT_POINTS = 20000  # body vertices sampled to frame the view
+_PERSPECTIVE_ITERATIONS = 4  # centring steps of a perspective camera
+# camera direction (from the tool toward the camera) and view-up of each preset, tool frame
+_DIRECTIONS = {
+    "iso": (1.0, -1.0, -1.0),
+    "front": (0.0, -1.0, 0.0),
+    "side": (1.0, 0.0, 0.0),
+    "top": (0.0, 0.0, 1.0),
+    "tip": (0.0, 0.0, -1.0),
+}
+# three-point lighting in camera coordinates: (position, intensity); the camera looks along -z
+_LIGHTS = (
+    ((1.0, 1.0, 1.5), 0.7),  # key: upper right, in front, toward the tip in a landscape frame
+    ((-1.5, -0.3, 1.0), 0.35),  # fill: left, a little low
+    ((-0.2, 1.0, -1.2), 0.5),  # rim: from behind and above, to outline the flutes
+    ((0.0, 0.0, 1.0), 0.25),  # headlight so that no face turned to the viewer goes black
+)
+
+
+def view_axes(name: str, landscape: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Unit camera direction (toward the camera) and view-up of a preset, tool frame.
+
+    Parameters
+    ----------
+    name : str
+        One of `VIEWS`.
+    landscape : bool
+        Frame wider than tall: ``iso``, ``front`` and ``side`` lay the tool axis horizontal with
+        the tip to the right; otherwise the axis is vertical with the shank up.
+    """
+    if name not in VIEWS:
+        raise ValueError(f"unknown view {name!r}; choose one of {', '.join(VIEWS)}")
+    direction = np.array(_DIRECTIONS[name])
+    direction /= np.linalg.norm(direction)
+    z = np.array([0.0, 0.0, 1.0])
+    if name in ("top", "tip"):
+        up = np.array([0.0, 1.0, 0.0])
+    elif landscape:
+        up = np.cross(z, direction)  # screen right = cross(-direction, up) = -z: tip right
+    else:
+        up = z - direction * direction[2]
+    return direction, up / np.linalg.norm(up)
+
+
+def fit_camera(
+    camera: pv.Camera,
+    points: np.ndarray,
+    direction: np.ndarray,
+    up: np.ndarray,
+    aspect: float,
+    fill: float = FILL,
+) -> None:
+    """Aim ``camera`` along ``-direction`` so that ``points`` span ``fill`` of the frame.
+
+    Parameters
+    ----------
+    camera : pyvista.Camera
+        Its projection (parallel or perspective) and view angle are kept.
+    points : (N, 3) ndarray
+        What must be seen (mm).
+    direction, up : (3,) ndarray
+        Unit vector from the scene toward the camera and the view-up, orthogonal.
+    aspect : float
+        Frame width over height.
+    fill : float
+        Fraction of the frame's width or height (whichever binds) the points span.
+    """
+    right = np.cross(-direction, up)
+    x, y, w = points @ right, points @ up, points @ direction
+    # centre of the projection's box (parallel) and of the depth range
+    x0, y0, w0 = (x.min() + x.max()) / 2, (y.min() + y.max()) / 2, (w.min() + w.max()) / 2
+    x, y, w = x - x0, y - y0, w - w0
+    if camera.parallel_projection:
+        distance = 4.0 * max(np.ptp(x), np.ptp(y), np.ptp(w))
+        camera.parallel_scale = max(np.abs(y).max(), np.abs(x).max() / aspect) / fill
+    else:
+        tan_y = np.tan(np.radians(camera.view_angle) / 2) * fill
+        for _ in range(_PERSPECTIVE_ITERATIONS):
+            # a point at depth w toward the camera shows at x / (distance - w): fit the worst
+            # one, then move sideways so that the near and the far ends balance
+            distance = max((w + np.abs(x) / (tan_y * aspect)).max(), (w + np.abs(y) / tan_y).max())
+            u, v = x / (distance - w), y / (distance - w)
+            shift_x = (u.min() + u.max()) / 2 * distance
+            shift_y = (v.min() + v.max()) / 2 * distance
+            x, y = x - shift_x, y - shift_y
+            x0, y0 = x0 + shift_x, y0 + shift_y
+        distance = max((w + np.abs(x) / (tan_y * aspect)).max(), (w + np.abs(y) / tan_y).max())
+    center = right * x0 + up * y0 + direction * w0
+    camera.focal_point = tuple(center)
+    camera.position = tuple(center + distance * direction)
+    camera.up = tuple(up)
+    camera.reset_clipping_range()
 
 
 class ToolScene:
     """The body, its cutting edges, the envelope and one section outline on a plotter.
+
+    The scene also sets the plotter's background (a subtle gradient), three-point lighting and
+    anti-aliasing.
 
     Parameters
     ----------
@@ -42,9 +156,23 @@ class ToolScene:
         Where the actors go (off-screen plotter or a pyvistaqt ``QtInteractor``).
     show_edges, show_envelope : bool
         Initial visibility of the cutting edges and of the translucent envelope.
+    gradient : bool
+        Light vertical gradient background; ``False`` for the plain `BACKGROUND`.
+    anti_aliasing : str or None
+        ``"fxaa"`` (cheap, the default), ``"ssaa"`` or ``"msaa"``; ``None`` for none.
+    axes : bool
+        An x-y-z axis triad in the lower left corner.
     """
 
-    def __init__(self, plotter: pv.Plotter, show_edges: bool = True, show_envelope: bool = False):
+    def __init__(
+        self,
+        plotter: pv.Plotter,
+        show_edges: bool = True,
+        show_envelope: bool = False,
+        gradient: bool = True,
+        anti_aliasing: str | None = "fxaa",
+        axes: bool = False,
+    ):
         self.plotter = plotter
         self.design: ToolDesign | None = None
         self.section_z: float | None = None
@@ -54,7 +182,25 @@ class ToolScene:
         self.section = pv.PolyData()
         self._actors: dict[str, object] = {}
         self._visible = {"edges": show_edges, "envelope": show_envelope, "section": False}
-        plotter.set_background(BACKGROUND)
+        if gradient:
+            plotter.set_background(BACKGROUND, top=BACKGROUND_TOP)
+        else:
+            plotter.set_background(BACKGROUND)
+        self._light()
+        if anti_aliasing:
+            plotter.enable_anti_aliasing(anti_aliasing)
+        if axes:
+            plotter.add_axes(line_width=2, color="#303030", viewport=(0.0, 0.0, 0.16, 0.2))
+
+    def _light(self) -> None:
+        """Replace the plotter's lights by camera-fixed three-point lighting (`_LIGHTS`)."""
+        self.plotter.remove_all_lights()
+        for position, intensity in _LIGHTS:
+            light = pv.Light(
+                position=position, focal_point=(0, 0, 0), intensity=intensity,
+                light_type="camera light",
+            )  # fmt: skip
+            self.plotter.add_light(light)
 
     def _add(self) -> None:
         """Add the actors once, the first time there is data."""
@@ -62,18 +208,19 @@ class ToolScene:
         p = self.plotter
         self._actors["body"] = p.add_mesh(
             self.body, scalars="region", cmap=cmap, clim=(-0.5, len(cmap.colors) - 0.5),
-            show_scalar_bar=False, smooth_shading=True, specular=0.4, specular_power=30,
-            name="body",
+            show_scalar_bar=False, smooth_shading=True, ambient=0.15, diffuse=0.8,
+            specular=0.35, specular_power=40, name="body",
         )  # fmt: skip
         self._actors["edges"] = p.add_mesh(
-            self.edges, color=EDGE_COLOR, line_width=4, render_lines_as_tubes=True, name="edges"
-        )
+            self.edges, color=EDGE_COLOR, line_width=EDGE_WIDTH, render_lines_as_tubes=True,
+            ambient=0.3, specular=0.3, name="edges",
+        )  # fmt: skip
         self._actors["envelope"] = p.add_mesh(
             self.envelope, color=ENVELOPE_COLOR, opacity=0.18, name="envelope"
         )
         self._actors["section"] = p.add_mesh(
-            self.section, color=SECTION_COLOR, line_width=5, render_lines_as_tubes=True,
-            name="section",
+            self.section, color=SECTION_COLOR, line_width=SECTION_WIDTH,
+            render_lines_as_tubes=True, ambient=0.35, name="section",
         )  # fmt: skip
         for name, visible in self._visible.items():
             self._actors[name].SetVisibility(visible)
@@ -113,23 +260,27 @@ class ToolScene:
         if name in self._actors:
             self._actors[name].SetVisibility(visible)
 
+    def frame_points(self, name: str) -> np.ndarray:
+        """Points (N, 3) in mm that view ``name`` frames: the body, or its fluted part for ``tip``.
+
+        At most `_FIT_POINTS` body vertices, evenly sampled.
+        """
+        points = np.asarray(self.body.points)
+        if name == "tip" and self.design is not None:
+            points = points[points[:, 2] <= self.design.flute_end]
+        return points[:: max(1, len(points) // _FIT_POINTS)]
+
     def view(self, name: str) -> None:
-        """Set a camera preset; the whole tool fits the view.
+        """Set a camera preset (see the module notes) that frames the tool tightly.
 
         ``iso``, ``front`` (from -y), ``side`` (from +x), ``top`` (from the shank, +z) or
-        ``tip`` (from below, -z).
+        ``tip`` (from below, -z, framed on the cutting part). The plotter's projection
+        (parallel or perspective) is kept.
         """
-        if name not in VIEWS:
-            raise ValueError(f"unknown view {name!r}; choose one of {', '.join(VIEWS)}")
-        p = self.plotter
-        if name == "iso":
-            p.view_vector((1.0, -1.0, 0.6), viewup=(0.0, 0.0, 1.0))
-        elif name == "front":
-            p.view_xz()
-        elif name == "side":
-            p.view_yz()
-        elif name == "top":
-            p.view_xy()
-        else:
-            p.view_xy(negative=True)
-        p.reset_camera()
+        width, height = self.plotter.window_size
+        direction, up = view_axes(name, landscape=width >= height)
+        points = self.frame_points(name)
+        if len(points) == 0:  # nothing shown yet: orientation only
+            self.plotter.camera_position = [tuple(direction), (0, 0, 0), tuple(up)]
+            return
+        fit_camera(self.plotter.camera, points, direction, up, width / height)

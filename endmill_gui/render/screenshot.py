@@ -20,6 +20,8 @@ def screenshot(
     transparent: bool = False,
     scale: int = 1,
     quality: str = "full",
+    parallel: bool = True,
+    axes: bool = False,
 ) -> Path:
     """Render design ``d`` off-screen to a PNG at ``path`` (written atomically).
 
@@ -30,11 +32,22 @@ def screenshot(
     size : (int, int)
         Window size in pixels; the image is ``scale`` times larger.
     transparent : bool
-        Transparent background.
+        Transparent background (alpha 0 wherever the tool is not).
+    scale : int
+        Image size factor over ``size``.
+    quality : str
+        Mesh quality (`solid.QUALITIES`).
+    parallel : bool
+        Parallel projection, the drawing convention of CAD views (default); ``False`` for
+        perspective.
+    axes : bool
+        Draw an x-y-z axis triad in the lower left corner.
     """
     plotter = pv.Plotter(off_screen=True, window_size=list(size))
     try:
-        scene = ToolScene(plotter)
+        if parallel:
+            plotter.enable_parallel_projection()
+        scene = ToolScene(plotter, gradient=not transparent, axes=axes)
         scene.update(d, quality)
         scene.view(view)
         return atomic_write(

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -90,7 +90,7 @@ def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     lo, hi = d.tip_z, d.shank_end
-    if z.size and (z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
+    if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
         raise DesignError(f"z must lie on the tool, {lo:g} .. {hi:g} mm", ())
     rho, phi, even = _polar_reference(d, tol)
     g = depth_fraction(d, z)[:, None]
@@ -111,13 +111,11 @@ def polygon_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) ->
 
 
 # --- section properties (Green's theorem) -----------------------------------------------------
-PROPERTY_FIELDS = ("area", "cx", "cy", "ix", "iy", "ixy", "i1", "i2", "angle")
 _ISOTROPY = 1e-10  # i1 - i2 below this fraction of (i1 + i2) leaves the principal angle at 0
 
 
-@dataclass(frozen=True)
-class SectionProperties:
-    """Area properties of one cross-section (mm, mm², mm⁴, rad).
+class SectionProperties(NamedTuple):
+    """Area properties of one cross-section (mm, mm², mm⁴, rad), an immutable record.
 
     Attributes
     ----------
@@ -150,78 +148,86 @@ class SectionProperties:
     def from_moments(cls, area, sx, sy, ix, iy, ixy) -> SectionProperties:
         """Properties from the area, first moments (sx = ∫x dA, sy = ∫y dA) and second moments.
 
-        The centroidal moments follow by the parallel-axis theorem, the principal ones from
-        Mohr's circle.
+        The centroidal and principal moments follow as in `properties` (`_principal`).
         """
-        cx, cy = sx / area, sy / area
-        ixc, iyc, ixyc = ix - area * cy * cy, iy - area * cx * cx, ixy - area * cx * cy
-        mean, half = (ixc + iyc) / 2, (ixc - iyc) / 2
-        radius = math.hypot(half, ixyc)
-        # I about the axis at angle φ through the centroid: mean + half·cos2φ - ixyc·sin2φ
-        angle = 0.5 * math.atan2(-ixyc, half) if radius > _ISOTROPY * mean else 0.0
-        if angle <= -math.pi / 2:
-            angle += math.pi
-        return cls(*(float(v) for v in (area, cx, cy, ix, iy, ixy)), mean + radius, mean - radius,
-                   angle)  # fmt: skip
-
-    def as_tuple(self) -> tuple[float, ...]:
-        """The fields in `PROPERTY_FIELDS` order."""
-        return tuple(getattr(self, name) for name in PROPERTY_FIELDS)
+        sums = (6 * complex(sx, sy), 12 * complex(iy - ix, 2 * ixy), 12 * (ix + iy), 2 * area)
+        return cls(*map(float, _principal(*sums, math)))
 
 
-def _principal_stack(area, sx, sy, ix, iy, ixy) -> tuple[np.ndarray, ...]:
-    """`SectionProperties.from_moments` on arrays, columns in `PROPERTY_FIELDS` order."""
-    cx, cy = sx / area, sy / area
-    ixc, iyc, ixyc = ix - area * cy**2, iy - area * cx**2, ixy - area * cx * cy
+PROPERTY_FIELDS = SectionProperties._fields
+
+
+def _principal(first, second, polar, twice_area, lib) -> tuple:
+    """The `PROPERTY_FIELDS` from the rows of `_green_sums` (complex numbers or arrays).
+
+    Works on Python numbers (``lib`` = `math`) and on arrays (``lib`` = `numpy`) alike. The
+    centroidal moments follow by the parallel-axis theorem, the principal ones from Mohr's
+    circle: the moment about the axis at angle φ through the centroid is
+    mean + half·cos 2φ - ixyc·sin 2φ, the largest at 2φ = atan2(-ixyc, half).
+    """
+    area = twice_area.real / 2
+    cx, cy = first.real / (6 * area), first.imag / (6 * area)
+    polar, difference = polar.real / 12, second.real / 12
+    ix, iy, ixy = (polar - difference) / 2, (polar + difference) / 2, second.imag / 24
+    ixc, iyc, ixyc = ix - area * cy * cy, iy - area * cx * cx, ixy - area * cx * cy
     mean, half = (ixc + iyc) / 2, (ixc - iyc) / 2
-    radius = np.hypot(half, ixyc)
-    angle = np.where(radius > _ISOTROPY * mean, 0.5 * np.arctan2(-ixyc, half), 0.0)
-    angle = np.where(angle <= -math.pi / 2, angle + math.pi, angle)
+    radius = lib.hypot(half, ixyc)
+    angle = 0.5 * lib.atan2(-ixyc, half) * (radius > _ISOTROPY * mean)
+    angle = angle + lib.pi * (angle <= -lib.pi / 2)
     return area, cx, cy, ix, iy, ixy, mean + radius, mean - radius, angle
 
 
-def _green_moments(polygons: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Area, first and second moments of closed polygons (..., M, 2) by Green's theorem.
+def _green_sums(polygons: np.ndarray) -> np.ndarray:
+    """Edge sums of Green's theorem for closed polygons (..., M, 2): complex (4, ...).
 
     With z = x + iy, each edge z_i → z_{i+1} and the origin span a triangle of signed area
-    c_i/2, c_i = Im(conj(z_i)·z_{i+1}) = x_i y_{i+1} - x_{i+1} y_i; summing the triangles'
-    ∫z dA = c_i (z_i + z_{i+1})/6, ∫z² dA = c_i (z_i² + z_i z_{i+1} + z_{i+1}²)/12 =
-    (Iy - Ix) + 2i·Ixy and ∫|z|² dA = c_i (|z_i|² + Re(conj(z_i) z_{i+1}) + |z_{i+1}|²)/12 =
-    Ix + Iy gives the DESIGN.md formulas in few array operations.
+    c_i/2, c_i = Im w_i, w_i = conj(z_i)·z_{i+1} = (x_i x_{i+1} + y_i y_{i+1}) +
+    i(x_i y_{i+1} - x_{i+1} y_i). With s_i = z_i + z_{i+1} the triangles sum to the rows
+
+    - Σ c_i s_i = 6 ∫z dA (first moments),
+    - Σ c_i (s_i² - z_i z_{i+1}) = 12 ∫z² dA = 12 (Iy - Ix + 2i·Ixy),
+    - Σ c_i (|s_i|² - w_i), real part 12 ∫|z|² dA = 12 (Ix + Iy),
+    - Σ c_i = 2A,
+
+    i.e. the DESIGN.md formulas, obtained with one matrix product.
     """
-    z = np.ascontiguousarray(polygons, dtype=float).view(np.complex128)[..., 0]
-    z1 = np.concatenate((z[..., 1:], z[..., :1]), axis=-1)
-    w = z.conj() * z1
-    cross = w.imag
-    s = z + z1
-    square = s * s - z * z1
-    polar = s.real**2 + s.imag**2 - w.real
-    area = cross.sum(axis=-1) / 2
-    first = (cross * s).sum(axis=-1) / 6 if z.ndim > 1 else (cross @ s) / 6
-    second = (cross * square).sum(axis=-1) / 12 if z.ndim > 1 else (cross @ square) / 12
-    polar = (cross * polar).sum(axis=-1) / 12 if z.ndim > 1 else (cross @ polar) / 12
-    ix, iy = (polar - second.real) / 2, (polar + second.real) / 2
-    return area, first.real, first.imag, ix, iy, second.imag / 2
+    closed = np.concatenate((polygons, polygons[..., :1, :]), axis=-2)
+    z = closed.view(np.complex128)[..., 0]
+    z0, z1 = z[..., :-1], z[..., 1:]
+    terms = np.empty((4, *z0.shape), dtype=np.complex128)
+    w = np.multiply(z0.conj(), z1, out=terms[3])
+    s = np.add(z0, z1, out=terms[0])
+    square = np.multiply(s, s, out=terms[1])
+    square -= z0 * z1
+    polar = np.multiply(s, s.conj(), out=terms[2])
+    polar -= w
+    cross = w.imag.copy()
+    terms[3] = 1.0
+    if cross.ndim == 1:
+        return terms @ cross
+    return np.matmul(terms[..., None, :], cross[..., None])[..., 0, 0]
 
 
-def _check_polygons(polygons) -> np.ndarray:
-    """The polygons as a float array (..., M, 2); raises `DesignError` on a bad shape."""
-    polygons = np.asarray(polygons, dtype=float)
+def _as_polygons(polygons) -> np.ndarray:
+    """The polygons as a float array (..., M, 2); raises `DesignError` on a bad input."""
+    try:
+        polygons = np.asarray(polygons, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise DesignError(f"a polygon must be an (M, 2) array of numbers: {exc}", ()) from None
     if polygons.ndim < 2 or polygons.shape[-1] != 2 or polygons.shape[-2] < 3:
         raise DesignError(f"a polygon must be an (M >= 3, 2) array, got {polygons.shape}", ())
     return polygons
 
 
-def _check_moments(moments: tuple) -> None:
-    """Raise `DesignError` for non-finite moments or a polygon without positive area."""
-    if not all(np.isfinite(m).all() for m in moments):
-        raise DesignError("a section polygon has non-finite coordinates", ())
-    if np.any(moments[0] <= 0.0):
-        raise DesignError(
-            "a section polygon has zero or negative area; it must be counter-clockwise and "
-            "not degenerate (at a ball tip, z = -R, the section is a point)",
-            (),
-        )
+def _refuse(finite: bool) -> None:
+    """Raise the `DesignError` of moments that are not finite or whose area is not positive."""
+    if not finite:
+        raise DesignError("a section polygon has non-finite or too large coordinates", ())
+    raise DesignError(
+        "a section polygon has zero or negative area; it must be counter-clockwise and "
+        "not degenerate (at a ball tip, z = -R, the section is a point)",
+        (),
+    )
 
 
 def properties(polygon) -> SectionProperties:
@@ -242,15 +248,17 @@ def properties(polygon) -> SectionProperties:
     Raises
     ------
     DesignError
-        For a clockwise or degenerate polygon (zero area).
+        For a clockwise or degenerate polygon (zero area) or non-finite coordinates.
     """
-    poly = _check_polygons(polygon)
+    poly = _as_polygons(polygon)
     if poly.ndim != 2:
         raise DesignError(f"properties needs one (M, 2) polygon, got {poly.shape}", ())
-    moments = [float(m) for m in _green_moments(poly)]
-    if not all(map(math.isfinite, moments)) or moments[0] <= 0.0:
-        _check_moments(moments)
-    return SectionProperties.from_moments(*moments)
+    with np.errstate(all="ignore"):  # non-finite sums are refused below
+        first, second, polar, twice_area = _green_sums(poly).tolist()
+    finite = math.isfinite(abs(first) + abs(second) + polar.real + twice_area.real)
+    if not (finite and twice_area.real > 0.0):
+        _refuse(finite)
+    return SectionProperties(*_principal(first, second, polar, twice_area, math))
 
 
 def properties_stack(polygons) -> np.recarray:
@@ -267,9 +275,12 @@ def properties_stack(polygons) -> np.recarray:
         Fields `PROPERTY_FIELDS` (``area``, ``cx``, ``cy``, ``ix``, ``iy``, ``ixy``, ``i1``,
         ``i2``, ``angle``), same meaning and units as `SectionProperties`.
     """
-    poly = _check_polygons(polygons)
+    poly = _as_polygons(polygons)
     if poly.ndim != 3:
         raise DesignError(f"properties_stack needs a (K, M, 2) array, got {poly.shape}", ())
-    moments = _green_moments(poly)
-    _check_moments(moments)
-    return np.rec.fromarrays(_principal_stack(*moments), names=PROPERTY_FIELDS)
+    with np.errstate(all="ignore"):  # non-finite sums are refused below
+        sums = _green_sums(poly)
+    finite = bool(np.isfinite(sums).all())
+    if not (finite and (sums[3].real > 0.0).all()):
+        _refuse(finite)
+    return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)

@@ -161,6 +161,38 @@ def test_bad_polygons_raise():
         section.properties(square[:2])
 
 
+@pytest.mark.parametrize(
+    "polygon",
+    [
+        [[0.0, 0.0], [np.inf, 0.0], [1.0, 1.0]],
+        [[0.0, 0.0], [1e200, 0.0], [1e200, 1e200]],
+        [[0.0, 0.0], [1.0, 0.0], [1.0, -np.inf]],
+        [["a", "b"], [1.0, 0.0], [1.0, 1.0]],
+        [[0.0, 0.0], [1.0], [1.0, 1.0]],
+    ],
+)
+def test_unusable_polygons_raise_design_error(polygon):
+    with pytest.raises(DesignError):
+        section.properties(polygon)
+    if isinstance(polygon[0][0], float) and len(polygon[1]) == 2:
+        with pytest.raises(DesignError):
+            section.properties_stack([polygon, polygon])
+
+
+def test_properties_is_an_immutable_record():
+    got = section.properties([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])
+    assert got._fields == section.PROPERTY_FIELDS
+    assert got.area == pytest.approx(2.0, rel=1e-15)
+    assert got.ix == pytest.approx(2.0 / 3.0, rel=1e-15)  # b h³ / 3 about the x axis
+    with pytest.raises(AttributeError):
+        got.area = 1.0  # type: ignore[misc]
+
+
+def test_rings_refuse_non_finite_heights():
+    with pytest.raises(DesignError, match="z must lie on the tool"):
+        section.polygon_at(ToolDesign(), math.nan)
+
+
 def test_shank_polygon_area_is_slightly_low():
     # why inertia.along_z uses the closed form on the shank
     d = ToolDesign()

@@ -11,7 +11,7 @@ Camera presets (`VIEWS`), all in the tool frame (z along the axis toward the sha
   look at the plain shank end).
 - ``front``: from -y; ``side``: from +x.
 - ``top``: down the axis from the shank (+z); ``tip``: up the axis from below the tip (-z),
-  framed on the cutting part's diameter so the end geometry fills the frame.
+  framed on the tool's end (`ToolScene.frame_points`) so the end geometry fills the frame.
 
 In ``iso``, ``front`` and ``side`` the tool's axis lies along the frame's longer side: in a
 landscape frame horizontal with the tip to the right, in a portrait frame vertical with the tip
@@ -261,13 +261,15 @@ class ToolScene:
             self._actors[name].SetVisibility(visible)
 
     def frame_points(self, name: str) -> np.ndarray:
-        """Points (N, 3) in mm that view ``name`` frames: the body, or its fluted part for ``tip``.
+        """Points (N, 3) in mm that view ``name`` frames, at most `_FIT_POINTS` of the body's.
 
-        At most `_FIT_POINTS` body vertices, evenly sampled.
+        The whole body, or for ``tip`` its end: the part within one nominal diameter D of the
+        tip (the whole cutting diameter of a cylindrical tool, the tip of a tapered one).
         """
         points = np.asarray(self.body.points)
         if name == "tip" and self.design is not None:
-            points = points[points[:, 2] <= self.design.flute_end]
+            d = self.design
+            points = points[points[:, 2] <= min(d.tip_z + d.diameter, d.flute_end)]
         return points[:: max(1, len(points) // _FIT_POINTS)]
 
     def view(self, name: str) -> None:

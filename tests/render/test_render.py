@@ -12,7 +12,7 @@ import pyvista as pv
 
 from endmill_gui.model import ToolDesign, edges, solid
 from endmill_gui.render import export, mesh
-from endmill_gui.render.scene import BACKGROUND, ToolScene
+from endmill_gui.render.scene import ToolScene
 from endmill_gui.render.screenshot import screenshot
 
 PRESETS = ToolDesign.preset_names()
@@ -125,9 +125,9 @@ def test_scene_updates_in_place_and_keeps_the_camera():
 @pytest.mark.gui
 @pytest.mark.parametrize("view", ["iso", "tip"])
 def test_screenshot_shows_the_tool(tmp_path, view):
-    path = screenshot(ToolDesign(), tmp_path / "tool.png", view, (320, 240), quality="preview")
+    path = screenshot(
+        ToolDesign(), tmp_path / "tool.png", view, (320, 240), transparent=True, quality="preview"
+    )
     image = pv.read(path)
-    rgb = np.asarray(image.point_data.active_scalars)[:, :3].astype(int)
-    background = np.array([int(BACKGROUND[i : i + 2], 16) for i in (1, 3, 5)])
-    differs = np.abs(rgb - background).sum(axis=1) > 30
-    assert 0.01 < differs.mean() < 0.9
+    alpha = np.asarray(image.point_data.active_scalars)[:, 3]
+    assert 0.05 < (alpha > 0).mean() < 0.9

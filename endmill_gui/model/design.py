@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import numbers
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -264,8 +265,11 @@ class ToolDesign:
         for f in dataclasses.fields(self):
             info = f.metadata["info"]
             _check_field(f.name, getattr(self, f.name), info)
+            value = getattr(self, f.name)
             if info.integer:  # 4.0 from a file or a spin box is the whole number 4
-                object.__setattr__(self, f.name, int(getattr(self, f.name)))
+                object.__setattr__(self, f.name, int(value))
+            elif info.numeric and value is not None and type(value) not in (int, float):
+                object.__setattr__(self, f.name, float(value))  # e.g. numpy scalars
         _check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
         # module itself works on designs.
@@ -461,16 +465,18 @@ def _check_field(name: str, value: Any, info: FieldInfo) -> None:
         return
     if value is None and info.auto:
         return
-    if isinstance(value, bool) or not isinstance(value, int | float):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise DesignError(f"{what} must be a number, got {value!r}", (name,))
-    if not math.isfinite(value):
+    if not isinstance(value, numbers.Integral) and not math.isfinite(value):
         raise DesignError(f"{what} must be a finite number, got {value!r}", (name,))
     if info.integer and value != int(value):
         raise DesignError(f"{what} must be a whole number, got {value!r}", (name,))
-    if not info.minimum <= value <= info.maximum:
+    if not info.minimum <= value <= info.maximum:  # exact for any int, too large for a float
         unit = f" {info.unit}" if info.unit else ""
+        digits = str(value)
+        shown = f"{value:g}" if abs(value) < 1e300 else f"{digits[:8]}… ({len(digits)} digits)"
         raise DesignError(
-            f"{what} = {value:g}{unit} is outside its range "
+            f"{what} = {shown}{unit} is outside its range "
             f"{info.minimum:g} .. {info.maximum:g}{unit}",
             (name,),
         )

@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -170,9 +171,17 @@ def versus(d: ToolDesign, field: str, values) -> list[StudyPoint]:
             f"{', '.join(ToolDesign.numeric_field_names())}",
             (field,),
         )
+    integer = ToolDesign.field_info(field).integer
     points = []
     for value in values:
-        value = int(value) if ToolDesign.field_info(field).integer else float(value)
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise DesignError(f"{field} values must be numbers, got {value!r}", (field,))
+        if isinstance(value, numbers.Integral):
+            value = int(value)
+        else:
+            value = float(value)  # a non-whole value of an integer field is reported below
+            if integer and value.is_integer():
+                value = int(value)
         try:
             points.append(StudyPoint(value, reference_properties(d.with_changes(**{field: value}))))
         except DesignError as exc:

@@ -51,6 +51,9 @@ def raises_on(field, **changes):
         ("taylor_order", 1),
         ("w3", 0.0),
         ("p2_radius", "far"),
+        ("flutes", 10**400),  # a JSON integer too large for a float
+        ("flute_length", -(10**400)),
+        ("flutes", float("inf")),
     ],
 )
 def test_invalid_values_name_their_field(field, value):
@@ -63,6 +66,14 @@ def test_whole_float_for_an_integer_field_becomes_an_int():
     assert type(d.flutes) is int
     assert type(d.taylor_order) is int
     assert len(edges.cutting_edges(d, 10)) == 6
+    assert ToolDesign.from_json_text(d.to_json_text()) == d
+
+
+def test_numpy_scalars_become_python_numbers():
+    d = ToolDesign(flutes=np.int64(3), corner_radius=np.float32(0.5), helix_angle=np.float64(30))
+    assert type(d.flutes) is int
+    assert type(d.corner_radius) is float
+    assert d.corner_radius == 0.5
     assert ToolDesign.from_json_text(d.to_json_text()) == d
 
 

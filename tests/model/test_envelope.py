@@ -8,16 +8,7 @@ from scipy.integrate import quad
 
 from endmill_gui.model import ToolDesign, envelope
 
-PRESETS = [
-    "default",
-    "thesis-table-2.1",
-    "thesis-table-4.2",
-    "thesis-table-4.3",
-    "flat",
-    "ball",
-    "bull-nose",
-    "tapered-ball",
-]
+PRESETS = ToolDesign.preset_names()
 
 
 def reference_radius(d, z):

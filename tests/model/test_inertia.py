@@ -108,6 +108,16 @@ def test_versus_reports_invalid_values():
     assert points[0].properties.ix > points[2].properties.ix * 0  # a number, not NaN
 
 
+def test_versus_reports_unusable_numbers_and_refuses_non_numbers():
+    points = inertia.versus(ToolDesign(), "flutes", [2.5, math.nan, math.inf, np.int64(3), 4.0])
+    assert [p.valid for p in points] == [False, False, False, True, True]
+    assert "whole number" in points[0].error
+    assert all("flutes" in p.fields for p in points[:3])
+    assert [type(p.value) for p in points[3:]] == [int, int]
+    with pytest.raises(DesignError, match="must be numbers"):
+        inertia.versus(ToolDesign(), "flutes", ["four"])
+
+
 def test_versus_rake_angle_like_table_5_1():
     points = inertia.versus(ToolDesign.preset("thesis-table-4.3"), "rake_angle", [2, 5, 8, 11])
     ix = [p.properties.ix for p in points]

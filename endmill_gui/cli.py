@@ -15,12 +15,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
 from .model import edge_spline, edges, inertia, solid
-from .model.design import ToolDesign
+from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
 from .model.exports import write_inertia, write_versus
 
@@ -111,37 +114,65 @@ def _report(args: argparse.Namespace) -> None:
 
 def _export(args: argparse.Namespace) -> None:
     d = _load(args)
-    jobs = [args.mesh, args.edges, args.inertia, args.versus, args.design_out]
-    if not any(jobs):
+    if not any([args.mesh, args.edges, args.inertia, args.versus, args.design_out]):
         raise DesignError(
             "nothing to export; give --mesh, --edges, --inertia, --versus or --design"
         )
+    # every argument is checked before the first file is written
+    versus_values = _versus_values(d, args.field, args.values) if args.versus else None
     from .render import export  # PyVista only when needed
 
-    if args.mesh:
-        export.mesh(d, args.mesh, args.quality)
-    if args.edges:
-        export.edges(d, args.edges)
-    if args.inertia:
-        write_inertia(d, args.inertia)
-    if args.versus:
-        field = args.field
-        info = ToolDesign.field_info(field) if field in ToolDesign.field_names() else None
-        if info is None or not info.numeric:
-            raise DesignError(f"--field {field!r} is not a numeric design field")
-        if args.values:
-            values = [float(v) for v in args.values.split(",")]
-        else:
-            values = list(VERSUS_FLUTES) if field == "flutes" else _around(getattr(d, field))
-        write_versus(d, args.versus, field, values)
-    if args.design_out:
-        d.to_json(args.design_out)
+    jobs = [
+        (args.mesh, lambda: export.mesh(d, args.mesh, args.quality)),
+        (args.edges, lambda: export.edges(d, args.edges)),
+        (args.inertia, lambda: write_inertia(d, args.inertia)),
+        (args.versus, lambda: write_versus(d, args.versus, args.field, versus_values)),
+        (args.design_out, lambda: d.to_json(args.design_out)),
+    ]
+    _write_all([(path, write) for path, write in jobs if path])
 
 
-def _around(value) -> list[float]:
-    """Nine values from half to one and a half times ``value`` (or 0 .. 1 for ``None``/0)."""
+def _write_all(jobs: list[tuple[str, Callable[[], object]]]) -> None:
+    """Run the writers in turn; if one fails, remove the files the earlier ones created."""
+    created = []
+    try:
+        for path, write in jobs:
+            existed = os.path.lexists(path)
+            write()
+            if not existed:
+                created.append(path)
+    except BaseException:
+        for path in created:
+            Path(path).unlink(missing_ok=True)
+        raise
+
+
+def _versus_values(d: ToolDesign, field: str, text: str | None) -> list[float]:
+    """The values of ``--versus``: ``--values`` parsed, or a default range for ``field``."""
+    if field not in ToolDesign.numeric_field_names():
+        raise DesignError(f"--field {field!r} is not a numeric design field", ())
+    if text:
+        try:
+            return [float(v) for v in text.split(",")]
+        except ValueError:
+            raise DesignError(
+                f"--values must be comma-separated numbers, got {text!r}", (field,)
+            ) from None
+    if field == "flutes":
+        return list(VERSUS_FLUTES)
+    return _around(getattr(d, field), ToolDesign.field_info(field))
+
+
+def _around(value, info: FieldInfo) -> list[float]:
+    """Nine values from half to one and a half times ``value`` (1 for ``None`` or 0).
+
+    Clipped to the field's range; whole numbers (without repeats) for an integer field.
+    """
     base = float(value or 1.0)
-    return list(np.linspace(0.5 * base, 1.5 * base, 9))
+    values = np.clip(np.linspace(0.5 * base, 1.5 * base, 9), info.minimum, info.maximum)
+    if info.integer:
+        values = np.unique(np.round(values))
+    return [float(v) for v in values]
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -163,8 +194,20 @@ def _view(text: str) -> str:
     return text
 
 
+def _scale(text: str) -> int:
+    try:
+        scale = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"scale must be a whole number, got {text!r}") from None
+    if not 1 <= scale <= 8:
+        raise argparse.ArgumentTypeError(f"scale {scale} must be 1..8")
+    return scale
+
+
 def _screenshot(args: argparse.Namespace) -> None:
     d = _load(args)
+    if Path(args.output).suffix.lower() != ".png":
+        raise DesignError(f"the screenshot must be a .png file, got {args.output!r}", ())
     from .render.screenshot import screenshot
 
     screenshot(
@@ -217,7 +260,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--perspective", action="store_true", help="perspective, not parallel")
     s.add_argument("--axes", action="store_true", help="x-y-z axis triad in the corner")
     s.add_argument("--size", type=_size, default=(1200, 900), help="WxH pixels")
-    s.add_argument("--scale", type=int, default=1, help="image scale factor")
+    s.add_argument("--scale", type=_scale, default=1, help="image scale factor 1..8")
     s.add_argument("--transparent", action="store_true", help="transparent background")
     s.set_defaults(run=_screenshot)
     return p

@@ -98,3 +98,50 @@ def test_screenshot_command(tmp_path):
     argv = ["screenshot", "--preset", "ball", str(out), "--view", "tip", "--size", "320x240"]
     assert cli.main(argv) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--versus", "OUT/v.csv", "--values", "2,x"], "comma-separated numbers"),
+        (["--versus", "OUT/v.csv", "--field", "hand"], "not a numeric design field"),
+        (["--edges", "OUT/e.csv", "--inertia", "OUT/a-file/i.csv"], "a-file"),
+    ],
+)
+def test_export_checks_or_rolls_back_before_leaving_files(tmp_path, capsys, extra, message):
+    # the mesh comes first: a later bad argument must not leave it (or anything else) behind
+    (tmp_path / "a-file").write_text("")
+    argv = ["export", "--preset", "flat", "--mesh", "OUT/m.stl", "--quality", "preview", *extra]
+    assert cli.main([a.replace("OUT", str(tmp_path)) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
+    assert message in err
+    assert {p.name for p in tmp_path.iterdir()} == {"a-file"}
+
+
+def test_export_default_range_of_an_integer_field(tmp_path):
+    out = tmp_path / "order.csv"
+    argv = ["export", "--preset", "flat", "--versus", str(out), "--field", "taylor_order"]
+    assert cli.main(argv) == 0
+    values = [float(r[0]) for r in list(csv.reader(out.open()))[1:]]
+    assert values == [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]  # 2.5 .. 7.5 rounded, no repeats
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["screenshot", "--preset", "flat", "OUT/tool.jpg"],
+        ["screenshot", "--preset", "flat", "OUT/tool.png", "--scale", "0"],
+        ["screenshot", "--preset", "flat", "OUT/tool.png", "--scale", "two"],
+        ["export", "--preset", "flat"],
+    ],
+)
+def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
+    argv = [a.replace("OUT", str(tmp_path)) for a in argv]
+    try:
+        status = cli.main(argv)
+    except SystemExit as exc:  # argparse usage errors
+        status = exc.code
+    assert status == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []

@@ -353,19 +353,36 @@ def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
             cache[n] = (spline, _max_error(spline, reference))
         return cache[n]
 
-    lo, hi = k, k + 1  # lo fails (or is below the minimum), hi is the candidate
-    while attempt(hi)[1] > tol:
-        lo, hi = hi, 2 * hi
+    n = _smallest_passing(
+        lambda n: attempt(n)[1] <= tol, k + 1, lambda n: 2 * n, tol, "interpolated points"
+    )
+    return attempt(n)
+
+
+def _smallest_passing(passes, start: int, grow, tol: float, what: str) -> int:
+    """Smallest n >= ``start`` with ``passes(n)``, for a test that passes from some n on.
+
+    n grows by ``grow(n)`` until the test passes (``start - 1`` counts as failing), then
+    bisection between the last failing and the first passing n finds the smallest.
+
+    Raises
+    ------
+    DesignError
+        When n would exceed `_MAX_CONTROL_POINTS` (``what`` names the count in the message).
+    """
+    lo, hi = start - 1, start
+    while not passes(hi):
+        lo, hi = hi, grow(hi)
         if hi > _MAX_CONTROL_POINTS:
             raise DesignError(
                 f"spline_tolerance (ε) = {tol:g} mm needs more than {_MAX_CONTROL_POINTS} "
-                "interpolated points; make it larger",
+                f"{what}; make it larger",
                 ("spline_tolerance",),
             )
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        lo, hi = (lo, mid) if attempt(mid)[1] <= tol else (mid, hi)
-    return attempt(hi)
+        lo, hi = (lo, mid) if passes(mid) else (mid, hi)
+    return hi
 
 
 # --- lsq ---------------------------------------------------------------------------------------
@@ -522,18 +539,9 @@ def _fit_lsq(d: ToolDesign, tol: float, degrees, reference):
         return fit is not None and fit[0] <= tol
 
     # 1. smallest n whose plain fit meets the tolerance
-    lo, n = min(degrees), min(degrees) + 1
-    while not meets(n):
-        lo, n = n, n + max(1, n // 8)
-        if n > _MAX_CONTROL_POINTS:
-            raise DesignError(
-                f"spline_tolerance (ε) = {tol:g} mm needs more than {_MAX_CONTROL_POINTS} "
-                "control points; make it larger",
-                ("spline_tolerance",),
-            )
-    while n - lo > 1:
-        mid = (lo + n) // 2
-        lo, n = (lo, mid) if meets(mid) else (mid, n)
+    n = _smallest_passing(
+        meets, min(degrees) + 1, lambda n: n + max(1, n // 8), tol, "control points"
+    )
     # 2. improved fits with fewer control points
     for fewer in range(max(min(degrees) + 1, n - 3), n):
         candidates = [

@@ -11,10 +11,13 @@ mirror, ψ → -ψ.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from . import envelope
 from .design import ToolDesign
+from .errors import DesignError
 
 _SERIES_K = 1e-3  # below this |k| the series of `_arctan_family` is exact to double precision
 
@@ -135,7 +138,12 @@ def lag_angle(d: ToolDesign, z) -> np.ndarray:
 
 
 def edge_z(d: ToolDesign, n_points: int) -> np.ndarray:
-    """``n_points`` axial positions along the edge, evenly spaced in meridian arc length."""
+    """``n_points`` axial positions (mm) along the edge, evenly spaced in meridian arc length.
+
+    Raises `DesignError` unless ``n_points`` is a whole number >= 2.
+    """
+    if isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral) or n_points < 2:
+        raise DesignError(f"an edge needs a whole number >= 2 of points, got {n_points!r}", ())
     s_torus, s_cone = envelope.meridian_length(d)
     return envelope.z_at_meridian(d, np.linspace(0.0, s_torus + s_cone, n_points))
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from endmill_gui.model import ToolDesign, edges, envelope
+from endmill_gui.model import DesignError, ToolDesign, edges, envelope
 
 CASES = {
     "Rs>R (eq 2.27, Table 2.1)": dict(preset="thesis-table-2.1"),
@@ -212,3 +212,9 @@ def test_lag_rate_matches_the_closed_form_slope():
     h = 1e-6
     slope = (edges.lag_angle(d, z + h) - edges.lag_angle(d, z - h)) / (2 * h)
     np.testing.assert_allclose(edges.lag_rate(d, z), slope, rtol=1e-6)
+
+
+@pytest.mark.parametrize("n_points", [1, 0, 2.5, "many", True])
+def test_edge_point_count_must_be_a_whole_number_of_at_least_two(n_points):
+    with pytest.raises(DesignError, match="whole number >= 2"):
+        edges.cutting_edges(ToolDesign(), n_points)

@@ -177,35 +177,37 @@ def _principal(first, second, polar, twice_area, lib) -> tuple:
     return area, cx, cy, ix, iy, ixy, mean + radius, mean - radius, angle
 
 
-def _green_sums(polygons: np.ndarray) -> np.ndarray:
-    """Edge sums of Green's theorem for closed polygons (..., M, 2): complex (4, ...).
+def _green_sums(polygons: np.ndarray) -> tuple:
+    """Edge sums of Green's theorem for closed polygons (..., M, 2), as complex numbers/arrays.
 
     With z = x + iy, each edge z_i → z_{i+1} and the origin span a triangle of signed area
     c_i/2, c_i = Im w_i, w_i = conj(z_i)·z_{i+1} = (x_i x_{i+1} + y_i y_{i+1}) +
-    i(x_i y_{i+1} - x_{i+1} y_i). With s_i = z_i + z_{i+1} the triangles sum to the rows
+    i(x_i y_{i+1} - x_{i+1} y_i). With s_i = z_i + z_{i+1} the triangles sum to
 
-    - Σ c_i s_i = 6 ∫z dA (first moments),
-    - Σ c_i (s_i² - z_i z_{i+1}) = 12 ∫z² dA = 12 (Iy - Ix + 2i·Ixy),
-    - Σ c_i (|s_i|² - w_i), real part 12 ∫|z|² dA = 12 (Ix + Iy),
-    - Σ c_i = 2A,
+    - first = Σ c_i s_i = 6 ∫z dA (first moments),
+    - second = Σ c_i (s_i² - z_i z_{i+1}) = 12 ∫z² dA = 12 (Iy - Ix + 2i·Ixy),
+    - polar = Σ c_i (|s_i|² - Re w_i) = 12 ∫|z|² dA = 12 (Ix + Iy),
+    - twice_area = Σ c_i = 2A,
 
-    i.e. the DESIGN.md formulas, obtained with one matrix product.
+    i.e. the DESIGN.md formulas; all six per-edge products are summed by one matrix product.
     """
     closed = np.concatenate((polygons, polygons[..., :1, :]), axis=-2)
     z = closed.view(np.complex128)[..., 0]
     z0, z1 = z[..., :-1], z[..., 1:]
-    terms = np.empty((4, *z0.shape), dtype=np.complex128)
-    w = np.multiply(z0.conj(), z1, out=terms[3])
-    s = np.add(z0, z1, out=terms[0])
-    square = np.multiply(s, s, out=terms[1])
-    square -= z0 * z1
-    polar = np.multiply(s, s.conj(), out=terms[2])
-    polar -= w
-    cross = w.imag.copy()
-    terms[3] = 1.0
+    terms = np.empty((6, *z0.shape), dtype=np.complex128)
+    w = np.multiply(z0.conj(), z1, out=terms[0])
+    s = np.add(z0, z1, out=terms[1])
+    np.multiply(s, s, out=terms[2])
+    np.multiply(z0, z1, out=terms[3])
+    np.multiply(s, s.conj(), out=terms[4])
+    terms[5] = 1.0
+    cross = w.imag
     if cross.ndim == 1:
-        return terms @ cross
-    return np.matmul(terms[..., None, :], cross[..., None])[..., 0, 0]
+        sums = (terms @ cross).tolist()
+    else:
+        sums = np.matmul(terms[..., None, :], cross[..., None])[..., 0, 0]
+    cw, first, square, product, norm, twice_area = sums
+    return first, square - product, norm - cw.real, twice_area
 
 
 def _as_polygons(polygons) -> np.ndarray:
@@ -254,7 +256,7 @@ def properties(polygon) -> SectionProperties:
     if poly.ndim != 2:
         raise DesignError(f"properties needs one (M, 2) polygon, got {poly.shape}", ())
     with np.errstate(all="ignore"):  # non-finite sums are refused below
-        first, second, polar, twice_area = _green_sums(poly).tolist()
+        first, second, polar, twice_area = _green_sums(poly)
     finite = math.isfinite(abs(first) + abs(second) + polar.real + twice_area.real)
     if not (finite and twice_area.real > 0.0):
         _refuse(finite)
@@ -280,7 +282,7 @@ def properties_stack(polygons) -> np.recarray:
         raise DesignError(f"properties_stack needs a (K, M, 2) array, got {poly.shape}", ())
     with np.errstate(all="ignore"):  # non-finite sums are refused below
         sums = _green_sums(poly)
-    finite = bool(np.isfinite(sums).all())
+    finite = all(np.isfinite(v).all() for v in sums)
     if not (finite and (sums[3].real > 0.0).all()):
         _refuse(finite)
     return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)

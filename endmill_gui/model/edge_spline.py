@@ -41,7 +41,7 @@ import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
 from scipy.optimize import brentq
 
-from . import edges, envelope
+from . import edges, envelope, jets
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -87,53 +87,7 @@ class EdgeSplineFit:
     degree: int
 
 
-# --- jets: truncated Taylor series, coefficient arrays (order + 1, N) ----------------------
-def _jet_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Product of two jets (Cauchy product, truncated)."""
-    c = np.zeros_like(a)
-    for n in range(a.shape[0]):
-        c[n] = np.einsum("jk,jk->k", a[: n + 1], b[n::-1])
-    return c
-
-
-def _jet_reciprocal(a: np.ndarray) -> np.ndarray:
-    """1 / a for a jet with a nonzero constant term."""
-    b = np.zeros_like(a)
-    b[0] = 1.0 / a[0]
-    for n in range(1, a.shape[0]):
-        b[n] = -b[0] * np.einsum("jk,jk->k", a[1 : n + 1], b[n - 1 :: -1])
-    return b
-
-
-def _jet_sincos(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """sin a and cos a of a jet, from s' = c·a', c' = -s·a'."""
-    s, c = np.zeros_like(a), np.zeros_like(a)
-    s[0], c[0] = np.sin(a[0]), np.cos(a[0])
-    j = np.arange(1, a.shape[0])[:, None]
-    for n in range(1, a.shape[0]):
-        ja = j[:n] * a[1 : n + 1]
-        s[n] = np.einsum("jk,jk->k", ja, c[n - 1 :: -1]) / n
-        c[n] = -np.einsum("jk,jk->k", ja, s[n - 1 :: -1]) / n
-    return s, c
-
-
-def _jet_integral(rate: np.ndarray, start: np.ndarray) -> np.ndarray:
-    """The jet whose derivative is ``rate`` and whose value is ``start``."""
-    out = np.zeros_like(rate)
-    out[0] = start
-    out[1:] = rate[:-1] / np.arange(1, rate.shape[0])[:, None]
-    return out
-
-
-def _variable(v: np.ndarray, order: int) -> np.ndarray:
-    """The jet of the identity at ``v``: v + h."""
-    jet = np.zeros((order + 1, v.size))
-    jet[0] = v
-    if order >= 1:
-        jet[1] = 1.0
-    return jet
-
-
+# --- the edge as a jet ----------------------------------------------------------------------
 def _edge_jets(d: ToolDesign, on_torus: bool, v, order: int) -> np.ndarray:
     """Taylor coefficients H^(n)(v)/n! of tooth 0's edge, shape (order + 1, 3, N).
 
@@ -142,28 +96,28 @@ def _edge_jets(d: ToolDesign, on_torus: bool, v, order: int) -> np.ndarray:
     tanθ/R_K·dz/dv for the constant-lead law; ψ(v) itself comes from `edges.lag_angle`.
     """
     v = np.atleast_1d(np.asarray(v, dtype=float))
-    h = _variable(v, order)
+    h = jets.variable(v, order)
     tan_theta = math.tan(d.helix_rad)
     if on_torus:
-        sin_eta, cos_eta = _jet_sincos(h)
+        sin_eta, cos_eta = jets.sincos(h)
         z, r = d.corner_radius * sin_eta, d.corner_radius * cos_eta
         r[0] += d.fillet_center_radius
-        rate = tan_theta * d.corner_radius * _jet_reciprocal(r)
+        rate = tan_theta * d.corner_radius * jets.reciprocal(r)
     else:
         z = h
         r = np.zeros_like(h)
         r[0] = d.reference_radius + (v + d.tangency_offset) * math.tan(d.taper_rad)
         if order >= 1:
             r[1] = math.tan(d.taper_rad)
-        rate = tan_theta / math.cos(d.taper_rad) * _jet_reciprocal(r)
+        rate = tan_theta / math.cos(d.taper_rad) * jets.reciprocal(r)
     if d.edge_law == "constant-lead":
         rate = np.zeros_like(z)
         rate[:-1] = tan_theta / d.reference_radius * z[1:] * np.arange(1, order + 1)[:, None]
     if d.hand == "left":
         rate = -rate
-    psi = _jet_integral(rate, edges.lag_angle(d, z[0]))
-    sin_psi, cos_psi = _jet_sincos(psi)
-    return np.stack([_jet_mul(r, cos_psi), _jet_mul(r, sin_psi), z], axis=1)
+    psi = jets.integral(rate, edges.lag_angle(d, z[0]))
+    sin_psi, cos_psi = jets.sincos(psi)
+    return np.stack([jets.mul(r, cos_psi), jets.mul(r, sin_psi), z], axis=1)
 
 
 # --- parameterisation ------------------------------------------------------------------------
@@ -425,8 +379,8 @@ class _LsqProblem:
             for on_torus, u0, u1 in self.surfaces:
                 u = np.linspace(u0, u1, 200)
                 v_origin, dv_du = _surface_map(self.d, on_torus)
-                jets = _edge_jets(self.d, on_torus, v_origin + u * dv_du, k + 1)
-                derivative = math.factorial(k + 1) * dv_du ** (k + 1) * jets[k + 1]
+                taylor = _edge_jets(self.d, on_torus, v_origin + u * dv_du, k + 1)
+                derivative = math.factorial(k + 1) * dv_du ** (k + 1) * taylor[k + 1]
                 rho = np.linalg.norm(derivative, axis=0) ** (1.0 / (k + 1))
                 rho = np.maximum(rho, 1e-3 * rho.max() + 1e-300)
                 steps = 0.5 * (rho[1:] + rho[:-1]) * np.diff(u)

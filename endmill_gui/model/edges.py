@@ -11,13 +11,11 @@ mirror, ψ → -ψ.
 
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
 from . import envelope
 from .design import ToolDesign
-from .errors import DesignError
+from .errors import check_count
 
 _SERIES_K = 1e-3  # below this |k| the series of `_arctan_family` is exact to double precision
 
@@ -142,8 +140,7 @@ def edge_z(d: ToolDesign, n_points: int) -> np.ndarray:
 
     Raises `DesignError` unless ``n_points`` is a whole number >= 2.
     """
-    if isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral) or n_points < 2:
-        raise DesignError(f"an edge needs a whole number >= 2 of points, got {n_points!r}", ())
+    check_count(n_points, 2, "n_points (points per edge)")
     s_torus, s_cone = envelope.meridian_length(d)
     return envelope.z_at_meridian(d, np.linspace(0.0, s_torus + s_cone, n_points))
 

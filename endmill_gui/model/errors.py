@@ -1,4 +1,6 @@
-"""The one exception the model raises for a design it cannot build."""
+"""The one exception the model raises for a design it cannot build, and a count check."""
+
+import numbers
 
 
 class DesignError(ValueError):
@@ -18,3 +20,12 @@ class DesignError(ValueError):
     def __init__(self, message: str, fields: tuple[str, ...] | list[str] = ()):
         super().__init__(message)
         self.fields = tuple(fields)
+
+
+def check_count(value, least: int, what: str) -> None:
+    """Raise `DesignError` unless ``value`` is a whole number (not a bool) of at least ``least``.
+
+    ``what`` names the count in the message, e.g. ``"n_levels"``.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
+        raise DesignError(f"{what} must be a whole number >= {least}, got {value!r}", ())

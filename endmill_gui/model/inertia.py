@@ -24,7 +24,7 @@ from scipy.optimize import brentq
 
 from . import edges, envelope, flute, section
 from .design import ToolDesign
-from .errors import DesignError
+from .errors import DesignError, check_count
 from .section import PROPERTY_FIELDS, SectionProperties
 
 FLUTED, NECK, SHANK = 0, 1, 2
@@ -213,7 +213,8 @@ class Summary:
 
 
 def summary(d: ToolDesign, n_levels: int = 400) -> Summary:
-    """`Summary` of `along_z` at ``n_levels`` heights from the tip to the end of the neck."""
+    """`Summary` of `along_z` at ``n_levels`` (>= 2) heights from the tip to the neck's end."""
+    check_count(n_levels, 2, "n_levels")
     z = np.linspace(d.tip_z, d.neck_end, n_levels)
     rec = along_z(d, z)
     weakest = int(np.argmin(rec.i2))
@@ -320,8 +321,8 @@ def thesis_differential(d: ToolDesign, nt: int = 100, nl: int = 1000) -> Section
     thesis's nt = 100, nl = 1000). The method needs a gap whose curve X → F turns steadily
     counter-clockwise about the axis; otherwise it raises `DesignError`.
     """
-    if nt < 1 or nl < 1:
-        raise DesignError(f"nt and nl must be positive, got {nt}, {nl}", ())
+    check_count(nt, 1, "nt")
+    check_count(nl, 1, "nl")
     below, above = _split_at_axis(d)
     # 2. portion A: scaled copies of the curve X -> F
     curve = _sample(above, nl)

@@ -170,3 +170,15 @@ def test_summary():
     assert s.i2_min == pytest.approx(s.reference.i2, rel=1e-6) or s.i2_min < s.reference.i2
     assert d.tip_z <= s.z_weakest <= d.neck_end
     assert s.i2_min < s.i2_max <= s.shank
+
+
+@pytest.mark.parametrize(("nt", "nl"), [(0, 10), (10, 0), (2.5, 10), (10, "many")])
+def test_thesis_differential_refuses_bad_element_counts(nt, nl):
+    with pytest.raises(DesignError, match="whole number >= 1"):
+        inertia.thesis_differential(ToolDesign(), nt, nl)
+
+
+@pytest.mark.parametrize("n_levels", [0, 1, 3.0])
+def test_summary_refuses_bad_level_counts(n_levels):
+    with pytest.raises(DesignError, match="n_levels"):
+        inertia.summary(ToolDesign(), n_levels)

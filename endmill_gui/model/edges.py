@@ -11,6 +11,8 @@ mirror, ψ → -ψ.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import envelope
@@ -158,13 +160,18 @@ def cutting_edges(d: ToolDesign, n_points: int = 400) -> list[np.ndarray]:
 
     Points run from the tip (z = -R) to the end of the flutes, evenly spaced along the meridian.
     """
-    z = edge_z(d, n_points)
-    r = envelope.radius(d, z)
-    psi = lag_angle(d, z)
-    x, y = r * np.cos(psi), r * np.sin(psi)
-    edges = []
-    for k in range(d.flutes):
-        turn = 2.0 * np.pi * k / d.flutes
-        c, s = np.cos(turn), np.sin(turn)
-        edges.append(np.column_stack([c * x - s * y, s * x + c * y, z]))
-    return edges
+    tooth0 = edge_points(d, edge_z(d, n_points))
+    return [turned(tooth0, 2.0 * math.pi * k / d.flutes) for k in range(d.flutes)]
+
+
+def turned(points: np.ndarray, angle: float) -> np.ndarray:
+    """A copy of ``points`` (N, 2) or (N, 3), in mm, turned by ``angle`` (rad) about the axis.
+
+    Counter-clockwise seen from +z; tooth k is tooth 0 turned by 2πk/n.
+    """
+    c, s = math.cos(angle), math.sin(angle)
+    points = np.asarray(points, dtype=float)
+    out = points.copy()
+    out[:, 0] = c * points[:, 0] - s * points[:, 1]
+    out[:, 1] = s * points[:, 0] + c * points[:, 1]
+    return out

@@ -46,9 +46,7 @@ def edges_json_text(d: ToolDesign) -> str:
     control = np.asarray(fit.spline.c, dtype=float)
     teeth = []
     for k in range(d.flutes):
-        turn = 2 * np.pi * k / d.flutes
-        c, s = np.cos(turn), np.sin(turn)
-        turned = control @ np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        turned = edges.turned(control, 2 * np.pi * k / d.flutes)
         teeth.append({"tooth": k, "control_points": turned.tolist()})
     doc = {
         "units": "mm",

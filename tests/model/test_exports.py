@@ -31,8 +31,13 @@ def test_every_tooth_spline_follows_its_own_edge(hand):
         assert distance.max() <= d.spline_tolerance * 1.01
 
 
-def test_edge_csv_rows_are_the_cutting_edges():
+def test_edge_csv_rows_are_points_of_eq_2_4():
     d = ToolDesign(flutes=2)
     rows = np.array(list(csv.reader(io.StringIO(exports.edges_csv_text(d, 50))))[1:], float)
-    for k, curve in enumerate(edges.cutting_edges(d, 50)):
-        np.testing.assert_allclose(rows[rows[:, 0] == k, 1:], curve, rtol=0, atol=1e-12)
+    assert np.bincount(rows[:, 0].astype(int)).tolist() == [50, 50]
+    tooth, x, y, z = rows.T
+    r, angle = envelope.radius(d, z), edges.lag_angle(d, z) + 2 * math.pi * tooth / d.flutes
+    np.testing.assert_allclose(x, r * np.cos(angle), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(y, r * np.sin(angle), rtol=0, atol=1e-12)
+    assert z.min() == d.tip_z
+    assert z.max() == pytest.approx(d.flute_end, abs=1e-12)

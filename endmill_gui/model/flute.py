@@ -20,9 +20,9 @@ Automatic control points (a field left ``None``):
   lines, and P2 puts the curve's midpoint on the bisector of the polar angles of C and D at
   their mean radius, a spiral-like rise from the core to the heel.
 
-Both are continuous in every design field (the hook falls back to the back's rule only when
-its tangents do not meet ahead of B and C), so the automatic flute and its inertia change
-smoothly while a slider moves.
+Both are continuous in every design field (where the hook's tangents meet too close to an
+end, too far away or behind, the curl blends into the back's rule), so the automatic flute
+and its inertia change smoothly while a slider moves.
 
 Frames: the thesis draws the gap seen from the tip, tooth A on +x and the flute counter-
 clockwise of it (the "thesis frame" here). A right-hand-cut tool in the tool frame (seen from
@@ -100,16 +100,25 @@ def _auto_hook(
 ) -> tuple[float, float, np.ndarray]:
     """Automatic handles and free point of the hook B → C: a parabolic curl (module docstring).
 
-    Same arguments and result as `_auto_back`, which it falls back to when the tangents do not
-    meet ahead of both ends.
+    Same arguments and result as `_auto_back`. Where the tangents meet close to an end
+    (corner distance below a quarter of the chord BC) or far away (beyond three chords), or
+    not ahead of both ends, the curl blends linearly into `_auto_back`'s rule, so the result
+    is continuous in every field.
     """
+    back = _auto_back(start, u_start, end, u_end)
+    chord = float(np.linalg.norm(end - start))
     m = np.column_stack([u_start, -u_end])
-    if abs(np.linalg.det(m)) > 1e-12:
-        s, t = np.linalg.solve(m, end - start)
-        if s > _EPS and t > _EPS:
-            corner = start + s * u_start
-            return s / 2, t / 2, (start + 4 * corner + end) / 6
-    return _auto_back(start, u_start, end, u_end)
+    if abs(np.linalg.det(m)) < 1e-12:
+        return back
+    s, t = np.linalg.solve(m, end - start)
+    near = min(s, t) / (0.25 * chord)
+    far = (3.0 * chord - max(s, t)) / chord
+    blend = float(np.clip(min(near, far), 0.0, 1.0))
+    if blend == 0.0:
+        return back
+    corner = start + s * u_start
+    curl = (s / 2, t / 2, (start + 4 * corner + end) / 6)
+    return tuple(blend * c + (1.0 - blend) * b for c, b in zip(curl, back, strict=True))
 
 
 def _auto_back(

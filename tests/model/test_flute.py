@@ -205,3 +205,27 @@ def test_automatic_control_points_are_tangent():
     assert collinear(c["P5"], p["C"], c["P4"]) < 1e-12
     assert abs(np.dot(c["P5"] - p["C"], p["C"])) < 1e-12
     assert math.isclose(np.linalg.norm(p["C"]), ToolDesign().core_radius)
+
+
+@pytest.mark.parametrize(
+    ("field", "lo", "hi"),
+    [("core_contact_angle", 0.0, 60.0), ("rake_angle", -20.0, 30.0), ("core_radius", 1.0, 5.5)],
+)
+def test_automatic_control_points_move_continuously(field, lo, hi):
+    # A slider step must never make the automatic flute jump: every automatic control point
+    # moves by at most a few times the step (mm or degrees scaled to mm at R_K) between
+    # neighbouring valid designs.
+    d = ToolDesign()
+    step = (hi - lo) / 400
+    scale = d.reference_radius * math.pi / 180 if field.endswith("angle") else 1.0
+    previous = None
+    for value in np.arange(lo, hi, step):
+        try:
+            control = flute.profile(d.with_changes(**{field: float(value)})).control
+        except DesignError:
+            previous = None
+            continue
+        if previous is not None:
+            for name, point in control.items():
+                assert np.linalg.norm(point - previous[name]) < 10 * step * scale, (name, value)
+        previous = control

@@ -163,7 +163,8 @@ class ToolDesign:
     helix_angle: float = _num(
         35.0, "Helix angle", "θ", "deg", 0.0, 60.0, 0.5, _HELIX,
         "Angle between the cutting edge and the meridian of the envelope (thesis ch. 2.3). "
-        "With the constant-lead law it is the helix angle at the reference radius R_K.",
+        "With the constant-lead law it sets the lead, 2π·R_K / tanθ: the helix angle of a "
+        "cylinder of radius R_K with that lead.",
     )  # fmt: skip
     flutes: int = _num(
         4, "Flutes", "n", "", 2, 12, 1, _HELIX,

@@ -91,17 +91,37 @@ def report_data(d: ToolDesign) -> dict:
     }
 
 
+# Units of the report's values, by key (the JSON report carries the same keys, in these units).
+REPORT_UNITS = {
+    **dict.fromkeys(
+        ("reference_radius", "diameter", "top_radius", "tangency_offset", "flute_end",
+         "neck_end", "overall_length", "z_weakest", "tolerance", "max_error"),
+        "mm",
+    ),
+    **dict.fromkeys(("ix", "iy", "ixy", "i1", "i2", "i2_min", "i2_max", "shank"), "mm⁴"),
+    "area": "mm²",
+    "volume": "mm³",
+    "rad": "rad",
+    "deg": "°",
+    "angle": "rad",
+}  # fmt: skip
+
+
+def _with_unit(key: str, value: object) -> str:
+    text = f"{value:.6g}" if isinstance(value, float) else str(value)
+    unit = REPORT_UNITS.get(key)
+    return f"{text} {unit}" if unit else text
+
+
 def _print_report(data: dict) -> None:
     for group, values in data.items():
         print(group.replace("_", " "))
         for key, value in values.items():
             if isinstance(value, dict):
-                value = ", ".join(
-                    f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}" for k, v in value.items()
-                )
-            elif isinstance(value, float):
-                value = f"{value:.6g}"
-            print(f"  {key.replace('_', ' ')}: {value}")
+                text = ", ".join(f"{k} {_with_unit(k, v)}" for k, v in value.items())
+            else:
+                text = _with_unit(key, value)
+            print(f"  {key.replace('_', ' ')}: {text}")
 
 
 def _report(args: argparse.Namespace) -> None:

@@ -46,6 +46,7 @@ class MainWindow(QMainWindow):
         self.rebuilder = Rebuilder(self)
         self.path: Path | None = None
         self.frame: Frame | None = None
+        self._closed = False
         d = self.controller.design
         self.section_z = 0.5 * (d.tip_z + d.flute_end)
 
@@ -272,12 +273,20 @@ class MainWindow(QMainWindow):
     # --- closing ------------------------------------------------------------------------
     def closeEvent(self, event: QCloseEvent) -> None:
         """Ask about unsaved changes, persist the layout, stop the worker, close VTK."""
+        if self._closed:
+            event.accept()
+            return
         if not self.confirm_discard():
             event.ignore()
             return
         self.save_layout()
+        self.rebuilder.frameReady.disconnect(self._apply_frame)
+        self.controller.undo_stack.cleanChanged.disconnect()
         self.rebuilder.shutdown()
         self.viewport.close()
+        for plot in (self.section_view, self.along_z, self.versus):
+            plot.plot.close()  # pyqtgraph items go before Python's teardown reaches them
+        self._closed = True
         event.accept()
 
     def parameter_reference(self) -> None:

@@ -19,8 +19,10 @@ def pytest_collection_modifyitems(items):
 
 
 @pytest.fixture
-def window(qtbot):
+def window(qtbot, monkeypatch):
     from endmill_gui.gui.main_window import MainWindow
+
+    monkeypatch.setattr(MainWindow, "confirm_discard", lambda self: True)
 
     w = MainWindow()
     qtbot.addWidget(w)
@@ -28,12 +30,16 @@ def window(qtbot):
     w.show()
     qtbot.waitUntil(lambda: w.frame is not None and w.frame.quality == "full", timeout=20000)
     yield w
-    w.controller.undo_stack.setClean()
     w.close()
 
 
-def settle(qtbot, w, timeout=20000):
+@pytest.fixture
+def settle(qtbot):
     """Wait until the rebuilder is idle and the last frame is of the current design at full."""
+    return lambda w: _settle(qtbot, w)
+
+
+def _settle(qtbot, w, timeout=20000):
     qtbot.waitUntil(
         lambda: (
             not w.rebuilder.busy

@@ -85,12 +85,12 @@ class Viewport(QWidget):
         super().__init__(parent)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plotter = QtInteractor(self, auto_update=False, multi_samples=4)
+        self.plotter = QtInteractor(self, auto_update=False, multi_samples=0)
         layout.addWidget(self.plotter.interactor)
         p = self.plotter
         p.set_background(BACKGROUND[0], top=BACKGROUND[1])
         p.add_axes(line_width=2, color="#303030")
-        p.enable_anti_aliasing("ssaa")
+        p.enable_anti_aliasing("fxaa")
         self.body = pv.PolyData()
         self.edges = pv.PolyData()
         self.section = pv.PolyData()
@@ -108,9 +108,11 @@ class Viewport(QWidget):
         self.edges.copy_from(_lines(frame.edges))
         ring = np.column_stack([frame.section, np.full(len(frame.section), frame.z)])
         self.section.copy_from(_lines([ring], closed=True))
-        self.envelope.copy_from(envelope_surface(d))
         if not self.actors:
+            self.envelope.copy_from(envelope_surface(d))
             self._add_actors()
+        elif self.actors["envelope"].GetVisibility():
+            self.envelope.copy_from(envelope_surface(d))
         if not self._camera_set:
             self.camera("iso")
             self._camera_set = True
@@ -138,6 +140,8 @@ class Viewport(QWidget):
     def set_visible(self, name: str, visible: bool) -> None:
         """Show or hide ``"edges"``, ``"section"`` or ``"envelope"``."""
         if name in self.actors:
+            if name == "envelope" and visible and self.frame is not None:
+                self.envelope.copy_from(envelope_surface(self.frame.design))
             self.actors[name].SetVisibility(bool(visible))
             self.plotter.render()
 

@@ -41,7 +41,8 @@ def test_window_opens_with_everything_populated(window):
     assert w.viewport.edges.n_points == 4 * len(f.edges[0])
     assert _tooth_tips(w.section_view) == 4
     x, y = w.along_z.curves["ix"].getData()
-    assert len(x) > 100 and np.all(np.isfinite(y))
+    assert len(x) > 100
+    assert np.all(np.isfinite(y))
     assert w.versus.data["values"].tolist() == [2, 3, 4, 5, 6, 7, 8]
     assert w.spline.table.item(2, 1).text().isdigit()
     img = w.viewport.image()
@@ -131,7 +132,8 @@ def test_dragging_control_point_changes_flute_and_ix(window, qtbot, settle):
     target = pos * 0.93  # toward the axis: a deeper flute
     w.section_view.move_handle("P3", target)
     f = settle(w)
-    assert f.design.p3_radius is not None and f.design.p3_angle is not None
+    assert f.design.p3_radius is not None
+    assert f.design.p3_angle is not None
     assert f.properties.ix < ix0
     new = w.section_view.handles["P3"].pos()
     assert np.allclose([new.x(), new.y()], target, atol=1e-6)
@@ -165,7 +167,8 @@ def test_invalid_combination_keeps_last_mesh_and_valid_value_clears(window, qtbo
     assert w.controller.design.core_radius == 3.6
     qtbot.wait(50)
     assert not w.rebuilder.busy
-    assert w.viewport.body.bounds == bounds and w.viewport.body.n_points == n_points
+    assert w.viewport.body.bounds == bounds
+    assert w.viewport.body.n_points == n_points
     editor.spin.setValue(3.8)
     assert not w.banner.isVisible()
     assert editor.spin.styleSheet() == ""
@@ -268,6 +271,7 @@ def test_versus_combo_sweeps_rake_angle(window, qtbot):
     w.versus.combo.setCurrentIndex(w.versus.combo.findData("rake_angle"))
     qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == "rake_angle")
     values = w.versus.data["values"]
-    assert values.min() == pytest.approx(-2.0) and values.max() == pytest.approx(18.0)
+    assert values.min() == pytest.approx(-2.0)
+    assert values.max() == pytest.approx(18.0)
     x, _ = w.versus.line_i2.getData()
     assert len(x) == len(values)

@@ -20,11 +20,11 @@ from PySide6.QtWidgets import (
 from ..rebuild import SPLINE_METHODS, Frame
 
 METHOD_LABELS = {
-    "taylor": "Taylor series (thesis)",
-    "interpolate": "Interpolation (baseline)",
+    "taylor": "Taylor (thesis)",
+    "interpolate": "Interpolation",
     "lsq": "Least squares",
 }
-COLUMNS = ("Method", "Control points", "Max error [mm]", "Pieces torus / cone")
+COLUMNS = ("Method", "Ctrl pts", "Max error [mm]", "Pieces torus/cone")
 
 
 class SplinePanel(QWidget):
@@ -43,7 +43,7 @@ class SplinePanel(QWidget):
         header = self.table.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
-        self.setMinimumWidth(420)
+        self.setMinimumWidth(300)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         layout.addWidget(self.table)
         self.rows: dict[str, dict] = {}

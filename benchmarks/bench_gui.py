@@ -35,7 +35,7 @@ def main(steps: int = 100) -> dict:
         w.viewport.frameShown.connect(shown.append)
         t = time.perf_counter()
         slider.setValue(30.0 + 0.5 * (k % 10))
-        wait(lambda: shown and shown[-1].design == w.controller.design)
+        wait(lambda s=shown: s and s[-1].design == w.controller.design)
         latencies.append(1000 * (time.perf_counter() - t))
         w.viewport.frameShown.disconnect(shown.append)
         wait(lambda: not w.rebuilder.busy)

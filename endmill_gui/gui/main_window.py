@@ -159,11 +159,14 @@ class MainWindow(QMainWindow):
         self.request(quality)
 
     def _apply_frame(self, frame: Frame) -> None:
+        # a full frame's second delivery only adds the spline fits: the rest is on screen
+        fits_only = self.frame is not None and frame.scene is self.frame.scene
         self.frame = frame
-        self.viewport.show_frame(frame)
-        self.section_view.show_frame(frame)
-        self.along_z.show_frame(frame)
-        self.versus.show_frame(frame)
+        if not fits_only:
+            self.viewport.show_frame(frame)
+            self.section_view.show_frame(frame)
+            self.along_z.show_frame(frame)
+            self.versus.show_frame(frame)
         self.spline.show_frame(frame)
         self.rebuild_label.setText(
             f"{frame.quality} rebuild {1000 * frame.seconds:.0f} ms · "

@@ -1,14 +1,21 @@
 """Regeneration off the UI thread: a `Frame` of everything the views draw, for one design.
 
 `compute_frame` is a pure function of an immutable `ToolDesign` snapshot (plus the section
-height and the swept field), so it runs on a worker thread. `Rebuilder` schedules it: while
-a slider is dragged it computes `preview` frames at most every `PREVIEW_INTERVAL_MS` (the
-latest request wins, stale ones are dropped); after the drag a `full` frame. Results come
-back to the UI thread through a queued signal, where the views update their items in place.
+height and the swept field), so it runs on a worker thread; it also builds the viewport's
+display PolyData (`render.scene.scene_data`), so the UI thread only swaps data into existing
+actors and curves. `Rebuilder` schedules it: while a slider is dragged it computes `preview`
+frames at most every `PREVIEW_INTERVAL_MS` (the latest request wins, stale ones are dropped);
+after the drag a `full` frame, and then, unless a newer request is waiting, the edge-spline
+fits of that frame (`with_splines`), the slowest and least visible part.
+
+Work whose inputs did not change is skipped: the spline fits are cached by the fields they
+depend on (`SPLINE_FIELDS`), the versus study by every field except the swept one.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -17,12 +24,20 @@ from typing import Any
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QObject, QThread, QTimer, Signal, Slot
 
-from ..model import DesignError, ToolDesign, edge_spline, edges, flute, inertia, section, solid
+from ..model import DesignError, ToolDesign, edge_spline, edges, flute, inertia, section
+from ..render.scene import SceneData, scene_data
 
 PREVIEW_INTERVAL_MS = 30
 ALONG_Z_SAMPLES = {"preview": 120, "full": 400}
 EDGE_SAMPLES = {"preview": 120, "full": 400}
 SPLINE_METHODS = ("taylor", "interpolate", "lsq")
+# what the edge fits read: the envelope, the helix and edge law, and the conversion settings
+SPLINE_FIELDS = (
+    *ToolDesign.fields_in_group("Envelope"),
+    *ToolDesign.fields_in_group("Helix & edges"),
+    "spline_tolerance",
+    "taylor_order",
+)
 
 
 @dataclass(frozen=True)
@@ -45,7 +60,9 @@ class Frame:
     z : float
         Height of the section plane (mm).
     body : solid.BodyMesh
-        The tool body: points, triangles and face labels.
+        The tool body as displayed (`render.mesh.DISPLAY`): points, triangles, face labels.
+    scene : render.scene.SceneData
+        The viewport's PolyData of this frame, built on the worker.
     edges : list of (N, 3) ndarray
         Cutting edges, one per tooth.
     section : (M, 2) ndarray
@@ -60,7 +77,8 @@ class Frame:
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``.
     splines : dict of str to dict or None
-        Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``.
+        Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``;
+        ``None`` until computed (`with_splines`).
     seconds : float
         Time spent computing the frame.
     """
@@ -69,6 +87,7 @@ class Frame:
     quality: str
     z: float
     body: Any
+    scene: SceneData
     edges: list
     section: np.ndarray
     properties: Any
@@ -119,7 +138,31 @@ def _along_z(d: ToolDesign, quality: str) -> dict[str, np.ndarray]:
     return out
 
 
+class _Seen:
+    """A design seen through some of its fields: hashed and compared by their values only."""
+
+    __slots__ = ("design", "key")
+
+    def __init__(self, d: ToolDesign, names: tuple[str, ...], extra: Any = None):
+        self.design = d
+        self.key = (names, tuple(getattr(d, n) for n in names), extra)
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Seen) and self.key == other.key
+
+
 def _sweep(d: ToolDesign, spec: SweepSpec) -> dict:
+    """Inertia versus ``spec.field``, cached by every other field (the swept one is replaced)."""
+    names = tuple(n for n in ToolDesign.field_names() if n != spec.field)
+    return _cached_sweep(_Seen(d, names, spec))
+
+
+@functools.lru_cache(maxsize=32)
+def _cached_sweep(seen: _Seen) -> dict:
+    d, spec = seen.design, seen.key[2]
     points = inertia.versus(d, spec.field, list(spec.values))
     i1 = [p.properties.i1 if p.valid else math.nan for p in points]
     i2 = [p.properties.i2 if p.valid else math.nan for p in points]
@@ -134,6 +177,13 @@ def _sweep(d: ToolDesign, spec: SweepSpec) -> dict:
 
 
 def _splines(d: ToolDesign) -> dict:
+    """Every fit method's result for ``d``, cached by `SPLINE_FIELDS`."""
+    return _cached_splines(_Seen(d, SPLINE_FIELDS))
+
+
+@functools.lru_cache(maxsize=32)
+def _cached_splines(seen: _Seen) -> dict:
+    d = seen.design
     out = {}
     for method in SPLINE_METHODS:
         try:
@@ -152,17 +202,20 @@ def _splines(d: ToolDesign) -> dict:
 def compute_frame(d: ToolDesign, quality: str, z: float, sweep: SweepSpec, previous=None):
     """Build the `Frame` of ``d`` at ``quality``; runs on the worker thread.
 
-    The sweep and the spline fits are computed for full frames only; a preview frame reuses
-    those of ``previous`` (the last frame), which the views keep showing meanwhile.
+    A full frame gets the sweep; its spline fits stay ``None`` (`with_splines` adds them). A
+    preview frame reuses the sweep and fits of ``previous`` (the last frame), which the views
+    keep showing meanwhile.
     """
     start = time.perf_counter()
     z = min(max(z, d.tip_z), d.shank_end)
     polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)
+    scene = scene_data(d, quality, z, EDGE_SAMPLES[quality])
     frame = Frame(
         design=d,
         quality=quality,
         z=z,
-        body=solid.body_mesh(d, quality),
+        body=scene.mesh,
+        scene=scene,
         edges=edges.cutting_edges(d, EDGE_SAMPLES[quality]),
         section=polygon,
         properties=section.properties(polygon),
@@ -171,11 +224,19 @@ def compute_frame(d: ToolDesign, quality: str, z: float, sweep: SweepSpec, previ
     )
     if quality == "full":
         frame.sweep = _sweep(d, sweep)
-        frame.splines = _splines(d)
     elif previous is not None:
         frame.sweep, frame.splines = previous.sweep, previous.splines
     frame.seconds = time.perf_counter() - start
     return frame
+
+
+def with_splines(frame: Frame) -> Frame:
+    """``frame`` with its edge-spline fits (all `SPLINE_METHODS`); runs on the worker thread."""
+    start = time.perf_counter()
+    splines = _splines(frame.design)
+    return dataclasses.replace(
+        frame, splines=splines, seconds=frame.seconds + time.perf_counter() - start
+    )
 
 
 def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
@@ -195,16 +256,15 @@ def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
 
 
 class _Worker(QObject):
-    """Lives on the worker thread; computes one frame per `job`."""
+    """Lives on the worker thread; one frame per job: `compute_frame` or `with_splines`."""
 
     done = Signal(object, int)
     failed = Signal(str, int)
 
     @Slot(object, int)
     def run(self, job, serial):
-        d, quality, z, sweep, previous = job
         try:
-            frame = compute_frame(d, quality, z, sweep, previous)
+            frame = with_splines(job) if isinstance(job, Frame) else compute_frame(*job)
         except Exception as exc:  # reported in the status bar, never lost
             self.failed.emit(f"{type(exc).__name__}: {exc}", serial)
             return
@@ -213,6 +273,9 @@ class _Worker(QObject):
 
 class Rebuilder(QObject):
     """Schedules `compute_frame` on a worker thread; latest request wins.
+
+    A full frame comes twice: first without its spline fits, then (unless a newer request is
+    waiting) the same frame with them; `busy` until the second.
 
     Signals
     -------
@@ -274,10 +337,17 @@ class Rebuilder(QObject):
         self._job.emit((d, quality, z, sweep, self.last), self._serial)
 
     def _finished(self, frame: Frame, _serial: int) -> None:
-        self._busy = False
         self.last = frame
+        # the fits run on the worker while the UI thread draws this frame
+        fits = frame.quality == "full" and frame.splines is None and self._pending is None
+        if fits:
+            self._serial += 1
+            self._job.emit(frame, self._serial)
+        else:
+            self._busy = False
         self.frameReady.emit(frame)
-        self._next()
+        if not fits:
+            self._next()
 
     def _failed(self, message: str, _serial: int) -> None:
         self._busy = False

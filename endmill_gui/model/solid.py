@@ -203,25 +203,28 @@ def _cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
     return cap
 
 
-def body_mesh(d: ToolDesign, quality: str = "preview") -> BodyMesh:
+def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     """The closed triangle mesh of the whole tool (module docstring), in mm.
 
     Parameters
     ----------
     d : ToolDesign
-    quality : {"preview", "full"}
-        ``preview`` for dragging (coarser section and fewer rings), ``full`` otherwise.
+    quality : {"preview", "full"} or Quality
+        ``preview`` for dragging (coarser section and fewer rings), ``full`` otherwise; or an
+        explicit resolution (a display mesh coarser than both, `render.mesh.DISPLAY`).
 
     Returns
     -------
     BodyMesh
     """
-    try:
+    if isinstance(quality, Quality):
+        q = quality
+    elif quality in QUALITIES:
         q = QUALITIES[quality]
-    except KeyError:
+    else:
         raise DesignError(
             f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
-        ) from None
+        )
     # 1. levels and rings
     fluted = fluted_levels(d, q)
     ball = d.is_ball

@@ -7,25 +7,27 @@ import pyvista as pv
 
 from ..model import edges, envelope, section, solid
 from ..model.design import ToolDesign
+from ..model.errors import DesignError
 
 EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
-
-
-def _faces(triangles: np.ndarray) -> np.ndarray:
-    """VTK face array ``[3, a, b, c, 3, ...]`` of (T, 3) triangles."""
-    return np.column_stack([np.full(len(triangles), 3), triangles]).ravel()
+# Display resolutions of the body (`solid.Quality`), coarser than `solid.QUALITIES`, whose
+# meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
+# tool is about 0.1 mm: a polygon tolerance of 0.004-0.01 mm and a chord sag between rings of
+# rho·dpsi²/8 <= 0.003-0.011 mm (rho = 6 mm) stay below a pixel at any zoom a designer uses.
+DISPLAY = {
+    "preview": solid.Quality(tolerance=0.01, lag_step=0.12, meridian_step=0.12, depth_step=0.04),
+    "full": solid.Quality(tolerance=0.004, lag_step=0.06, meridian_step=0.06, depth_step=0.02),
+}
 
 
 def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
     a, b, c = (points[triangles[:, i]] for i in range(3))
     face = np.cross(b - a, c - a)  # length = twice the area: area weighting
+    corners = triangles.ravel()
     normals = np.column_stack(
-        [
-            sum(np.bincount(triangles[:, i], face[:, j], len(points)) for i in range(3))
-            for j in range(3)
-        ]
+        [np.bincount(corners, np.repeat(face[:, j], 3), len(points)) for j in range(3)]
     )
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     return normals / np.where(length > 0, length, 1.0)
@@ -38,32 +40,42 @@ def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:
     `solid.REGION_NAMES`).
     """
     mesh = solid.body_mesh(d, quality)
-    poly = pv.PolyData(mesh.points, _faces(mesh.triangles))
+    poly = pv.PolyData.from_regular_faces(mesh.points, mesh.triangles)
     poly.point_data["Normals"] = point_normals(mesh.points, mesh.triangles)
     poly.point_data.active_normals_name = "Normals"
     poly.cell_data["region"] = mesh.regions.astype(np.int32)
     return poly
 
 
-def shaded_polydata(body: pv.PolyData) -> pv.PolyData:
-    """A copy of ``body`` for display: vertices split between regions, normals per region.
+def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
+    """The body at a display resolution (`DISPLAY`): ``"preview"`` while dragging, ``"full"``."""
+    if quality not in DISPLAY:
+        raise DesignError(
+            f"display quality {quality!r} is unknown; choose one of {', '.join(DISPLAY)}", ()
+        )
+    return solid.body_mesh(d, DISPLAY[quality])
+
+
+def display_polydata(mesh: solid.BodyMesh) -> pv.PolyData:
+    """``mesh`` for display: vertices split between regions, normals per region.
 
     Every (vertex, region) pair gets its own vertex, so sharp edges (tooth tips, end faces)
-    stay sharp under smooth shading; the copy is no longer closed.
+    stay sharp under smooth shading; the result is no longer closed. Point data ``Normals``
+    (unit, outward), cell data ``region`` (indices into `solid.REGION_NAMES`), one cell per
+    triangle of ``mesh``, in the same order.
     """
-    tri = body.regular_faces
-    regions = np.asarray(body.cell_data["region"])
+    tri, regions = mesh.triangles, mesh.regions
     n_regions = len(solid.REGION_NAMES)
-    key = tri.astype(np.int64) * n_regions + regions[:, None]
-    used = np.zeros(body.n_points * n_regions, dtype=bool)
+    key = tri * n_regions + regions[:, None]
+    used = np.zeros(len(mesh.points) * n_regions, dtype=bool)
     used[key.ravel()] = True
     new_index = np.cumsum(used) - 1
-    points = np.asarray(body.points)[np.flatnonzero(used) // n_regions]
+    points = mesh.points[np.flatnonzero(used) // n_regions]
     new_tri = new_index[key]
-    poly = pv.PolyData(points, _faces(new_tri))
+    poly = pv.PolyData.from_regular_faces(points, new_tri)
     poly.point_data["Normals"] = point_normals(points, new_tri)
     poly.point_data.active_normals_name = "Normals"
-    poly.cell_data["region"] = regions
+    poly.cell_data["region"] = regions.astype(np.int32)
     return poly
 
 

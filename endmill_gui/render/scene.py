@@ -1,8 +1,11 @@
 """One scene builder for the GUI viewport and the off-screen screenshots.
 
-`ToolScene` adds its actors to a given `pyvista.Plotter` (a pyvistaqt ``QtInteractor`` is one)
-once, and `ToolScene.update` replaces the meshes' contents in place for a new design, so the
-camera stays where the user put it.
+`scene_data` builds everything the scene draws for one design (the display body with its
+normals, the cutting edges, the envelope, a section outline) as PolyData; it touches no plotter,
+so the GUI runs it on a worker thread. `ToolScene` adds its actors to a given `pyvista.Plotter`
+(a pyvistaqt ``QtInteractor`` is one) once, and `ToolScene.show` swaps new data into them in
+place (a shallow copy), so the camera stays where the user put it. `ToolScene.update` does both
+for off-screen screenshots.
 
 Camera presets (`VIEWS`), all in the tool frame (z along the axis toward the shank):
 
@@ -20,6 +23,8 @@ direction that binds, under parallel and perspective projection alike.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 import pyvista as pv
@@ -67,6 +72,63 @@ _LIGHTS = (
     ((-0.2, 1.0, -1.2), 0.5),  # rim: from behind and above, to outline the flutes
     ((0.0, 0.0, 1.0), 0.25),  # headlight so that no face turned to the viewer goes black
 )
+
+
+@dataclass(frozen=True)
+class SceneData:
+    """What `ToolScene` draws for one design, built by `scene_data` (tool frame, mm).
+
+    Attributes
+    ----------
+    design : ToolDesign
+    mesh : solid.BodyMesh
+        The body at display resolution (`mesh.DISPLAY`), closed.
+    body : pyvista.PolyData
+        ``mesh`` split between regions, with ``Normals`` and ``region`` (`mesh.display_polydata`).
+    edges, envelope, section : pyvista.PolyData
+        Cutting edges, envelope surface, section outline at ``section_z``.
+    section_z : float
+        Height of the section outline (mm).
+    """
+
+    design: ToolDesign
+    mesh: solid.BodyMesh
+    body: pv.PolyData
+    edges: pv.PolyData
+    envelope: pv.PolyData
+    section: pv.PolyData
+    section_z: float
+
+
+def scene_data(
+    d: ToolDesign,
+    quality: str = "full",
+    section_z: float | None = None,
+    edge_points: int = mesh.EDGE_POINTS,
+) -> SceneData:
+    """Build the `SceneData` of design ``d``; needs no plotter (safe on a worker thread).
+
+    Parameters
+    ----------
+    quality : {"preview", "full"}
+        Display resolution of the body (`mesh.DISPLAY`).
+    section_z : float or None
+        Height of the section outline (mm), clipped to the tool; ``None``: half way up the flutes.
+    edge_points : int
+        Points per cutting-edge polyline.
+    """
+    body = mesh.display_mesh(d, quality)
+    z = d.flute_end / 2 if section_z is None else section_z
+    z = float(np.clip(z, d.tip_z, d.shank_end))
+    return SceneData(
+        design=d,
+        mesh=body,
+        body=mesh.display_polydata(body),
+        edges=mesh.edges_polydata(d, edge_points),
+        envelope=mesh.envelope_polydata(d),
+        section=mesh.section_polydata(d, z),
+        section_z=z,
+    )
 
 
 def view_axes(name: str, landscape: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -226,36 +288,35 @@ class ToolScene:
             self._actors[name].SetVisibility(visible)
 
     def update(self, d: ToolDesign, quality: str = "full") -> None:
-        """Show design ``d``: meshes replaced in place, camera kept (reset the first time)."""
+        """Show design ``d``: `scene_data` then `show` (camera kept, reset the first time)."""
+        self.show(scene_data(d, quality, self.section_z))
+
+    def show(self, data: SceneData) -> None:
+        """Swap ``data`` into the actors in place (shallow copies) and render.
+
+        The camera is kept; the first time it is set to the ``iso`` preset.
+        """
         first = self.design is None
-        self.design = d
-        self.body.copy_from(mesh.shaded_polydata(mesh.body_polydata(d, quality)))
-        self.edges.copy_from(mesh.edges_polydata(d))
-        self.envelope.copy_from(mesh.envelope_polydata(d))
-        self._update_section()
+        self.design = data.design
+        for name in ("body", "edges", "envelope", "section"):
+            getattr(self, name).copy_from(getattr(data, name), deep=False)
         if first:
             self._add()
             self.view("iso")
         self.plotter.render()
 
-    def _update_section(self) -> None:
-        """Outline at `section_z`, or (hidden) half way up the flutes when there is none."""
-        if self.design is not None:
-            d = self.design
-            z = d.flute_end / 2 if self.section_z is None else self.section_z
-            z = float(np.clip(z, d.tip_z, d.shank_end))
-            self.section.copy_from(mesh.section_polydata(d, z))
-
     def set_section(self, z: float | None) -> None:
         """Outline the section at height ``z`` (mm); ``None`` hides it."""
         self.section_z = z
-        self._visible["section"] = z is not None
-        self._update_section()
-        if "section" in self._actors:
-            self._actors["section"].SetVisibility(z is not None)
+        if z is not None and self.design is not None:
+            d = self.design
+            self.section.copy_from(
+                mesh.section_polydata(d, float(np.clip(z, d.tip_z, d.shank_end)))
+            )
+        self.set_visible("section", z is not None)
 
     def set_visible(self, name: str, visible: bool) -> None:
-        """Show or hide ``"edges"`` or ``"envelope"``."""
+        """Show or hide ``"edges"``, ``"envelope"`` or ``"section"``."""
         self._visible[name] = visible
         if name in self._actors:
             self._actors[name].SetVisibility(visible)

@@ -36,7 +36,7 @@ def screenshot(
     scale : int
         Image size factor over ``size``.
     quality : str
-        Mesh quality (`solid.QUALITIES`).
+        Display resolution of the body (`mesh.DISPLAY`).
     parallel : bool
         Parallel projection, the drawing convention of CAD views (default); ``False`` for
         perspective.

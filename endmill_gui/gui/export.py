@@ -1,11 +1,14 @@
-"""Export dialogs and writers: viewport and window images, mesh, edges, plots and their data.
+"""Export writers and their dialogs: viewport and window images, mesh, edges, plots and data.
 
-Every file is written atomically (a temporary file renamed into place), so an interrupted
-export never leaves half a file.
+Every writer takes the path and writes the file atomically (a temporary file renamed into
+place), so an interrupted export never leaves half a file; the dialogs only pick the path and
+the options, so tests call the writers directly.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -92,93 +95,183 @@ class ScreenshotOptions(QDialog):
         form.addRow(buttons)
 
 
+MESH_FILTER = "STL (*.stl);;PLY (*.ply);;OBJ (*.obj);;VTK PolyData (*.vtp);;glTF (*.gltf *.glb)"
+EDGE_FILTER = "CSV points (*.csv);;JSON B-splines (*.json)"
+PLOT_FILTER = "PNG image (*.png);;SVG drawing (*.svg);;CSV data (*.csv)"
+PLOTS = {"section": "section_view", "along_z": "along_z", "versus": "versus"}
+PLOT_LABELS = {
+    "section": "Section",
+    "along_z": "Inertia along z",
+    "versus": "Inertia versus a parameter",
+}
+PLOT_WIDTH = 1600  # pixels of a PNG plot export
+
+
+def save_viewport(w: MainWindow, path, scale: int = 1, transparent: bool = False) -> Path:
+    """The viewport image, ``scale`` (1-4) x its size, PNG (optionally transparent) or JPEG."""
+    if int(scale) != scale or not 1 <= scale <= 4:
+        raise ValueError(f"screenshot scale must be a whole number 1..4, got {scale!r}")
+    return w.export_viewport(path, int(scale), transparent)
+
+
+def save_window(w: MainWindow, path) -> Path:
+    """An image of the whole window (PNG or JPEG), the 3D viewport composited in."""
+    return w.export_window(path)
+
+
+def save_mesh(w: MainWindow, path, quality: str = "full") -> Path:
+    """The closed body mesh (mm) as STL, PLY, OBJ, VTP, glTF or GLB, by suffix."""
+    from ..render import export as render_export
+
+    files.set_last_folder(path)
+    return render_export.mesh(w.controller.design, path, quality)
+
+
+def save_edges(w: MainWindow, path) -> Path:
+    """The cutting edges: CSV points (``tooth, x, y, z`` in mm) or JSON B-splines."""
+    from ..render import export as render_export
+
+    files.set_last_folder(path)
+    return render_export.edges(w.controller.design, path)
+
+
+def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
+    """Header and rows of the data a plot shows, from the last frame (mm and mm⁴).
+
+    ``section``: the section outline ``x_mm, y_mm``; ``along_z``: ``z_mm`` and Ix, Iy, i1, i2
+    and the 80 % rule in mm⁴; ``versus``: the swept value, i1, i2 (empty where invalid), the
+    80 % rule and the `DesignError` message of invalid values.
+    """
+    frame = w.frame
+    if frame is None:
+        raise ValueError("no frame has been computed yet")
+    if key == "section":
+        return ["x_mm", "y_mm"], frame.section.tolist()
+    if key == "along_z":
+        names = ("z", "ix", "iy", "i1", "i2", "approx")
+        header = ["z_mm"] + [f"{n}_mm4" for n in names[1:]]
+        return header, np.column_stack([frame.along_z[n] for n in names]).tolist()
+    if key == "versus":
+        view = w.versus
+        sweep = view.data
+        if sweep is None:
+            raise ValueError("the versus plot has no data yet")
+        rule = view.approx.getData()[1]
+        rows = [
+            [v, "" if not np.isfinite(a) else a, "" if not np.isfinite(b) else b, r, error]
+            for v, a, b, r, error in zip(
+                sweep["values"], sweep["i1"], sweep["i2"], rule, sweep["errors"], strict=True
+            )
+        ]
+        return [sweep["field"], "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"], rows
+    raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
+
+
+def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
+    """One plot (``section``, ``along_z``, ``versus``) as PNG or SVG, or its data as CSV.
+
+    Images include the legend; PNG is `PLOT_WIDTH` pixels wide.
+    """
+    import pyqtgraph.exporters as pgx
+
+    if key not in PLOTS:
+        raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
+    path = Path(path)
+    files.set_last_folder(path)
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        header, rows = plot_table(w, key)
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows([[repr(c) if isinstance(c, float) else c for c in r] for r in rows])
+        return atomic_write_text(path, out.getvalue())
+    scene_item = getattr(w, PLOTS[key]).plot.ci  # the plot and its legend
+    if suffix == ".svg":
+        return atomic_write_text(path, pgx.SVGExporter(scene_item).export(toBytes=True).decode())
+    if suffix not in (".png", ".jpg", ".jpeg"):
+        raise ValueError(f"plot format {suffix or '(none)'!r}: use .png, .svg or .csv")
+    exporter = pgx.ImageExporter(scene_item)
+    exporter.parameters()["width"] = PLOT_WIDTH
+    return save_image(exporter.export(toBytes=True), path)
+
+
+# --- dialogs: they pick a path and options, then call a writer above ----------------------
+def _ask(w: MainWindow, title: str, name: str, filters: str) -> str:
+    start = os.path.join(files.last_folder(), name)
+    path, _ = QFileDialog.getSaveFileName(w, title, start, filters)
+    return path
+
+
+def _done(w: MainWindow, path) -> None:
+    w.statusBar().showMessage(f"Saved {path}", 5000)
+
+
+def _run(w: MainWindow, title: str, write, path) -> None:
+    """Call ``write(path)``; a failure is reported, never raised into Qt."""
+    try:
+        _done(w, write(path))
+    except (OSError, ValueError) as exc:  # DesignError is a ValueError
+        w.report(f"{title} failed", str(exc))
+
+
 def viewport_dialog(w: MainWindow) -> None:
     """Export > Viewport screenshot: options, then a file name."""
     options = ScreenshotOptions(w)
     if not options.exec():
         return
-    start = os.path.join(files.last_folder(), "viewport.png")
-    path, _ = QFileDialog.getSaveFileName(w, "Viewport screenshot", start, IMAGE_FILTER)
+    path = _ask(w, "Viewport screenshot", "viewport.png", IMAGE_FILTER)
     if path:
-        w.export_viewport(path, options.scale.value(), options.transparent.isChecked())
-        w.statusBar().showMessage(f"Saved {path}", 5000)
+        scale, transparent = options.scale.value(), options.transparent.isChecked()
+        _run(w, "Viewport screenshot", lambda p: save_viewport(w, p, scale, transparent), path)
 
 
-def _ask(w: MainWindow, title: str, name: str, filters: str) -> str:
-    start = os.path.join(files.last_folder(), name)
-    path, _ = QFileDialog.getSaveFileName(w, title, start, filters)
+def window_dialog(w: MainWindow) -> None:
+    """Export > Window screenshot."""
+    path = _ask(w, "Window screenshot", "window.png", IMAGE_FILTER)
     if path:
-        files.set_last_folder(path)
-    return path
+        _run(w, "Window screenshot", lambda p: save_window(w, p), path)
 
 
 def mesh_dialog(w: MainWindow) -> None:
     """Export > Mesh: STL, PLY, OBJ, VTP or glTF of the full-quality body."""
-    from ..render import export as render_export
-
-    filters = "STL (*.stl);;PLY (*.ply);;OBJ (*.obj);;VTK PolyData (*.vtp);;glTF (*.gltf *.glb)"
-    path = _ask(w, "Export mesh", "endmill.stl", filters)
+    path = _ask(w, "Export mesh", "endmill.stl", MESH_FILTER)
     if path:
-        render_export.mesh(w.controller.design, path)
-        w.statusBar().showMessage(f"Saved {path}", 5000)
+        _run(w, "Mesh export", lambda p: save_mesh(w, p), path)
 
 
 def edges_dialog(w: MainWindow) -> None:
-    """Export > Cutting edges: CSV or JSON of the edge points."""
-    from ..render import export as render_export
-
-    path = _ask(w, "Export cutting edges", "edges.csv", "CSV (*.csv);;JSON (*.json)")
+    """Export > Cutting edges: CSV points or JSON B-splines."""
+    path = _ask(w, "Export cutting edges", "edges.csv", EDGE_FILTER)
     if path:
-        render_export.edges(w.controller.design, path)
-        w.statusBar().showMessage(f"Saved {path}", 5000)
+        _run(w, "Edge export", lambda p: save_edges(w, p), path)
 
 
-PLOTS = {"section": "section_view", "along_z": "along_z", "versus": "versus"}
+class PlotChoice(QDialog):
+    """Which plot to export."""
 
-
-def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
-    """Save one plot (``section``, ``along_z``, ``versus``) as PNG/SVG, or its data as CSV."""
-    import pyqtgraph.exporters as pgx
-
-    path = Path(path)
-    plot_item = getattr(w, PLOTS[key]).plot.getPlotItem()
-    suffix = path.suffix.lower()
-    if suffix == ".csv":
-        rows = []
-        for curve in plot_item.listDataItems():
-            x, y = curve.getData()
-            if x is None or not curve.isVisible():
-                continue
-            name = curve.name() or "curve"
-            rows += [f"{name},{a!r},{b!r}" for a, b in zip(x, y, strict=True)]
-        return atomic_write_text(path, "series,x,y\n" + "\n".join(rows) + "\n")
-    exporter = pgx.SVGExporter(plot_item) if suffix == ".svg" else pgx.ImageExporter(plot_item)
-    if suffix == ".svg":
-        return atomic_write_text(path, exporter.export(toBytes=True).decode("utf-8"))
-    exporter.parameters()["width"] = 1600
-    return save_image(exporter.export(toBytes=True), path)
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Export plot")
+        form = QFormLayout(self)
+        self.which = QComboBox()
+        for key, label in PLOT_LABELS.items():
+            self.which.addItem(label, key)
+        form.addRow("Plot", self.which)
+        buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+        )
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
 
 
 def plots_dialog(w: MainWindow) -> None:
     """Export > Plots: one plot as PNG/SVG or its data as CSV."""
-    dialog = QDialog(w)
-    dialog.setWindowTitle("Export plot")
-    form = QFormLayout(dialog)
-    which = QComboBox()
-    for key, label in (("section", "Section"), ("along_z", "Inertia along z"),
-                       ("versus", "Inertia versus a parameter")):  # fmt: skip
-        which.addItem(label, key)
-    form.addRow("Plot", which)
-    buttons = QDialogButtonBox(
-        QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
-    )
-    buttons.accepted.connect(dialog.accept)
-    buttons.rejected.connect(dialog.reject)
-    form.addRow(buttons)
-    if not dialog.exec():
+    choice = PlotChoice(w)
+    if not choice.exec():
         return
-    key = which.currentData()
-    path = _ask(w, "Export plot", f"{key}.png", "PNG (*.png);;SVG (*.svg);;CSV data (*.csv)")
+    key = choice.which.currentData()
+    path = _ask(w, "Export plot", f"{key}.png", PLOT_FILTER)
     if path:
-        save_plot(w, key, path)
-        w.statusBar().showMessage(f"Saved {path}", 5000)
+        _run(w, "Plot export", lambda p: save_plot(w, key, p), path)

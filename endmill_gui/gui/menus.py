@@ -6,8 +6,9 @@ import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QFileDialog, QMenu
+from PySide6.QtWidgets import QMenu
 
 from ..model import ToolDesign
 from . import dialogs, export, files
@@ -91,6 +92,7 @@ def build_menus(w: MainWindow) -> WindowActions:
     m = bar.addMenu("&View")
     for dock in w.docks.values():
         m.addAction(dock.toggleViewAction())
+    _action(m, "Reset &layout", lambda: default_layout(w), None, "Every dock back in its place")
     m.addSeparator()
     cam = m.addMenu("&Camera")
     for preset in CAMERA_PRESETS:
@@ -115,19 +117,60 @@ def build_menus(w: MainWindow) -> WindowActions:
 
     m = bar.addMenu("E&xport")
     shot = _action(m, "&Viewport screenshot…", lambda: export.viewport_dialog(w), "Ctrl+Shift+S")
-    _action(m, "&Window screenshot…", lambda: _save_image(w, "Window screenshot", w.export_window),
-            "Ctrl+Shift+W")  # fmt: skip
+    _action(m, "&Window screenshot…", lambda: export.window_dialog(w), "Ctrl+Shift+W")
     _action(m, "&Mesh…", lambda: export.mesh_dialog(w), "Ctrl+Shift+M")
     _action(m, "Cutting &edges…", lambda: export.edges_dialog(w), "Ctrl+Shift+E")
     _action(m, "&Plots…", lambda: export.plots_dialog(w), "Ctrl+Shift+P")
 
     m = bar.addMenu("&Help")
     _action(m, "&Parameter reference", w.parameter_reference, "F1")
+    _action(m, "&Keyboard shortcuts", lambda: dialogs.ShortcutList(bar, w).show(), "Ctrl+/")
     _action(m, "&About", lambda: dialogs.about(w))
 
     actions = WindowActions(w, recent, undo, redo, shot, parallel, envelope)
     actions.refresh_recent()
+    if QSettings().value("window/state") is None:  # first start: size the docks once shown
+        QTimer.singleShot(0, w, lambda: default_layout(w))
     return actions
+
+
+def default_layout(w: MainWindow) -> None:
+    """Dock layout a designer starts from: every dock shown, the viewport the largest.
+
+    Parameters on the left; section over inertia along z on the right; the versus plot and
+    the edge-spline table below the viewport. Sizes follow the window size.
+    """
+    area = Qt.DockWidgetArea
+    places = {
+        "parameters": area.LeftDockWidgetArea,
+        "section": area.RightDockWidgetArea,
+        "along_z": area.RightDockWidgetArea,
+        "versus": area.BottomDockWidgetArea,
+        "spline": area.BottomDockWidgetArea,
+    }
+    docks = w.docks
+    for key, place in places.items():
+        docks[key].setFloating(False)
+        w.addDockWidget(place, docks[key])
+        docks[key].show()
+    w.splitDockWidget(docks["section"], docks["along_z"], Qt.Orientation.Vertical)
+    w.splitDockWidget(docks["versus"], docks["spline"], Qt.Orientation.Horizontal)
+    w.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
+    w.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
+    width, height = max(w.width(), 1200), max(w.height(), 800)
+    side, right = (340 if width >= 1500 else 320), int(0.3 * width)
+    middle = width - side - right
+    horizontal = Qt.Orientation.Horizontal
+    w.resizeDocks([docks["parameters"], docks["section"]], [side, right], horizontal)
+    w.resizeDocks(
+        [docks["versus"], docks["spline"]], [middle // 2, middle - middle // 2], horizontal
+    )
+    w.resizeDocks([docks["versus"]], [int(0.36 * height)], Qt.Orientation.Vertical)
+    w.resizeDocks(
+        [docks["section"], docks["along_z"]],
+        [int(0.52 * height), int(0.48 * height)],
+        Qt.Orientation.Vertical,
+    )
 
 
 def _reset_focused(w: MainWindow) -> None:
@@ -137,10 +180,3 @@ def _reset_focused(w: MainWindow) -> None:
             w.controller.reset_field(name)
             return
     w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
-
-
-def _save_image(w: MainWindow, title: str, save) -> None:
-    start = os.path.join(files.last_folder(), "window.png")
-    path, _ = QFileDialog.getSaveFileName(w, title, start, "PNG (*.png);;JPEG (*.jpg *.jpeg)")
-    if path:
-        save(path)

@@ -7,12 +7,19 @@ The curves cover the fluted part, the neck and the shank; the effective-radius a
 from __future__ import annotations
 
 import pyqtgraph as pg
-from PySide6.QtCore import Signal
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
 from ..rebuild import Frame
 from . import style
 
+# (width, style): equal curves (n >= 3 gives Ix = Iy = i1 = i2) stay distinguishable
+_LINES = {
+    "ix": (5.0, Qt.PenStyle.SolidLine),
+    "iy": (2.0, Qt.PenStyle.DotLine),
+    "i1": (2.0, Qt.PenStyle.SolidLine),
+    "i2": (2.0, Qt.PenStyle.DashLine),
+}
 CURVES = (
     ("ix", "Ix (about x)"),
     ("iy", "Iy (about y)"),
@@ -31,17 +38,22 @@ class AlongZPlot(QWidget):
         super().__init__(parent)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plot = style.plot_widget("Area moment of inertia along z", "z [mm]", "I [mm⁴]")
+        self.plot = style.PlotFrame("Area moment of inertia along z", "z [mm]", "I [mm⁴]")
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
-        item.legend.setOffset((10, 10))
         self.curves = {}
         for key, label in CURVES:
-            width = 2.5 if key in ("i1", "i2") else 1.5
-            self.curves[key] = item.plot(pen=style.pen(key, width), name=label)
-        self.curves["approx"] = item.plot(
-            pen=style.pen("approx", 1.5, dashed=True), name="π(0.8 r)⁴/4 rule of thumb"
-        )
+            width, line = _LINES[key]
+            line_pen = style.pen(key, width, style=line)
+            if key == "ix":  # a wide translucent band under the other three
+                color = line_pen.color()
+                color.setAlpha(110)
+                line_pen.setColor(color)
+            curve = item.plot(pen=line_pen)
+            self.plot.add_legend(curve, label)
+            self.curves[key] = curve
+        self.curves["approx"] = item.plot(pen=style.pen("approx", 1.5, dashed=True))
+        self.plot.add_legend(self.curves["approx"], "π(0.8 r)⁴/4 rule of thumb (ch. 1.4)")
         self.flute_end = pg.InfiniteLine(
             angle=90, pen=style.pen("envelope", 1, dashed=True), label="flute end",
             labelOpts={"position": 0.95, "color": style.COLORS["envelope"]},
@@ -54,8 +66,8 @@ class AlongZPlot(QWidget):
         item.addItem(self.neck_end, ignoreBounds=True)
         self.marker = pg.InfiniteLine(
             angle=90, movable=True, pen=pg.mkPen("#000000", width=2),
-            hoverPen=pg.mkPen(style.COLORS["highlight"], width=3), label="z = {value:.2f}",
-            labelOpts={"position": 0.85, "color": "#000000", "fill": "#ffffffc0"},
+            hoverPen=pg.mkPen(style.COLORS["control"], width=3), label="section z = {value:.2f} mm",
+            labelOpts={"position": 0.75, "color": "#000000", "fill": "#ffffffd0"},
         )  # fmt: skip
         self._quiet = False
         self.marker.sigPositionChanged.connect(self._marker_moved)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF
-from PySide6.QtGui import QBrush, QColor, QPolygonF
+from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
 from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
 
 from ...model import flute
@@ -25,6 +25,13 @@ from . import style
 POINT_NAMES = ("A", "B", "C", "D", "E", "F")
 CONTROL_NAMES = ("P1", "P2", "P3", "P4", "P5", "P6")
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
+
+
+def _overlap(a: tuple, b: tuple) -> float:
+    """Overlap area of two boxes ``(left, top, right, bottom)`` in pixels²."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0.0
 
 
 def _circle(radius: float, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
@@ -38,28 +45,38 @@ class SectionView(QWidget):
     def __init__(self, controller: DesignController, parent: QWidget | None = None):
         super().__init__(parent)
         self.controller = controller
+        self._anchors: dict[str, np.ndarray] = {}
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plot = style.plot_widget("Section at z", "x [mm]", "y [mm]")
-        self.plot.setAspectLocked(True)
+        self.plot = style.PlotFrame("Section at z", "x [mm]", "y [mm]", legend_columns=2)
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
+        item.setAspectLocked(True)
         self.fill = QGraphicsPolygonItem()
         self.fill.setBrush(QBrush(QColor(0, 114, 178, 45)))
         self.fill.setPen(pg.mkPen(None))
         item.addItem(self.fill)
-        self.envelope = item.plot(pen=style.pen("envelope", 1, dashed=True), name="envelope r(z)")
-        self.outline = item.plot(pen=style.pen("section", 2), name="section")
-        self.major = item.plot(pen=style.pen("i1", 1.5), name="major axis")
-        self.minor = item.plot(pen=style.pen("i2", 1.5), name="minor axis")
-        self.control_polygon = item.plot(
-            pen=style.pen("control", 1, dashed=True), name="NURBS control polygon"
-        )
+        self.envelope = item.plot(pen=style.pen("envelope", 1, dashed=True))
+        self.outline = item.plot(pen=style.pen("section", 2))
+        self.major = item.plot(pen=style.pen("i1", 1.5))
+        self.minor = item.plot(pen=style.pen("i2", 1.5))
+        self.control_polygon = item.plot(pen=style.pen("control", 1, dashed=True))
+        for curve, name in (
+            (self.outline, "section"), (self.envelope, "envelope r(z)"),
+            (self.major, "major axis, i1"), (self.minor, "minor axis, i2"),
+            (self.control_polygon, "control polygon"),
+        ):  # fmt: skip
+            self.plot.add_legend(curve, name)
         self.points = pg.ScatterPlotItem(size=7, brush=pg.mkBrush(style.COLORS["points"]))
         item.addItem(self.points)
-        self.point_labels = {}
-        for name in POINT_NAMES:
-            label = pg.TextItem(name, color=style.COLORS["points"], anchor=(0.5, 1.2))
+        label_font = QFont()
+        label_font.setPointSize(style.TICK_POINT_SIZE)
+        label_font.setBold(True)
+        self.point_labels: dict[str, pg.TextItem] = {}
+        for name in POINT_NAMES + CONTROL_NAMES:
+            color = style.COLORS["control" if name in CONTROL_NAMES else "points"]
+            label = pg.TextItem(name, color=color, anchor=(0.5, 0.5))
+            label.setFont(label_font)
             item.addItem(label)
             self.point_labels[name] = label
         self.handles: dict[str, pg.TargetItem] = {}
@@ -70,13 +87,14 @@ class SectionView(QWidget):
                 pen=style.pen("control", 1.5),
                 brush=pg.mkBrush("#ffffffd0"),
                 hoverBrush=pg.mkBrush(style.COLORS["control"]),
-                label=name,
-                labelOpts={"color": style.COLORS["control"], "offset": (8, -8)},
             )
+            movement = "freely" if name in ("P2", "P3") else "along its constraint line"
+            handle.setToolTip(f"{name}: drag to move it {movement}")
             handle.sigPositionChanged.connect(lambda h, n=name: self._handle_moved(n, h))
             handle.sigPositionChangeFinished.connect(self._handle_released)
             item.addItem(handle)
             self.handles[name] = handle
+        item.getViewBox().sigRangeChanged.connect(lambda *_a: self.place_labels())
         self._frame: Frame | None = None
         self._dragging = False
         self._radius: float | None = None
@@ -99,15 +117,16 @@ class SectionView(QWidget):
                 [props.cy - length * s, props.cy + length * s],
             )
         item = self.plot.getPlotItem()
-        item.setTitle(f"Section at z = {frame.z:.2f} mm", size="10pt")
-        legend = item.legend
-        legend.getLabel(self.outline).setText(f"section, area {props.area:.2f} mm²")
-        legend.getLabel(self.major).setText(f"major axis, i1 = {props.i1:.1f} mm⁴")
-        legend.getLabel(self.minor).setText(f"minor axis, i2 = {props.i2:.1f} mm⁴")
+        item.setTitle(f"Section at z = {frame.z:.2f} mm", size=style.TITLE_SIZE)
+        legend = self.plot.legend
+        legend.getLabel(self.outline).setText(f"section, A = {props.area:.2f} mm²")
+        legend.getLabel(self.major).setText(f"major axis i1 = {props.i1:.1f} mm⁴")
+        legend.getLabel(self.minor).setText(f"minor axis i2 = {props.i2:.1f} mm⁴")
+        self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):
             self._radius = radius  # re-frame only when the tool size changes: keep user zoom
-            span = (-1.08 * radius, 1.08 * radius)
+            span = (-1.12 * radius, 1.12 * radius)
             item.getViewBox().setRange(xRange=span, yRange=span, padding=0.02)
 
     def _show_profile(self, frame: Frame) -> None:
@@ -121,14 +140,51 @@ class SectionView(QWidget):
         at = reference_profile_at(frame.design, frame.placement)
         pts = np.array([at[n] for n in POINT_NAMES])
         self.points.setData(pts[:, 0], pts[:, 1])
-        for name in POINT_NAMES:
-            self.point_labels[name].setPos(*at[name])
         polygon = np.array([at[n] for n in _POLYGON_ORDER])
         self.control_polygon.setData(polygon[:, 0], polygon[:, 1])
         for name, handle in self.handles.items():
             handle.blockSignals(True)
             handle.setPos(*at[name])
             handle.blockSignals(False)
+        self._anchors = {name: np.asarray(at[name], dtype=float) for name in self.point_labels}
+        self.place_labels()
+
+    def place_labels(self) -> None:
+        """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.
+
+        Greedy, in screen pixels: for every point the first of eight positions around it
+        (starting away from the gap's centre) that covers no marker and no placed label.
+        """
+        if not self._anchors:
+            return
+        view = self.plot.getPlotItem().getViewBox()
+        px, py = view.viewPixelSize()
+        if not (px > 0 and py > 0):
+            return
+        # 1. anchors in pixels (y down) and the markers' boxes, which labels must avoid
+        names = list(self._anchors)
+        screen = {n: np.array([a[0] / px, -a[1] / py]) for n, a in self._anchors.items()}
+        centre = np.mean(list(screen.values()), axis=0)
+        taken = [(*(p - 6), *(p + 6)) for p in screen.values()]
+        for name in names:
+            p = screen[name]
+            w, h = 9 * len(name) + 4, 15
+            # 2. candidate centres on a ring, the first pointing away from the centre
+            away = math.atan2(*(p - centre)[::-1]) if np.any(p != centre) else 0.0
+            best, best_overlap = None, math.inf
+            for k in (0, 1, -1, 2, -2, 3, -3, 4):
+                angle = away + k * math.pi / 4
+                c = p + np.array([(w / 2 + 7) * math.cos(angle), (h / 2 + 7) * math.sin(angle)])
+                box = (c[0] - w / 2, c[1] - h / 2, c[0] + w / 2, c[1] + h / 2)
+                overlap = sum(_overlap(box, other) for other in taken)
+                if overlap < best_overlap:
+                    best, best_overlap = (c, box), overlap
+                if overlap == 0:
+                    break
+            # 3. place it and reserve its box
+            c, box = best
+            taken.append(box)
+            self.point_labels[name].setPos(c[0] * px, -c[1] * py)
 
     # --- dragging ------------------------------------------------------------------------
     def _handle_moved(self, name: str, handle: pg.TargetItem) -> None:

@@ -7,6 +7,7 @@ side, as in the thesis's Table 2.3, and marks the chosen one.
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QFont
 from PySide6.QtWidgets import (
     QHeaderView,
@@ -24,7 +25,13 @@ METHOD_LABELS = {
     "interpolate": "Interpolation",
     "lsq": "Least squares",
 }
-COLUMNS = ("Method", "Ctrl pts", "Max error [mm]", "Pieces torus/cone")
+COLUMNS = ("Method", "Ctrl pts", "Error [mm]", "Torus/cone")
+HEADER_TIPS = (
+    "Fit method; ▶ marks the one chosen in the Spline conversion group",
+    "Number of B-spline control points",
+    "Maximum distance between the spline and the analytic edge (mm)",
+    "Pieces of the edge on the torus and on the cone",
+)
 
 
 class SplinePanel(QWidget):
@@ -39,13 +46,19 @@ class SplinePanel(QWidget):
         layout.addWidget(self.summary)
         self.table = QTableWidget(len(SPLINE_METHODS), len(COLUMNS))
         self.table.setHorizontalHeaderLabels(list(COLUMNS))
+        for col, tip in enumerate(HEADER_TIPS):
+            self.table.horizontalHeaderItem(col).setToolTip(tip)
         self.table.verticalHeader().setVisible(False)
+        self.table.setWordWrap(False)
+        self.table.setAlternatingRowColors(True)
         header = self.table.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        header.setStretchLastSection(True)
+        self.table.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setMinimumWidth(300)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         layout.addWidget(self.table)
+        layout.addStretch(1)
         self.rows: dict[str, dict] = {}
 
     def show_frame(self, frame: Frame) -> None:
@@ -59,7 +72,7 @@ class SplinePanel(QWidget):
         for row, method in enumerate(SPLINE_METHODS):
             result = frame.splines[method]
             chosen = method == d.spline_method
-            label = METHOD_LABELS[method] + ("  ◀ chosen" if chosen else "")
+            label = ("▶ " if chosen else "   ") + METHOD_LABELS[method]
             if "error" in result:
                 cells = (label, "—", result["error"], "—")
             else:
@@ -67,16 +80,27 @@ class SplinePanel(QWidget):
                 cells = (
                     label,
                     str(result["n_control_points"]),
-                    f"{result['max_error']:.2e}",
+                    f"{result['max_error']:.3g}",
                     f"{torus} / {cone}",
                 )
             for col, text in enumerate(cells):
                 cell = QTableWidgetItem(text)
                 cell.setFont(bold if chosen else QFont())
+                if col:
+                    cell.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
                 if "error" in result:
                     cell.setToolTip(result["error"])
+                elif chosen:
+                    cell.setToolTip("The fit method chosen in the Spline conversion group")
                 self.table.setItem(row, col, cell)
+        self.table.resizeRowsToContents()
+        rows = self.table.verticalHeader().length()
+        header_height = self.table.horizontalHeader().sizeHint().height()
+        scroll = self.table.horizontalScrollBar()
+        extra = scroll.sizeHint().height() if scroll.isVisible() else 0
+        self.table.setFixedHeight(rows + header_height + extra + 2 * self.table.frameWidth())
         self.summary.setText(
             f"Cutting edge of tooth 0 as a B-spline, tolerance ε = {d.spline_tolerance:g} mm"
-            f" (Taylor order {d.taylor_order}). Fewer control points for the same error is better."
+            f" (Taylor order {d.taylor_order}); ▶ marks the chosen method. Fewer control points"
+            " for the same error is better (thesis Table 2.3)."
         )

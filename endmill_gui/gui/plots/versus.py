@@ -2,18 +2,21 @@
 
 By default the flute count 2..8 (the thesis's Table 4.1) as bars, the current design's bar
 highlighted; a combo box picks any other numeric field (the rake angle gives Table 5.1), drawn
-as lines with the current value marked. Invalid sweep values leave a gap and list their reason
-in the tooltip.
+as lines with the current value marked. The 80 % rule of thumb π(0.8·R_K)⁴/4 (ch. 1.4) is
+dashed. Values where the design is invalid show as a grey hatched gap; hovering over one shows
+its `DesignError` message.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Signal
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+from PySide6.QtCore import QPointF, Signal
+from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QToolTip, QVBoxLayout, QWidget
 
-from ...model import ToolDesign
+from ...model import DesignError, ToolDesign
 from ..rebuild import Frame
 from . import style
 
@@ -30,7 +33,7 @@ class VersusPlot(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         row = QHBoxLayout()
-        row.setContentsMargins(6, 2, 6, 0)
+        row.setContentsMargins(6, 4, 6, 0)
         row.addWidget(QLabel("Sweep:"))
         self.combo = QComboBox()
         for name in ToolDesign.numeric_field_names():
@@ -43,19 +46,49 @@ class VersusPlot(QWidget):
         )
         row.addWidget(self.combo, 1)
         layout.addLayout(row)
-        self.plot = style.plot_widget("Inertia versus flutes", "flutes n", "I [mm⁴]")
+        self.plot = style.PlotFrame("Inertia versus flutes", "Flutes n", "I [mm⁴]", 3)
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
-        self.bars_i1 = pg.BarGraphItem(x=[], height=[], width=_BAR_WIDTH, name="i1 (major)")
-        self.bars_i2 = pg.BarGraphItem(x=[], height=[], width=_BAR_WIDTH, name="i2 (minor)")
+        # 1. the current value's band behind everything, invalid values' hatched gaps
+        self.band = pg.BarGraphItem(
+            x=[], height=[], width=0.9, brush=pg.mkBrush(style.COLORS["highlight"] + "80"),
+            pen=pg.mkPen(None),
+        )  # fmt: skip
+        self.invalid = pg.BarGraphItem(
+            x=[], height=[], width=0.9, brush=style.hatch_brush(),
+            pen=pg.mkPen(style.COLORS["invalid"], width=1),
+        )  # fmt: skip
+        item.addItem(self.band)
+        item.addItem(self.invalid)
+        # 2. the data: bars for whole-number fields, lines for the others
+        self.bars_i1 = pg.BarGraphItem(
+            x=[], height=[], width=_BAR_WIDTH, brush=pg.mkBrush(style.COLORS["i1"])
+        )
+        self.bars_i2 = pg.BarGraphItem(
+            x=[], height=[], width=_BAR_WIDTH, brush=pg.mkBrush(style.COLORS["i2"])
+        )
         item.addItem(self.bars_i1)
         item.addItem(self.bars_i2)
-        self.line_i1 = item.plot(pen=style.pen("i1"), symbol="o", symbolSize=5)
-        self.line_i2 = item.plot(pen=style.pen("i2"), symbol="o", symbolSize=5)
+        self.line_i1 = item.plot(
+            pen=style.pen("i1"), symbol="o", symbolSize=6, symbolBrush=style.COLORS["i1"],
+            symbolPen=None,
+        )  # fmt: skip
+        self.line_i2 = item.plot(
+            pen=style.pen("i2"), symbol="o", symbolSize=6, symbolBrush=style.COLORS["i2"],
+            symbolPen=None,
+        )  # fmt: skip
+        self.approx = item.plot(pen=style.pen("approx", 1.5, dashed=True))
         self.current = pg.ScatterPlotItem(
-            size=13, symbol="o", pen=pg.mkPen(style.COLORS["highlight"], width=2.5), brush=None
+            size=14, symbol="o", pen=pg.mkPen(style.COLORS["current"], width=2.5), brush=None
         )
         item.addItem(self.current)
+        # legend samples: the bars' and lines' entries are the same colours
+        self.plot.add_legend(self.line_i1, "i1 (major)")
+        self.plot.add_legend(self.line_i2, "i2 (minor)")
+        self.plot.add_legend(self.approx, "π(0.8 R_K)⁴/4")
+        self.plot.add_legend(self.band, "current design")
+        self.plot.add_legend(self.invalid, "invalid")
+        self.plot.scene().sigMouseMoved.connect(self._hover)
         self.highlight_x: float | None = None
         self.data: dict | None = None
 
@@ -73,51 +106,96 @@ class VersusPlot(QWidget):
         d, name = frame.design, sweep["field"]
         info = ToolDesign.field_info(name)
         x, i1, i2 = sweep["values"], sweep["i1"], sweep["i2"]
+        bad = np.array([bool(e) for e in sweep["errors"]])
         value = getattr(d, name)
         item = self.plot.getPlotItem()
-        unit = f" [{'°' if info.unit == 'deg' else info.unit}]" if info.unit else ""
-        item.setLabel("bottom", f"{info.label} {info.symbol}{unit}".replace("  ", " "))
-        item.setTitle(f"Reference-section inertia versus {info.label.lower()}", size="10pt")
+        unit = f" [{style.unit_text(info.unit)}]" if info.unit else ""
+        x_label = f"{info.label} {info.symbol}{unit}".replace("  ", " ")
+        self.plot.set_labels(x_label, "I [mm⁴]")
+        item.setTitle(f"Inertia at R_K versus {info.label.lower()}", size=style.TITLE_SIZE)
         bars = info.integer
         for thing in (self.bars_i1, self.bars_i2):
             thing.setVisible(bars)
         for thing in (self.line_i1, self.line_i2):
-            thing.setVisible(not bars)
-        self.highlight_x = None
-        if value is not None:
-            self.highlight_x = float(value)
+            thing.setVisible(True)
+        self.highlight_x = None if value is None else float(value)
+        top = 1.15 * np.nanmax(np.concatenate([i1, i2, [1.0]]))
+        spacing = float(np.min(np.diff(x))) if len(x) > 1 else 1.0
         if bars:
             current = np.isclose(x, value) if value is not None else np.zeros(len(x), bool)
+            edge = [pg.mkPen(style.COLORS["current"], width=2.5) if c else pg.mkPen(None)
+                    for c in current]  # fmt: skip
             self.bars_i1.setOpts(
-                x=x - _BAR_WIDTH / 2, height=np.nan_to_num(i1), width=_BAR_WIDTH,
-                brushes=[pg.mkBrush(style.COLORS["i1"] if not c else "#7fd6bc") for c in current],
-                pens=[pg.mkPen(style.COLORS["highlight"], width=3) if c else pg.mkPen(None)
-                      for c in current],
-            )  # fmt: skip
+                x=x - _BAR_WIDTH / 2, height=np.nan_to_num(i1), width=_BAR_WIDTH, pens=edge
+            )
             self.bars_i2.setOpts(
-                x=x + _BAR_WIDTH / 2, height=np.nan_to_num(i2), width=_BAR_WIDTH,
-                brushes=[pg.mkBrush(style.COLORS["i2"] if not c else "#f2a77a") for c in current],
-                pens=[pg.mkPen(style.COLORS["highlight"], width=3) if c else pg.mkPen(None)
-                      for c in current],
-            )  # fmt: skip
+                x=x + _BAR_WIDTH / 2, height=np.nan_to_num(i2), width=_BAR_WIDTH, pens=edge
+            )
+            for line in (self.line_i1, self.line_i2):
+                line.setData([], [])  # bars carry the data; the lines only give legend samples
             self.current.setData([], [])
         else:
             self.line_i1.setData(x, i1, connect="finite")
             self.line_i2.setData(x, i2, connect="finite")
             at = np.interp(value, x, i2) if value is not None else np.nan
             self.current.setData(
-                [value] if value is not None else [], [at] if np.isfinite(at) else []
+                [value] if value is not None and np.isfinite(at) else [],
+                [at] if np.isfinite(at) else [],
             )
-        bad = [f"{v:g}: {e}" for v, e in zip(x, sweep["errors"], strict=True) if e]
-        self.plot.setToolTip("Invalid values:\n" + "\n".join(bad) if bad else "")
-        top = np.nanmax(np.concatenate([i1, i2, [1.0]]))
+        band_x = [] if self.highlight_x is None else [self.highlight_x]
+        band_width = 0.96 if bars else 0.35 * spacing
+        self.band.setOpts(x=band_x, height=[top] * len(band_x), width=band_width)
+        self.invalid.setOpts(
+            x=x[bad], height=np.full(int(bad.sum()), top), width=0.9 * spacing if not bars else 0.9
+        )
+        self.approx.setData(x, _rule_of_thumb(d, name, x), connect="finite")
+        self.plot.setToolTip("")
         if bars:
-            item.setRange(xRange=(x.min() - 0.7, x.max() + 0.7), yRange=(0, 1.3 * top))
+            item.setRange(xRange=(x.min() - 0.7, x.max() + 0.7), yRange=(0, top), padding=0)
         else:
-            item.enableAutoRange()
+            item.setRange(xRange=(x.min() - 0.5 * spacing, x.max() + 0.5 * spacing),
+                          yRange=(0, top), padding=0)  # fmt: skip
+
+    def reason_at(self, x: float) -> str:
+        """What the plot shows at swept value ``x``: the values, or why that design is invalid."""
+        if self.data is None or not len(self.data["values"]):
+            return ""
+        values = self.data["values"]
+        k = int(np.argmin(np.abs(values - x)))
+        spacing = float(np.min(np.diff(values))) if len(values) > 1 else 1.0
+        if abs(values[k] - x) > 0.5 * spacing:
+            return ""
+        if self.data["errors"][k]:
+            return f"{values[k]:g}: invalid design — {self.data['errors'][k]}"
+        return (
+            f"{values[k]:g}: i1 = {self.data['i1'][k]:.1f} mm⁴, i2 = {self.data['i2'][k]:.1f} mm⁴"
+        )
+
+    def _hover(self, pos: QPointF) -> None:
+        view = self.plot.getPlotItem().getViewBox()
+        if not view.sceneBoundingRect().contains(pos):
+            return
+        text = self.reason_at(view.mapSceneToView(pos).x())
+        if text != self.plot.toolTip():
+            self.plot.setToolTip(text)
+            if text:
+                QToolTip.showText(self.plot.mapToGlobal(pos.toPoint()), text, self.plot)
 
     def highlighted_bar(self) -> float | None:
         """x of the highlighted bar (the current value of the swept whole-number field)."""
         if not self.bars_i1.isVisible() or self.data is None:
             return None
         return self.highlight_x
+
+
+def _rule_of_thumb(d: ToolDesign, name: str, values: np.ndarray) -> np.ndarray:
+    """π(0.8·R_K)⁴/4 (mm⁴, thesis ch. 1.4) of ``d`` with ``name`` at each value; NaN if invalid."""
+    info = ToolDesign.field_info(name)
+    out = np.full(len(values), math.nan)
+    for k, v in enumerate(values):
+        try:
+            changed = d.with_changes(**{name: int(v) if info.integer else float(v)})
+        except DesignError:
+            continue
+        out[k] = math.pi * (0.8 * changed.reference_radius) ** 4 / 4
+    return out

@@ -14,8 +14,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from PySide6.QtCore import QBuffer, QByteArray, QIODevice
+from PySide6.QtCore import QBuffer, QByteArray, QIODevice, QRectF
 from PySide6.QtGui import QImage, QPainter
+from PySide6.QtSvg import QSvgGenerator
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -107,11 +108,41 @@ PLOT_LABELS = {
 PLOT_WIDTH = 1600  # pixels of a PNG plot export
 
 
+def matted_image(w: MainWindow, scale: int = 1) -> np.ndarray:
+    """The viewport as (H, W, 4) uint8 with the background transparent.
+
+    An on-screen OpenGL window has no alpha channel, so the scene is drawn twice, on black and
+    on white; a pixel's coverage is ``1 - (white - black) / 255`` and its colour the black
+    shot divided by that coverage (difference matting).
+    """
+    plotter = w.viewport.plotter
+    renderer = plotter.renderer
+    gradient, background = renderer.GetGradientBackground(), renderer.GetBackground()
+    shots = []
+    try:
+        renderer.SetGradientBackground(False)
+        for level in (0.0, 1.0):
+            renderer.SetBackground(level, level, level)
+            plotter.render()
+            shots.append(w.viewport.image(scale)[..., :3].astype(float))
+    finally:
+        renderer.SetBackground(*background)
+        renderer.SetGradientBackground(gradient)
+        plotter.render()
+    black, white = shots
+    alpha = np.clip(1.0 - (white - black).mean(axis=2) / 255.0, 0.0, 1.0)
+    rgb = np.clip(black / np.maximum(alpha, 1e-6)[..., None], 0, 255)
+    return np.dstack([rgb, 255 * alpha]).round().astype(np.uint8)
+
+
 def save_viewport(w: MainWindow, path, scale: int = 1, transparent: bool = False) -> Path:
     """The viewport image, ``scale`` (1-4) x its size, PNG (optionally transparent) or JPEG."""
     if int(scale) != scale or not 1 <= scale <= 4:
         raise ValueError(f"screenshot scale must be a whole number 1..4, got {scale!r}")
-    return w.export_viewport(path, int(scale), transparent)
+    if not transparent:
+        return w.export_viewport(path, int(scale))
+    files.set_last_folder(path)
+    return save_image(image_from_array(matted_image(w, int(scale))), path)
 
 
 def save_window(w: MainWindow, path) -> Path:
@@ -184,16 +215,44 @@ def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
         out = io.StringIO()
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow(header)
-        writer.writerows([[repr(c) if isinstance(c, float) else c for c in r] for r in rows])
+        writer.writerows([[_cell(c) for c in r] for r in rows])
         return atomic_write_text(path, out.getvalue())
-    scene_item = getattr(w, PLOTS[key]).plot.ci  # the plot and its legend
+    frame = getattr(w, PLOTS[key]).plot
     if suffix == ".svg":
-        return atomic_write_text(path, pgx.SVGExporter(scene_item).export(toBytes=True).decode())
+        return atomic_write_bytes(path, svg_bytes(frame))
+    scene_item = frame.ci  # the plot and its legend
     if suffix not in (".png", ".jpg", ".jpeg"):
         raise ValueError(f"plot format {suffix or '(none)'!r}: use .png, .svg or .csv")
     exporter = pgx.ImageExporter(scene_item)
     exporter.parameters()["width"] = PLOT_WIDTH
     return save_image(exporter.export(toBytes=True), path)
+
+
+def _cell(value):
+    """A CSV cell: floats at full precision (``repr``), other values as they are."""
+    return repr(float(value)) if isinstance(value, (float, np.floating)) else value
+
+
+def svg_bytes(frame) -> bytes:
+    """An SVG drawing of a `PlotFrame` (plot and legend) at its size on screen.
+
+    Qt's own SVG painter draws the scene, so every item (hatched bars, markers, labels)
+    comes out as it looks; pyqtgraph's SVG exporter chokes on some of Qt 6's paths.
+    """
+    data = QByteArray()
+    buffer = QBuffer(data)
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    rect = frame.ci.sceneBoundingRect()
+    generator = QSvgGenerator()
+    generator.setOutputDevice(buffer)
+    generator.setSize(rect.size().toSize())
+    generator.setViewBox(QRectF(0, 0, rect.width(), rect.height()))
+    generator.setTitle(frame.getPlotItem().titleLabel.text)
+    painter = QPainter(generator)
+    frame.scene().render(painter, QRectF(0, 0, rect.width(), rect.height()), rect)
+    painter.end()
+    buffer.close()
+    return bytes(data)
 
 
 # --- dialogs: they pick a path and options, then call a writer above ----------------------

@@ -116,7 +116,7 @@ def build_menus(w: MainWindow) -> WindowActions:
     plane.toggled.connect(lambda on: w.viewport.set_visible("section", on))
 
     m = bar.addMenu("E&xport")
-    shot = _action(m, "&Viewport screenshot…", lambda: export.viewport_dialog(w), "Ctrl+Shift+S")
+    shot = _action(m, "&Viewport screenshot…", lambda: export.viewport_dialog(w), "Ctrl+Shift+C")
     _action(m, "&Window screenshot…", lambda: export.window_dialog(w), "Ctrl+Shift+W")
     _action(m, "&Mesh…", lambda: export.mesh_dialog(w), "Ctrl+Shift+M")
     _action(m, "Cutting &edges…", lambda: export.edges_dialog(w), "Ctrl+Shift+E")

@@ -125,12 +125,13 @@ class VersusPlot(QWidget):
             current = np.isclose(x, value) if value is not None else np.zeros(len(x), bool)
             edge = [pg.mkPen(style.COLORS["current"], width=2.5) if c else pg.mkPen(None)
                     for c in current]  # fmt: skip
-            self.bars_i1.setOpts(
-                x=x - _BAR_WIDTH / 2, height=np.nan_to_num(i1), width=_BAR_WIDTH, pens=edge
-            )
-            self.bars_i2.setOpts(
-                x=x + _BAR_WIDTH / 2, height=np.nan_to_num(i2), width=_BAR_WIDTH, pens=edge
-            )
+            for bar, values, offset, key in (
+                (self.bars_i1, i1, -_BAR_WIDTH / 2, "i1"), (self.bars_i2, i2, _BAR_WIDTH / 2, "i2"),
+            ):  # fmt: skip
+                bar.setOpts(
+                    x=x + offset, height=np.nan_to_num(values), width=_BAR_WIDTH, pens=edge,
+                    brushes=[pg.mkBrush(style.COLORS[key])] * len(x),
+                )  # fmt: skip
             for line in (self.line_i1, self.line_i2):
                 line.setData([], [])  # bars carry the data; the lines only give legend samples
             self.current.setData([], [])

@@ -1,0 +1,190 @@
+"""Every Export action on the real window: the writers and the menu actions, files read back."""
+
+import csv
+import json
+import struct
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+import pyvista as pv
+from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QDialog, QFileDialog
+from scipy.integrate import simpson
+
+from endmill_gui.gui import export
+from endmill_gui.model import ToolDesign, section
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.fixture(scope="module")
+def default_volume():
+    """∫ A(z) dz (mm³) of the default design over the whole tool, from the section areas."""
+    d = ToolDesign()
+    z = np.linspace(d.tip_z + 1e-6, d.shank_end, 3001)
+    areas = [section.properties(section.polygon_at(d, zz)).area for zz in z]
+    return simpson(areas, x=z)
+
+
+def _pixels(path):
+    image = QImage(str(path)).convertToFormat(QImage.Format.Format_RGBA8888)
+    arr = np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), image.width(), 4)
+    return arr.copy()
+
+
+def _actions(w):
+    """Menu text (without & and …) -> QAction of the window's Export menu."""
+    menu = next(a.menu() for a in w.menuBar().actions() if a.text() == "E&xport")
+    return {a.text().replace("&", "").rstrip("…"): a for a in menu.actions() if a.text()}
+
+
+def _save_as(monkeypatch, path):
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(path), ""))
+
+
+# --- images ------------------------------------------------------------------------------
+@pytest.mark.parametrize("scale", [1, 3])
+def test_viewport_png_scale_and_transparency(window, tmp_path, scale):
+    w = window
+    view = w.viewport.plotter.interactor
+    path = export.save_viewport(w, tmp_path / "v.png", scale, transparent=True)
+    img = _pixels(path)
+    assert img.shape[:2] == (scale * view.height(), scale * view.width())
+    alpha = img[..., 3]
+    assert (alpha == 0).mean() > 0.2  # background is see-through
+    assert (alpha == 255).mean() > 0.01  # the tool is opaque
+
+
+def test_viewport_jpeg_is_opaque_and_not_blank(window, tmp_path):
+    path = export.save_viewport(window, tmp_path / "v.jpg", 2)
+    assert path.read_bytes()[:2] == b"\xff\xd8"
+    img = _pixels(path)
+    assert img[..., :3].reshape(-1, 3).std(axis=0).max() > 10
+
+
+def test_viewport_scale_out_of_range_is_refused(window, tmp_path):
+    with pytest.raises(ValueError, match="1..4"):
+        export.save_viewport(window, tmp_path / "v.png", 5)
+    assert not (tmp_path / "v.png").exists()
+
+
+def test_window_screenshot_size(window, tmp_path):
+    img = _pixels(export.save_window(window, tmp_path / "w.png"))
+    assert img.shape[1] == window.width()
+    assert img.shape[0] == window.height()
+
+
+# --- meshes ------------------------------------------------------------------------------
+@pytest.mark.parametrize("suffix", [".stl", ".ply", ".obj", ".vtp"])
+def test_mesh_formats_read_back_with_the_tool_volume(window, tmp_path, suffix, default_volume):
+    path = export.save_mesh(window, tmp_path / f"tool{suffix}", quality="preview")
+    mesh = pv.read(path)
+    assert mesh.n_cells > 1000
+    assert mesh.volume == pytest.approx(default_volume, rel=1e-3)
+    assert mesh.bounds[4] == pytest.approx(ToolDesign().tip_z, abs=1e-6)
+
+
+def test_gltf_and_glb_hold_the_whole_mesh(window, tmp_path):
+    doc = json.loads(export.save_mesh(window, tmp_path / "t.gltf", "preview").read_text())
+    position = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"]]
+    triangles = sum(doc["accessors"][p["indices"]]["count"] for p in doc["meshes"][0]["primitives"])
+    ref = pv.read(export.save_mesh(window, tmp_path / "t.stl", "preview"))
+    assert triangles == 3 * ref.n_cells
+    assert position["max"][2] == pytest.approx(ref.bounds[5], abs=1e-4)
+    data = export.save_mesh(window, tmp_path / "t.glb", "preview").read_bytes()
+    magic, version, total = struct.unpack("<4sII", data[:12])
+    assert (magic, version, total) == (b"glTF", 2, len(data))
+
+
+def test_unknown_mesh_suffix_reported_by_the_dialog(window, tmp_path, monkeypatch):
+    _save_as(monkeypatch, tmp_path / "tool.xyz")
+    _actions(window)["Mesh"].trigger()
+    assert "not supported" in window.last_report.text()
+    assert not (tmp_path / "tool.xyz").exists()
+
+
+# --- edges -------------------------------------------------------------------------------
+def test_edges_csv_and_json(window, tmp_path):
+    d = window.controller.design
+    rows = list(csv.reader(export.save_edges(window, tmp_path / "e.csv").open()))
+    assert rows[0] == ["tooth", "x", "y", "z"]
+    teeth = np.array([float(r[0]) for r in rows[1:]])
+    assert sorted(set(teeth)) == list(range(d.flutes))
+    z = np.array([float(r[3]) for r in rows[1:]])
+    assert z.min() == pytest.approx(d.tip_z, abs=1e-9)
+    assert z.max() == pytest.approx(d.flute_end, abs=1e-9)
+    doc = json.loads(export.save_edges(window, tmp_path / "e.json").read_text())
+    assert len(doc["teeth"]) == d.flutes
+    n = doc["n_control_points"]
+    assert len(doc["knots"]) == n + doc["degree"] + 1
+
+
+# --- plots -------------------------------------------------------------------------------
+@pytest.mark.parametrize("key", list(export.PLOTS))
+def test_plot_png_and_svg(window, tmp_path, key):
+    img = _pixels(export.save_plot(window, key, tmp_path / f"{key}.png"))
+    assert img.shape[1] == export.PLOT_WIDTH
+    assert len(np.unique(img[..., :3].reshape(-1, 3), axis=0)) > 20
+    root = ET.parse(export.save_plot(window, key, tmp_path / f"{key}.svg")).getroot()
+    assert root.tag.endswith("svg")
+    text = "".join(root.itertext())
+    assert "mm" in text  # axis labels with units
+
+
+def test_plot_csv_columns_and_rows(window, tmp_path):
+    f = window.frame
+    rows = list(csv.reader(export.save_plot(window, "section", tmp_path / "s.csv").open()))
+    assert rows[0] == ["x_mm", "y_mm"]
+    xy = np.array(rows[1:], dtype=float)
+    assert section.properties(xy).area == pytest.approx(f.properties.area, rel=1e-12)
+
+    rows = list(csv.reader(export.save_plot(window, "along_z", tmp_path / "z.csv").open()))
+    assert rows[0] == ["z_mm", "ix_mm4", "iy_mm4", "i1_mm4", "i2_mm4", "approx_mm4"]
+    table = np.array(rows[1:], dtype=float)
+    assert len(table) == len(f.along_z["z"])
+    # the shank is a full circle: I = π r⁴ / 4
+    r = ToolDesign().reference_radius
+    assert table[-1, 1] == pytest.approx(np.pi * r**4 / 4, rel=1e-3)
+
+    rows = list(csv.reader(export.save_plot(window, "versus", tmp_path / "n.csv").open()))
+    assert rows[0] == ["flutes", "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"]
+    assert [float(r[0]) for r in rows[1:]] == [2, 3, 4, 5, 6, 7, 8]
+    rule = float(rows[1][3])
+    assert rule == pytest.approx(np.pi * (0.8 * r) ** 4 / 4, rel=1e-12)
+
+
+def test_versus_invalid_values_hatched_with_their_message(window, qtbot, settle):
+    w = window
+    w.versus.combo.setCurrentIndex(w.versus.combo.findData("core_radius"))
+    qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == "core_radius")
+    w.controller.set_field("core_radius", 4.5)
+    settle(w)
+    sweep = w.versus.data
+    bad = [v for v, e in zip(sweep["values"], sweep["errors"], strict=True) if e]
+    assert bad, "a sweep around 4.5 mm must reach an invalid core radius"
+    hatched = w.versus.invalid.opts["x"]
+    assert np.allclose(sorted(hatched), sorted(bad))
+    assert "invalid design" in w.versus.reason_at(bad[0])
+    good = next(v for v, e in zip(sweep["values"], sweep["errors"], strict=True) if not e)
+    assert "i1 =" in w.versus.reason_at(good)
+
+
+# --- the menu actions, with the file dialogs answered ------------------------------------
+def test_every_export_action_writes_its_file(window, tmp_path, monkeypatch):
+    w = window
+    actions = _actions(w)
+    monkeypatch.setattr(QDialog, "exec", lambda self: 1)  # option dialogs: OK
+    cases = {
+        "Viewport screenshot": "v.png",
+        "Window screenshot": "w.jpg",
+        "Mesh": "m.stl",
+        "Cutting edges": "e.json",
+        "Plots": "p.svg",
+    }
+    for text, name in cases.items():
+        _save_as(monkeypatch, tmp_path / name)
+        actions[text].trigger()
+        assert (tmp_path / name).stat().st_size > 100, text
+        assert str(tmp_path / name) in w.statusBar().currentMessage()
+    assert set(cases) <= set(actions)

@@ -1,14 +1,28 @@
 """GUI responsiveness under Xvfb: preview frame latency, UI-thread blocking, full rebuild.
 
-Run: ``xvfb-run -a .venv/bin/python benchmarks/bench_gui.py``.
+Run: ``xvfb-run -a .venv/bin/python benchmarks/bench_gui.py`` (default design, 1600x1000
+window). Measures, as medians over repeats:
+
+(a) a slider value change (helix angle, slider held down) -> the updated preview frame painted
+    in the viewport, each step started from an idle window;
+(b) the longest UI-thread block during a 100-step drag (one step every 8 ms, like mouse moves):
+    the largest gap between ticks of a 1 ms QTimer heartbeat;
+(c) the release -> the full frame painted in the viewport, and -> everything shown (plots and
+    the edge-spline table, whose fits come last).
 """
 
 import statistics
+import sys
 import time
 
+PREVIEW_STEPS = 20
+DRAG_STEPS = 100
+DRAG_INTERVAL_MS = 8
+RELEASES = 3
 
-def main(steps: int = 100) -> dict:
-    from PySide6.QtCore import QTimer
+
+def main() -> dict:
+    from PySide6.QtCore import QEventLoop, QTimer
     from PySide6.QtWidgets import QApplication
 
     app = QApplication.instance() or QApplication([])
@@ -18,28 +32,48 @@ def main(steps: int = 100) -> dict:
     w.confirm_discard = lambda: True
     w.resize(1600, 1000)
     w.show()
+    slider = w.panel.editors["helix_angle"].slider
+    shown = []
+    w.viewport.frameShown.connect(shown.append)
 
     def wait(pred, timeout=30.0):
         t = time.perf_counter()
         while not pred() and time.perf_counter() - t < timeout:
             app.processEvents()
-            time.sleep(0.001)
+            time.sleep(0.0005)
 
-    wait(lambda: w.frame is not None and w.frame.quality == "full" and not w.rebuilder.busy)
-    # 1. value change -> updated preview frame on screen
+    def settled():
+        return (
+            not w.rebuilder.busy and w.frame is not None and w.frame.design == w.controller.design
+        )
+
+    def idle():
+        wait(settled)
+        wait(lambda: False, 0.05)  # let queued paints finish
+
+    def painted(quality=None):
+        return lambda: (
+            shown
+            and shown[-1].design == w.controller.design
+            and quality in (None, shown[-1].quality)
+        )
+
+    wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
+
+    # (a) value change -> preview frame painted
     latencies = []
-    slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
-    for k in range(20):
-        shown = []
-        w.viewport.frameShown.connect(shown.append)
+    for k in range(PREVIEW_STEPS):
+        idle()
+        shown.clear()
         t = time.perf_counter()
         slider.setValue(30.0 + 0.5 * (k % 10))
-        wait(lambda s=shown: s and s[-1].design == w.controller.design)
+        wait(painted())
         latencies.append(1000 * (time.perf_counter() - t))
-        w.viewport.frameShown.disconnect(shown.append)
-        wait(lambda: not w.rebuilder.busy)
-    # 2. UI-thread blocking during a 100-step drag (a timer measures event-loop gaps)
+    preview_triangles = len(shown[-1].body.triangles)
+
+    # (b) UI-thread blocking during a drag: heartbeat gaps while a timer moves the slider
+    idle()
     gaps, last = [], [time.perf_counter()]
 
     def tick():
@@ -47,34 +81,64 @@ def main(steps: int = 100) -> dict:
         gaps.append(1000 * (now - last[0]))
         last[0] = now
 
-    timer = QTimer()
-    timer.timeout.connect(tick)
-    timer.start(1)
-    for k in range(steps):
-        slider.setValue(30.0 + 0.1 * k)
+    heartbeat = QTimer()
+    heartbeat.setInterval(1)
+    heartbeat.timeout.connect(tick)
+    loop = QEventLoop()
+    step = [0]
+
+    def move():
+        slider.setValue(30.0 + 0.1 * step[0])
+        step[0] += 1
+        if step[0] == DRAG_STEPS:
+            mover.stop()
+            QTimer.singleShot(300, loop.quit)  # the last frames come in
+
+    mover = QTimer()
+    mover.setInterval(DRAG_INTERVAL_MS)
+    mover.timeout.connect(move)
+    heartbeat.start()
+    last[0] = time.perf_counter()
+    mover.start()
+    loop.exec()
+    heartbeat.stop()
+    drag_frames = len({id(f) for f in shown})
+
+    # (c) release -> full frame painted, -> spline fits shown (helix changes: no cache hit)
+    full_ms, all_ms, compute_ms = [], [], []
+    for k in range(RELEASES):
+        idle()
+        if k:
+            slider.setSliderDown(True)
+            slider.setValue(36.0 + k)
+            wait(painted("preview"))
+            idle()
+        shown.clear()
         t = time.perf_counter()
-        while time.perf_counter() - t < 0.008:  # ~8 ms between mouse events
-            app.processEvents()
-    timer.stop()
-    wait(lambda: not w.rebuilder.busy)
-    # 3. release -> full frame on screen
-    shown = []
-    w.viewport.frameShown.connect(shown.append)
-    t = time.perf_counter()
-    slider.setSliderDown(False)
-    wait(lambda: shown and shown[-1].quality == "full")
-    full_ms = 1000 * (time.perf_counter() - t)
+        slider.setSliderDown(False)
+        wait(painted("full"))
+        full_ms.append(1000 * (time.perf_counter() - t))
+        wait(lambda: settled() and w.frame.splines is not None)
+        all_ms.append(1000 * (time.perf_counter() - t))
+        compute_ms.append(1000 * w.frame.seconds)
+
     result = {
         "preview_latency_median_ms": statistics.median(latencies),
-        "ui_block_max_ms": max(gaps[1:]) if len(gaps) > 1 else float("nan"),
-        "full_rebuild_ms": full_ms,
-        "full_compute_ms": 1000 * shown[-1].seconds,
+        "preview_latency_max_ms": max(latencies),
+        "drag_ui_block_max_ms": max(gaps[1:]),
+        "drag_frames_shown": drag_frames,
+        "release_full_frame_median_ms": statistics.median(full_ms),
+        "release_all_shown_median_ms": statistics.median(all_ms),
+        "full_compute_worker_median_ms": statistics.median(compute_ms),
+        "preview_triangles": preview_triangles,
+        "full_triangles": len(w.frame.body.triangles),
     }
     for key, value in result.items():
-        print(f"{key:28s} {value:8.1f}")
+        print(f"{key:32s} {value:8.1f}")
     w.close()
     return result
 
 
 if __name__ == "__main__":
     main()
+    sys.exit(0)

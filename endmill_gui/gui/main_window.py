@@ -37,6 +37,7 @@ class MainWindow(QMainWindow):
     """Main window; ``frameApplied(Frame)`` after every frame reached the views."""
 
     frameApplied = Signal(object)
+    _framePainted = Signal(object)  # the viewport shows a frame; the plots follow (queued)
 
     def __init__(self, design: ToolDesign | None = None, parent: QWidget | None = None):
         super().__init__(parent)
@@ -94,6 +95,7 @@ class MainWindow(QMainWindow):
         c.draftCleared.connect(self.banner.hide)
         c.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
         self.rebuilder.frameReady.connect(self._apply_frame)
+        self._framePainted.connect(self._apply_plots, Qt.ConnectionType.QueuedConnection)
         self.rebuilder.rebuildFailed.connect(
             lambda msg: self.statusBar().showMessage(f"Rebuild failed: {msg}", 10000)
         )
@@ -159,15 +161,30 @@ class MainWindow(QMainWindow):
         self.request(quality)
 
     def _apply_frame(self, frame: Frame) -> None:
-        # a full frame's second delivery only adds the spline fits: the rest is on screen
-        fits_only = self.frame is not None and frame.scene is self.frame.scene
+        """Draw ``frame`` in the viewport now, in the plots at the next event-loop turn.
+
+        Two turns instead of one keep each UI-thread block short during a drag. A full
+        frame's second delivery only adds its studies (versus plot, spline fits): they are
+        shown at once, so the window is up to date when the rebuilder is no longer busy.
+        """
+        shown = self.viewport.frame
+        if shown is not None and frame.scene is shown.scene:
+            self._apply_plots(frame)
+            return
+        self.viewport.show_frame(frame)
+        self._framePainted.emit(frame)
+
+    def _apply_plots(self, frame: Frame) -> None:
+        if self._closed:
+            return
+        studies_only = self.frame is not None and frame.scene is self.frame.scene
         self.frame = frame
-        if not fits_only:
-            self.viewport.show_frame(frame)
+        if not studies_only:
             self.section_view.show_frame(frame)
             self.along_z.show_frame(frame)
+        if frame.quality == "full":  # previews keep the last full frame's studies
             self.versus.show_frame(frame)
-        self.spline.show_frame(frame)
+            self.spline.show_frame(frame)
         self.rebuild_label.setText(
             f"{frame.quality} rebuild {1000 * frame.seconds:.0f} ms · "
             f"{len(frame.body.points)} points · {len(frame.body.triangles)} triangles"

@@ -1,12 +1,13 @@
 """Regeneration off the UI thread: a `Frame` of everything the views draw, for one design.
 
 `compute_frame` is a pure function of an immutable `ToolDesign` snapshot (plus the section
-height and the swept field), so it runs on a worker thread; it also builds the viewport's
+height), so it runs on a worker thread; it also builds the viewport's
 display PolyData (`render.scene.scene_data`), so the UI thread only swaps data into existing
 actors and curves. `Rebuilder` schedules it: while a slider is dragged it computes `preview`
 frames at most every `PREVIEW_INTERVAL_MS` (the latest request wins, stale ones are dropped);
-after the drag a `full` frame, and then, unless a newer request is waiting, the edge-spline
-fits of that frame (`with_splines`), the slowest and least visible part.
+after the drag a `full` frame, and then, unless a newer request is waiting, the studies of
+that frame (`with_studies`: inertia versus a parameter and the edge-spline fits), the slowest
+part and the one that changes least.
 
 Work whose inputs did not change is skipped: the spline fits are cached by the fields they
 depend on (`SPLINE_FIELDS`), the versus study by every field except the swept one.
@@ -75,10 +76,11 @@ class Frame:
     along_z : dict of str to ndarray
         ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool.
     sweep : dict or None
-        ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``.
+        ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
+        ``None`` until computed (`with_studies`).
     splines : dict of str to dict or None
         Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``;
-        ``None`` until computed (`with_splines`).
+        ``None`` until computed (`with_studies`).
     seconds : float
         Time spent computing the frame.
     """
@@ -199,12 +201,11 @@ def _cached_splines(seen: _Seen) -> dict:
     return out
 
 
-def compute_frame(d: ToolDesign, quality: str, z: float, sweep: SweepSpec, previous=None):
+def compute_frame(d: ToolDesign, quality: str, z: float, previous=None):
     """Build the `Frame` of ``d`` at ``quality``; runs on the worker thread.
 
-    A full frame gets the sweep; its spline fits stay ``None`` (`with_splines` adds them). A
-    preview frame reuses the sweep and fits of ``previous`` (the last frame), which the views
-    keep showing meanwhile.
+    A full frame's studies (sweep, spline fits) stay ``None``: `with_studies` adds them. A
+    preview frame reuses those of ``previous`` (the last frame), which the views keep showing.
     """
     start = time.perf_counter()
     z = min(max(z, d.tip_z), d.shank_end)
@@ -222,20 +223,21 @@ def compute_frame(d: ToolDesign, quality: str, z: float, sweep: SweepSpec, previ
         placement=placement_at(d, z),
         along_z=_along_z(d, quality),
     )
-    if quality == "full":
-        frame.sweep = _sweep(d, sweep)
-    elif previous is not None:
+    if quality == "preview" and previous is not None:
         frame.sweep, frame.splines = previous.sweep, previous.splines
     frame.seconds = time.perf_counter() - start
     return frame
 
 
-def with_splines(frame: Frame) -> Frame:
-    """``frame`` with its edge-spline fits (all `SPLINE_METHODS`); runs on the worker thread."""
+def with_studies(frame: Frame, sweep: SweepSpec) -> Frame:
+    """``frame`` with its versus study over ``sweep`` and its edge-spline fits (worker thread)."""
     start = time.perf_counter()
-    splines = _splines(frame.design)
+    d = frame.design
     return dataclasses.replace(
-        frame, splines=splines, seconds=frame.seconds + time.perf_counter() - start
+        frame,
+        sweep=_sweep(d, sweep),
+        splines=_splines(d),
+        seconds=frame.seconds + time.perf_counter() - start,
     )
 
 
@@ -256,7 +258,7 @@ def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
 
 
 class _Worker(QObject):
-    """Lives on the worker thread; one frame per job: `compute_frame` or `with_splines`."""
+    """Lives on the worker thread; one frame per job: `compute_frame` or `with_studies`."""
 
     done = Signal(object, int)
     failed = Signal(str, int)
@@ -264,7 +266,7 @@ class _Worker(QObject):
     @Slot(object, int)
     def run(self, job, serial):
         try:
-            frame = with_splines(job) if isinstance(job, Frame) else compute_frame(*job)
+            frame = with_studies(*job) if isinstance(job[0], Frame) else compute_frame(*job)
         except Exception as exc:  # reported in the status bar, never lost
             self.failed.emit(f"{type(exc).__name__}: {exc}", serial)
             return
@@ -274,7 +276,7 @@ class _Worker(QObject):
 class Rebuilder(QObject):
     """Schedules `compute_frame` on a worker thread; latest request wins.
 
-    A full frame comes twice: first without its spline fits, then (unless a newer request is
+    A full frame comes twice: first without its studies, then (unless a newer request is
     waiting) the same frame with them; `busy` until the second.
 
     Signals
@@ -300,6 +302,7 @@ class Rebuilder(QObject):
         self._worker.failed.connect(self._failed)
         self._thread.start()
         self._pending: tuple | None = None
+        self._sweep: SweepSpec | None = None  # of the full frame being computed
         self._busy = False
         self._serial = 0
         self._clock = QElapsedTimer()
@@ -329,24 +332,24 @@ class Rebuilder(QObject):
     def _start_pending(self) -> None:
         if self._busy or self._pending is None:
             return
-        d, quality, z, sweep = self._pending
+        d, quality, z, self._sweep = self._pending
         self._pending = None
         self._busy = True
         self._serial += 1
         self._clock.start()
-        self._job.emit((d, quality, z, sweep, self.last), self._serial)
+        self._job.emit((d, quality, z, self.last), self._serial)
 
     def _finished(self, frame: Frame, _serial: int) -> None:
         self.last = frame
-        # the fits run on the worker while the UI thread draws this frame
-        fits = frame.quality == "full" and frame.splines is None and self._pending is None
-        if fits:
+        # the studies run on the worker while the UI thread draws this frame
+        studies = frame.quality == "full" and frame.splines is None and self._pending is None
+        if studies:
             self._serial += 1
-            self._job.emit(frame, self._serial)
+            self._job.emit((frame, self._sweep), self._serial)
         else:
             self._busy = False
         self.frameReady.emit(frame)
-        if not fits:
+        if not studies:
             self._next()
 
     def _failed(self, message: str, _serial: int) -> None:

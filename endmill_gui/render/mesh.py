@@ -13,23 +13,28 @@ EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
 # Display resolutions of the body (`solid.Quality`), coarser than `solid.QUALITIES`, whose
 # meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
-# tool is about 0.1 mm: a polygon tolerance of 0.004-0.01 mm and a chord sag between rings of
-# rho·dpsi²/8 <= 0.003-0.011 mm (rho = 6 mm) stay below a pixel at any zoom a designer uses.
+# tool is about 0.1 mm. Full: polygon tolerance 0.004 mm, chord sag between rings
+# rho·dpsi²/8 <= 0.003 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
+# (while dragging; a software renderer draws it in half the time): 0.02 mm and 0.03 mm.
 DISPLAY = {
-    "preview": solid.Quality(tolerance=0.01, lag_step=0.12, meridian_step=0.12, depth_step=0.04),
+    "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
     "full": solid.Quality(tolerance=0.004, lag_step=0.06, meridian_step=0.06, depth_step=0.02),
 }
 
 
 def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
-    a, b, c = (points[triangles[:, i]] for i in range(3))
-    face = np.cross(b - a, c - a)  # length = twice the area: area weighting
-    corners = triangles.ravel()
-    normals = np.column_stack(
-        [np.bincount(corners, np.repeat(face[:, j], 3), len(points)) for j in range(3)]
-    )
-    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    corner = points.T[:, triangles.T]  # (xyz, corner, T)
+    u, v = corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]
+    face = np.empty_like(u)  # u × v, its length twice the area: area weighting
+    face[0] = u[1] * v[2] - u[2] * v[1]
+    face[1] = u[2] * v[0] - u[0] * v[2]
+    face[2] = u[0] * v[1] - u[1] * v[0]
+    corners = triangles.T.ravel()
+    normals = np.empty((len(points), 3))
+    for j in range(3):
+        normals[:, j] = np.bincount(corners, np.tile(face[j], 3), len(points))
+    length = np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
     return normals / np.where(length > 0, length, 1.0)
 
 

@@ -81,6 +81,8 @@ class SceneData:
     Attributes
     ----------
     design : ToolDesign
+    quality : str
+        Display resolution, ``"preview"`` (while dragging) or ``"full"``.
     mesh : solid.BodyMesh
         The body at display resolution (`mesh.DISPLAY`), closed.
     body : pyvista.PolyData
@@ -92,6 +94,7 @@ class SceneData:
     """
 
     design: ToolDesign
+    quality: str
     mesh: solid.BodyMesh
     body: pv.PolyData
     edges: pv.PolyData
@@ -122,6 +125,7 @@ def scene_data(
     z = float(np.clip(z, d.tip_z, d.shank_end))
     return SceneData(
         design=d,
+        quality=quality,
         mesh=body,
         body=mesh.display_polydata(body),
         edges=mesh.edges_polydata(d, edge_points),
@@ -221,7 +225,8 @@ class ToolScene:
     gradient : bool
         Light vertical gradient background; ``False`` for the plain `BACKGROUND`.
     anti_aliasing : str or None
-        ``"fxaa"`` (cheap, the default), ``"ssaa"`` or ``"msaa"``; ``None`` for none.
+        ``"fxaa"`` (cheap, the default), ``"ssaa"`` or ``"msaa"``; ``None`` for none. Preview
+        frames are drawn without FXAA: in a software renderer it costs as much as the body.
     axes : bool
         An x-y-z axis triad in the lower left corner.
     """
@@ -249,6 +254,7 @@ class ToolScene:
         else:
             plotter.set_background(BACKGROUND)
         self._light()
+        self._fxaa = anti_aliasing == "fxaa"
         if anti_aliasing:
             plotter.enable_anti_aliasing(anti_aliasing)
         if axes:
@@ -300,6 +306,8 @@ class ToolScene:
         self.design = data.design
         for name in ("body", "edges", "envelope", "section"):
             getattr(self, name).copy_from(getattr(data, name), deep=False)
+        if self._fxaa:
+            self.plotter.renderer.SetUseFXAA(data.quality != "preview")
         if first:
             self._add()
             self.view("iso")

@@ -1,4 +1,8 @@
-"""Benchmark: body_mesh of the default design, preview and full (medians of repeated runs)."""
+"""Benchmark: body meshes of the default design (medians of repeated runs).
+
+The model's meshes (`solid.body_mesh`, preview and full) and the display meshes the viewport
+draws (`render.mesh.display_mesh` + `display_polydata`: split by region, with normals).
+"""
 
 from __future__ import annotations
 
@@ -6,21 +10,34 @@ import statistics
 import time
 
 from endmill_gui.model import ToolDesign, solid
+from endmill_gui.render import mesh
+
+
+def _median_ms(build, repeats: int) -> float:
+    build()  # warm the caches that depend only on the topology
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        build()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3
 
 
 def main(repeats: int = 21) -> None:
     d = ToolDesign()
     for quality in ("preview", "full"):
-        solid.body_mesh(d, quality)  # warm the caches that depend only on the topology
-        times = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            mesh = solid.body_mesh(d, quality)
-            times.append(time.perf_counter() - start)
+        body = solid.body_mesh(d, quality)
+        ms = _median_ms(lambda q=quality: solid.body_mesh(d, q), repeats)
         print(
-            f"body_mesh default {quality:8s} median {statistics.median(times) * 1e3:6.2f} ms  "
-            f"{len(mesh.points)} vertices  {len(mesh.triangles)} triangles  "
-            f"{len(mesh.ring_z)} rings"
+            f"body_mesh default {quality:8s} median {ms:6.2f} ms  {len(body.points)} vertices  "
+            f"{len(body.triangles)} triangles  {len(body.ring_z)} rings"
+        )
+    for quality in ("preview", "full"):
+        body = mesh.display_mesh(d, quality)
+        ms = _median_ms(lambda q=quality: mesh.display_polydata(mesh.display_mesh(d, q)), repeats)
+        print(
+            f"display   default {quality:8s} median {ms:6.2f} ms  {len(body.triangles)} triangles"
+            f"  {len(body.ring_z)} rings  (mesh + split + normals)"
         )
 
 

@@ -64,7 +64,7 @@ QUALITIES = {
         tolerance=flute.PROFILE_TOLERANCE, lag_step=0.05, meridian_step=0.06, depth_step=0.015
     ),
     "full": Quality(
-        tolerance=flute.PROFILE_TOLERANCE, lag_step=0.025, meridian_step=0.025, depth_step=0.008
+        tolerance=flute.PROFILE_TOLERANCE, lag_step=0.04, meridian_step=0.04, depth_step=0.012
     ),
 }
 _SAMPLES = 512  # samples of the meridian from which the levels of the fluted part are spaced

@@ -13,12 +13,12 @@ EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
 # Display resolutions of the body (`solid.Quality`), coarser than `solid.QUALITIES`, whose
 # meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
-# tool is about 0.1 mm. Full: polygon tolerance 0.004 mm, chord sag between rings
-# rho·dpsi²/8 <= 0.003 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
+# tool is about 0.1 mm. Full: polygon tolerance 0.006 mm, chord sag between rings
+# rho·dpsi²/8 <= 0.005 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
 # (while dragging; a software renderer draws it in half the time): 0.02 mm and 0.03 mm.
 DISPLAY = {
     "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
-    "full": solid.Quality(tolerance=0.004, lag_step=0.06, meridian_step=0.06, depth_step=0.02),
+    "full": solid.Quality(tolerance=0.006, lag_step=0.08, meridian_step=0.08, depth_step=0.025),
 }
 
 

@@ -179,6 +179,9 @@ class MainWindow(QMainWindow):
             return
         studies_only = self.frame is not None and frame.scene is self.frame.scene
         self.frame = frame
+        smooth = frame.quality == "full"  # previews: no antialiasing, no label placement
+        for plot in (self.section_view.plot, self.along_z.plot, self.versus.plot):
+            plot.set_antialias(smooth)
         if not studies_only:
             self.section_view.show_frame(frame)
             self.along_z.show_frame(frame)

@@ -131,8 +131,11 @@ class SectionView(QWidget):
 
     def _show_profile(self, frame: Frame) -> None:
         visible = frame.placement is not None
-        for thing in (self.points, self.control_polygon, *self.point_labels.values()):
+        labelled = visible and frame.quality == "full"  # placing labels is slow: not per step
+        for thing in (self.points, self.control_polygon):
             thing.setVisible(visible)
+        for label in self.point_labels.values():
+            label.setVisible(labelled)
         for handle in self.handles.values():
             handle.setVisible(visible)
         if not visible:
@@ -147,7 +150,8 @@ class SectionView(QWidget):
             handle.setPos(*at[name])
             handle.blockSignals(False)
         self._anchors = {name: np.asarray(at[name], dtype=float) for name in self.point_labels}
-        self.place_labels()
+        if labelled:
+            self.place_labels()
 
     def place_labels(self) -> None:
         """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.

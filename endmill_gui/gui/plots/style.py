@@ -81,6 +81,7 @@ class PlotFrame(pg.GraphicsLayoutWidget):
         self._legend_columns = legend_columns
         self.addItem(self.legend, row=1, col=0)
         self.setMinimumSize(240, 200)
+        self.antialiased = True
 
     def getPlotItem(self) -> pg.PlotItem:  # noqa: N802 -- the PlotWidget name
         """The plot (axes, curves, view box)."""
@@ -108,6 +109,19 @@ class PlotFrame(pg.GraphicsLayoutWidget):
                 break
         self.ci.layout.setRowFixedHeight(1, legend.layout.preferredHeight() + 4)
         self.ci.setGeometry(self.range)  # the plot may have been wider than the view before
+
+    def set_antialias(self, on: bool) -> None:
+        """Antialias the curves and markers (off while dragging: a software repaint halves)."""
+        if self.antialiased == on:
+            return
+        self.antialiased = on
+        self.setAntialiasing(on)
+        for data in self.item.listDataItems():
+            parts = [data] + [getattr(data, n, None) for n in ("curve", "scatter")]
+            for part in parts:
+                if part is not None:
+                    part.opts["antialias"] = on
+            data.update()
 
     def close(self) -> bool:
         """Close the plot and its scene before Python's teardown reaches their items."""

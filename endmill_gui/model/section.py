@@ -191,9 +191,10 @@ def _green_sums(polygons: np.ndarray) -> tuple:
 
     i.e. the DESIGN.md formulas; all six per-edge products are summed by one matrix product.
     """
-    closed = np.concatenate((polygons, polygons[..., :1, :]), axis=-2)
-    z = closed.view(np.complex128)[..., 0]
-    z0, z1 = z[..., :-1], z[..., 1:]
+    z0 = np.ascontiguousarray(polygons).view(np.complex128)[..., 0]
+    z1 = np.empty_like(z0)  # the next vertex, cyclically (cheaper than closing by concatenate)
+    z1[..., :-1] = z0[..., 1:]
+    z1[..., -1] = z0[..., 0]
     terms = np.empty((6, *z0.shape), dtype=np.complex128)
     w = np.multiply(z0.conj(), z1, out=terms[0])
     s = np.add(z0, z1, out=terms[1])

@@ -184,8 +184,9 @@ class MainWindow(QMainWindow):
             plot.set_antialias(smooth)
         if not studies_only:
             self.section_view.show_frame(frame)
-            self.along_z.show_frame(frame)
-        if frame.quality == "full":  # previews keep the last full frame's studies
+        if smooth:  # previews keep the last full frame's curves along z and studies
+            if not studies_only:
+                self.along_z.show_frame(frame)
             self.versus.show_frame(frame)
             self.spline.show_frame(frame)
         self.rebuild_label.setText(

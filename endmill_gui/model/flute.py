@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import ToolDesign
+from .edges import turned
 from .errors import DesignError
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
@@ -299,11 +300,6 @@ def gap_polyline(
     return pts, labels
 
 
-def _rotation(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s], [s, c]])
-
-
 @functools.lru_cache(maxsize=64)
 def labelled_reference_polygon(
     d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
@@ -311,7 +307,7 @@ def labelled_reference_polygon(
     """`reference_polygon` with the face label of each edge i → i + 1, both read-only."""
     gap, gap_labels = gap_polyline(d, tol, max_edge)
     spacing = 2 * math.pi / d.flutes
-    poly = np.vstack([gap @ _rotation(k * spacing).T for k in range(d.flutes)])
+    poly = np.vstack([turned(gap, k * spacing) for k in range(d.flutes)])
     labels = np.tile(gap_labels, d.flutes)
     if d.hand == "right":
         # mirror y -> -y and reverse the order to stay counter-clockwise from tooth 0's tip;
@@ -448,7 +444,7 @@ def check_profile(d: ToolDesign) -> None:
             ctrl_fields + ("rake_length", "clearance_length", "land_length"),
         )
     for k in _overlapping_gaps(chain, d.flutes):
-        if _segments_cross(chain, chain @ _rotation(k * spacing).T, skip_adjacent=False):
+        if _segments_cross(chain, turned(chain, k * spacing), skip_adjacent=False):
             raise DesignError(
                 f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a "
                 "smaller rake_length or land_length, or move the control points",

@@ -425,8 +425,9 @@ def check_profile(d: ToolDesign) -> None:
     ctrl_fields = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
                    "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
                    "w6", "core_contact_angle", "core_radius")  # fmt: skip
-    # the checks below run on the polyline that `reference_polygon` is made of
-    gap, labels = gap_polyline(d)
+    # the checks below run on the polyline that `reference_polygon` is made of (the same
+    # arguments as there, so that the cache serves both: lru_cache keys on the call's form)
+    gap, labels = gap_polyline(d, PROFILE_TOLERANCE, None)
     chain = np.vstack([gap, points["F"][None]])  # thesis frame, A .. F
     r = np.hypot(*chain[:-1][labels == FLUTE].T)
     if r.min() < r0 * (1 - 1e-6) or r.max() > rk * (1 + 1e-9):

@@ -229,3 +229,11 @@ def test_automatic_control_points_move_continuously(field, lo, hi):
             for name, point in control.items():
                 assert np.linalg.norm(point - previous[name]) < 10 * step * scale, (name, value)
         previous = control
+
+
+def test_validation_and_reference_polygon_share_one_gap_polyline():
+    # a new design's validation builds the gap once; the section must not build it again
+    d = ToolDesign(rake_angle=7.123)
+    before = flute.gap_polyline.cache_info().misses
+    flute.reference_polygon(d)
+    assert flute.gap_polyline.cache_info().misses == before

@@ -33,8 +33,13 @@ ALONG_Z_FIELDS = ("z", *PROPERTY_FIELDS, "zone")
 
 
 def reference_properties(d: ToolDesign) -> SectionProperties:
-    """Properties of the reference section at R_K (`flute.reference_polygon`), tool frame."""
-    return section.properties(flute.reference_polygon(d))
+    """Properties of the reference section at R_K (`flute.reference_polygon`), tool frame.
+
+    Green's theorem over one tooth's share, turned n times (`section.symmetric_properties`):
+    with n >= 3 flutes Ix = Iy and Ixy = 0 exactly.
+    """
+    poly = flute.reference_polygon(d)
+    return section.symmetric_properties(poly[: len(poly) // d.flutes], d.flutes)
 
 
 def rotated(ix, iy, ixy, angle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

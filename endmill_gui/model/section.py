@@ -23,6 +23,7 @@ at once and returns a record array with the same field names.
 
 from __future__ import annotations
 
+import cmath
 import functools
 import math
 from typing import NamedTuple
@@ -31,7 +32,7 @@ import numpy as np
 
 from . import edges, envelope, flute
 from .design import ToolDesign
-from .errors import DesignError
+from .errors import DesignError, check_count
 
 
 def wheel_radius(d: ToolDesign) -> float:
@@ -178,7 +179,16 @@ def _principal(first, second, polar, twice_area, lib) -> tuple:
 
 
 def _green_sums(polygons: np.ndarray) -> tuple:
-    """Edge sums of Green's theorem for closed polygons (..., M, 2), as complex numbers/arrays.
+    """`_edge_sums` of closed polygons (..., M, 2): edge i runs from vertex i to vertex i + 1."""
+    z0 = np.ascontiguousarray(polygons).view(np.complex128)[..., 0]
+    z1 = np.empty_like(z0)  # the next vertex, cyclically (cheaper than closing by concatenate)
+    z1[..., :-1] = z0[..., 1:]
+    z1[..., -1] = z0[..., 0]
+    return _edge_sums(z0, z1)
+
+
+def _edge_sums(z0: np.ndarray, z1: np.ndarray) -> tuple:
+    """Green's theorem summed over the edges z0 → z1 (complex arrays (..., M)).
 
     With z = x + iy, each edge z_i → z_{i+1} and the origin span a triangle of signed area
     c_i/2, c_i = Im w_i, w_i = conj(z_i)·z_{i+1} = (x_i x_{i+1} + y_i y_{i+1}) +
@@ -191,10 +201,6 @@ def _green_sums(polygons: np.ndarray) -> tuple:
 
     i.e. the DESIGN.md formulas; all six per-edge products are summed by one matrix product.
     """
-    z0 = np.ascontiguousarray(polygons).view(np.complex128)[..., 0]
-    z1 = np.empty_like(z0)  # the next vertex, cyclically (cheaper than closing by concatenate)
-    z1[..., :-1] = z0[..., 1:]
-    z1[..., -1] = z0[..., 0]
     terms = np.empty((6, *z0.shape), dtype=np.complex128)
     w = np.multiply(z0.conj(), z1, out=terms[0])
     s = np.add(z0, z1, out=terms[1])
@@ -204,7 +210,7 @@ def _green_sums(polygons: np.ndarray) -> tuple:
     terms[5] = 1.0
     cross = w.imag
     if cross.ndim == 1:
-        sums = (terms @ cross).tolist()
+        sums = terms.dot(cross).tolist()  # dot: no complex copy of cross, unlike @
     else:
         sums = np.matmul(terms[..., None, :], cross[..., None])[..., 0, 0]
     cw, first, square, product, norm, twice_area = sums
@@ -253,15 +259,53 @@ def properties(polygon) -> SectionProperties:
     DesignError
         For a clockwise or degenerate polygon (zero area) or non-finite coordinates.
     """
+    return _properties(polygon, 1)
+
+
+def symmetric_properties(tooth, n: int) -> SectionProperties:
+    """`properties` of the polygon made of ``n`` copies of ``tooth`` turned by 2π/n about the axis.
+
+    Green's theorem runs over one tooth's share of the boundary only; the other teeth's sums
+    follow by turning it (eq. 4.24-4.26, as the thesis does for its element sums): the area
+    and the polar moment add up n times, the first moments (∝ ∫z dA, turned by e^{2πik/n})
+    cancel for n >= 2 and the deviatoric moments (∝ ∫z² dA, turned by e^{4πik/n}) for
+    n >= 3, so such sections come out exactly isotropic with the centroid on the axis.
+
+    Parameters
+    ----------
+    tooth : (M, 2) array_like
+        Vertices in mm, counter-clockwise about the axis, from one tooth's first vertex up to,
+        not including, the next tooth's (e.g. the first M/n vertices of
+        `flute.reference_polygon`).
+    n : int
+        Number of teeth (n = 1: ``tooth`` is the whole polygon).
+
+    Raises
+    ------
+    DesignError
+        As `properties`, and for n < 1.
+    """
+    check_count(n, 1, "n")
+    return _properties(tooth, n)
+
+
+def _properties(polygon, n: int) -> SectionProperties:
+    """`symmetric_properties` without the check of ``n``."""
     poly = _as_polygons(polygon)
     if poly.ndim != 2:
         raise DesignError(f"properties needs one (M, 2) polygon, got {poly.shape}", ())
+    z0 = np.ascontiguousarray(poly).view(np.complex128).ravel()
+    z1 = np.empty_like(z0)  # the next vertex; after the last, the next tooth's first
+    z1[:-1] = z0[1:]
+    z1[-1] = z0[0] * cmath.exp(2j * math.pi / n) if n > 1 else z0[0]
     with np.errstate(all="ignore"):  # non-finite sums are refused below
-        first, second, polar, twice_area = _green_sums(poly)
+        first, second, polar, twice_area = _edge_sums(z0, z1)
     finite = math.isfinite(abs(first) + abs(second) + polar.real + twice_area.real)
     if not (finite and twice_area.real > 0.0):
         _refuse(finite)
-    return SectionProperties(*_principal(first, second, polar, twice_area, math))
+    return SectionProperties(
+        *_principal(n * first * (n == 1), n * second * (n <= 2), n * polar, n * twice_area, math)
+    )
 
 
 def properties_stack(polygons) -> np.recarray:

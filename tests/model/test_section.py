@@ -149,6 +149,38 @@ def test_stack_matches_single():
             assert rec[name][k] == pytest.approx(getattr(one, name), rel=1e-12, abs=1e-12)
 
 
+@pytest.mark.parametrize("n", range(2, 9))
+@pytest.mark.parametrize("hand", ["right", "left"])
+def test_one_tooth_turned_n_times_equals_the_whole_section(n, hand):
+    poly = flute.reference_polygon(ToolDesign(flutes=n, hand=hand))
+    whole = section.properties(poly)
+    got = section.symmetric_properties(poly[: len(poly) // n], n)
+    for name in section.PROPERTY_FIELDS:
+        assert getattr(got, name) == pytest.approx(getattr(whole, name), rel=1e-12, abs=1e-12)
+    if n >= 3:  # exactly isotropic, centroid exactly on the axis
+        assert (got.ixy, got.cx, got.cy, got.angle) == (0.0, 0.0, 0.0, 0.0)
+        assert got.ix == got.iy
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5, 12])
+def test_symmetric_properties_of_a_regular_polygon(n):
+    # three vertices per tooth on a circle of radius 4: the regular 3n-gon, closed form
+    k = 3 * n
+    theta = 2 * math.pi / k
+    tooth = [[4 * math.cos(j * theta), 4 * math.sin(j * theta)] for j in range(3)]
+    got = section.symmetric_properties(tooth, n)
+    assert got.area == pytest.approx(k * 16 * math.sin(theta) / 2, rel=1e-14)
+    ngon = k * 4**4 * math.sin(theta) * (2 + math.cos(theta)) / 24
+    assert (got.ix, got.iy, got.i1, got.i2) == pytest.approx((ngon,) * 4, rel=1e-13)
+    assert abs(got.ixy) < 1e-13 * ngon
+
+
+@pytest.mark.parametrize("n", [0, -1, 2.0, True])
+def test_symmetric_properties_needs_a_tooth_count(n):
+    with pytest.raises(DesignError, match="n must be a whole number"):
+        section.symmetric_properties([[1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], n)
+
+
 def test_bad_polygons_raise():
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     with pytest.raises(DesignError, match="counter-clockwise"):

@@ -26,6 +26,43 @@ def median_ms(func, repeat: int = 30) -> float:
     return 1e3 * statistics.median(times)
 
 
+def per_call_ms(func, calls: int) -> float:
+    """Wall time of one call of ``func()`` in ms, from a batch of ``calls`` calls."""
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        func()
+    return 1e3 * (time.perf_counter() - t0) / calls
+
+
+def green_versus_thesis(design, rounds: int = 9) -> dict[str, tuple[float, float]]:
+    """Median ms per call and median speed-up over the thesis's method at (100, 1000).
+
+    For Green's theorem on the whole reference polygon and on one tooth turned n times
+    (`section.symmetric_properties`, the way the thesis turns its one tooth, eq. 4.24-4.26).
+    Green's theorem takes microseconds, so each round times a batch of calls (a clock read
+    per call would be a tenth of the figure); the rounds alternate between the methods so
+    that all see the same state of a shared machine, and the ratio is taken per round.
+    """
+    poly = flute.reference_polygon(design)
+    tooth = poly[: len(poly) // design.flutes]
+    methods = {
+        "thesis": (lambda: inertia.thesis_differential(design, 100, 1000), 1),
+        "polygon": (lambda: section.properties(poly), 2000),
+        "tooth": (lambda: section.symmetric_properties(tooth, design.flutes), 2000),
+    }
+    times = {name: [] for name in methods}
+    for _ in range(rounds):
+        for name, (func, calls) in methods.items():
+            times[name].append(per_call_ms(func, calls))
+    return {
+        name: (
+            statistics.median(times[name]),
+            statistics.median(t / g for t, g in zip(times["thesis"], times[name], strict=True)),
+        )
+        for name in methods
+    }
+
+
 def clear_caches() -> None:
     """Drop every cached section so that each run builds it again."""
     for cached in (flute.labelled_reference_polygon, flute.gap_polyline, flute.profile):
@@ -75,10 +112,13 @@ def main() -> None:
     ):
         exact = section.properties(flute.reference_polygon(design, tol=1e-5))  # 0.01 µm
         poly = flute.reference_polygon(design)
-        green = section.properties(poly)
-        t_green = median_ms(lambda i, p=poly: section.properties(p), repeat=200)
-        t_thesis = median_ms(lambda i, x=design: inertia.thesis_differential(x, 100, 1000), 7)
-        thesis = inertia.thesis_differential(design, 100, 1000)
+        n = design.flutes
+        results = {
+            "thesis": inertia.thesis_differential(design, 100, 1000),
+            "polygon": section.properties(poly),
+            "tooth": section.symmetric_properties(poly[: len(poly) // n], n),
+        }
+        timing = green_versus_thesis(design)
 
         def error(p, ex=exact):
             return max(abs(p.ix - ex.ix), abs(p.iy - ex.iy), abs(p.ixy - ex.ixy)) / ex.ix
@@ -87,15 +127,15 @@ def main() -> None:
             f"\n{name}: I = {exact.ix:.4f} / {exact.iy:.4f} / {exact.ixy:.4f} mm⁴ "
             "(Ix / Iy / Ixy, exact curve)"
         )
-        print(
-            f"  Green's theorem, {len(poly)}-gon at 1 µm: {1e3 * t_green:8.1f} µs, "
-            f"error {error(green):.2e}"
-        )
-        print(
-            f"  thesis method (100, 1000):     {1e3 * t_thesis:8.1f} µs, "
-            f"error {error(thesis):.2e}   -> Green's {t_thesis / t_green:.0f}x faster"
-        )
-
+        labels = {
+            "thesis": "thesis method (100, 1000)",
+            "polygon": f"Green's theorem, {len(poly)}-gon at 1 µm",
+            "tooth": f"Green's theorem, one tooth x {n}",
+        }
+        for key, label in labels.items():
+            ms, speedup = timing[key]
+            faster = "" if key == "thesis" else f"   -> {speedup:5.0f}x faster"
+            print(f"  {label:34s} {1e3 * ms:8.1f} µs, error {error(results[key]):.2e}{faster}")
     # Table 4.1-like study for the default design
     print(f"\nflute count study, default design (R_K = {d.reference_radius:g} mm):")
     print("   n     Ix mm⁴     Iy mm⁴    Ixy mm⁴     i1 mm⁴     i2 mm⁴   area mm²   0.8-rule mm⁴")

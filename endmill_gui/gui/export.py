@@ -167,7 +167,7 @@ def save_edges(w: MainWindow, path) -> Path:
 
 
 def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
-    """Header and rows of the data a plot shows, from the last frame (mm and mm⁴).
+    """Header and rows of the data a plot shows (mm and mm⁴).
 
     ``section``: the section outline ``x_mm, y_mm``; ``along_z``: ``z_mm`` and Ix, Iy, i1, i2
     and the 80 % rule in mm⁴; ``versus``: the swept value, i1, i2 (empty where invalid), the
@@ -179,9 +179,12 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
     if key == "section":
         return ["x_mm", "y_mm"], frame.section.tolist()
     if key == "along_z":
+        curves = w.along_z.data
+        if curves is None:
+            raise ValueError("the plot along z has no data yet")
         names = ("z", "ix", "iy", "i1", "i2", "approx")
         header = ["z_mm"] + [f"{n}_mm4" for n in names[1:]]
-        return header, np.column_stack([frame.along_z[n] for n in names]).tolist()
+        return header, np.column_stack([curves[n] for n in names]).tolist()
     if key == "versus":
         view = w.versus
         sweep = view.data

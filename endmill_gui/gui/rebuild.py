@@ -29,7 +29,7 @@ from ..model import DesignError, ToolDesign, edge_spline, edges, flute, inertia,
 from ..render.scene import SceneData, scene_data
 
 PREVIEW_INTERVAL_MS = 30
-ALONG_Z_SAMPLES = {"preview": 120, "full": 400}
+ALONG_Z_SAMPLES = 400
 EDGE_SAMPLES = {"preview": 120, "full": 400}
 SPLINE_METHODS = ("taylor", "interpolate", "lsq")
 # what the edge fits read: the envelope, the helix and edge law, and the conversion settings
@@ -73,8 +73,9 @@ class Frame:
     placement : (float, float)
         (scale S, turn ψ in rad) that carry the reference profile to the section at ``z``;
         ``None`` above the fluted part, where control points do not apply.
-    along_z : dict of str to ndarray
-        ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool.
+    along_z : dict of str to ndarray or None
+        ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool;
+        ``None`` on a preview frame (the curves along z follow on the full frame).
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
         ``None`` until computed (`with_studies`).
@@ -94,7 +95,7 @@ class Frame:
     section: np.ndarray
     properties: Any
     placement: tuple[float, float] | None
-    along_z: dict[str, np.ndarray]
+    along_z: dict[str, np.ndarray] | None
     sweep: dict | None = None
     splines: dict | None = None
     seconds: float = 0.0
@@ -129,8 +130,8 @@ def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
     return math.hypot(x, y) / d.reference_radius, math.atan2(y, x)
 
 
-def _along_z(d: ToolDesign, quality: str) -> dict[str, np.ndarray]:
-    z = np.linspace(d.tip_z, d.shank_end, ALONG_Z_SAMPLES[quality])
+def _along_z(d: ToolDesign) -> dict[str, np.ndarray]:
+    z = np.linspace(d.tip_z, d.shank_end, ALONG_Z_SAMPLES)
     z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
     records = inertia.along_z(d, z)
     out = {"z": z}
@@ -221,7 +222,7 @@ def compute_frame(d: ToolDesign, quality: str, z: float, previous=None):
         section=polygon,
         properties=section.properties(polygon),
         placement=placement_at(d, z),
-        along_z=_along_z(d, quality),
+        along_z=_along_z(d) if quality == "full" else None,
     )
     if quality == "preview" and previous is not None:
         frame.sweep, frame.splines = previous.sweep, previous.splines

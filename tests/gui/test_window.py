@@ -7,6 +7,7 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QImage
 
+from endmill_gui.gui import export
 from endmill_gui.model import ToolDesign, edges, envelope
 from endmill_gui.model import section as model_section
 
@@ -98,6 +99,26 @@ def test_core_radius_slider_changes_ix_along_z(window, qtbot, settle):
     xn, yn = np.roll(x, -1), np.roll(y, -1)
     ix_green = np.sum((y**2 + y * yn + yn**2) * (x * yn - xn * y)) / 12
     assert ix[k] == pytest.approx(ix_green, rel=1e-6)
+
+
+def test_curves_along_z_follow_on_release(window, qtbot, settle):
+    ix0 = window.along_z.curves["ix"].getData()[1].copy()
+    slider = window.panel.editors["core_radius"].slider
+    slider.setSliderDown(True)
+    slider.setValue(4.2)
+    qtbot.waitUntil(lambda: window.frame.design.core_radius == pytest.approx(4.2), timeout=10000)
+    # a preview frame: the plot (and its CSV) keep the last full frame's curves
+    assert window.frame.quality == "preview"
+    assert window.frame.along_z is None
+    np.testing.assert_array_equal(window.along_z.curves["ix"].getData()[1], ix0)
+    _, rows = export.plot_table(window, "along_z")
+    np.testing.assert_array_equal(np.array(rows)[:, 1], ix0)
+    slider.setSliderDown(False)
+    f = settle(window)
+    z, ix = window.along_z.curves["ix"].getData()
+    assert len(z) == 400
+    fluted = z < f.design.flute_end
+    assert np.all(ix[fluted][5:] > ix0[fluted][5:])
 
 
 def test_envelope_and_profile_and_neck_sliders(window, qtbot, settle):

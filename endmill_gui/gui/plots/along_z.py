@@ -70,6 +70,7 @@ class AlongZPlot(QWidget):
             labelOpts={"position": 0.75, "color": "#000000", "fill": "#ffffffd0"},
         )  # fmt: skip
         self._quiet = False
+        self.data: dict | None = None  # the curves shown: `Frame.along_z` of the last full frame
         self.marker.sigPositionChanged.connect(self._marker_moved)
         self.marker.sigPositionChangeFinished.connect(
             lambda line: self.zReleased.emit(line.value())
@@ -82,7 +83,7 @@ class AlongZPlot(QWidget):
 
     def show_frame(self, frame: Frame) -> None:
         """Update the curves and the marker from ``frame`` in place."""
-        data = frame.along_z
+        data = self.data = frame.along_z
         for key, curve in self.curves.items():
             curve.setData(data["z"], data[key])
         d = frame.design

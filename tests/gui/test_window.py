@@ -296,3 +296,11 @@ def test_versus_combo_sweeps_rake_angle(window, qtbot):
     assert values.max() == pytest.approx(18.0)
     x, _ = w.versus.line_i2.getData()
     assert len(x) == len(values)
+
+
+def test_spline_table_shows_every_column_at_1400_by_900(window, qtbot):
+    table = window.spline.table
+    qtbot.waitUntil(lambda: table.item(2, 3) is not None, timeout=20000)
+    assert window.size().width() == 1400
+    assert table.horizontalHeader().length() <= table.viewport().width()
+    assert table.verticalHeader().length() <= table.viewport().height()

@@ -54,13 +54,17 @@ class AlongZPlot(QWidget):
             self.curves[key] = curve
         self.curves["approx"] = item.plot(pen=style.pen("approx", 1.5, dashed=True))
         self.plot.add_legend(self.curves["approx"], "π(0.8 r)⁴/4 rule of thumb (ch. 1.4)")
+        # the two lines are close: "flute end" reads left of its line, "shank" right of its
+        # own, both at mid-height, where the curves (low before the neck, high after) are not
         self.flute_end = pg.InfiniteLine(
             angle=90, pen=style.pen("envelope", 1, dashed=True), label="flute end",
-            labelOpts={"position": 0.95, "color": style.COLORS["envelope"]},
+            labelOpts={"position": 0.55, "color": style.COLORS["envelope"],
+                       "anchors": [(1, 0.5), (1, 0.5)]},
         )  # fmt: skip
         self.neck_end = pg.InfiniteLine(
             angle=90, pen=style.pen("envelope", 1, dashed=True), label="shank",
-            labelOpts={"position": 0.85, "color": style.COLORS["envelope"]},
+            labelOpts={"position": 0.55, "color": style.COLORS["envelope"],
+                       "anchors": [(0, 0.5), (0, 0.5)]},
         )  # fmt: skip
         item.addItem(self.flute_end, ignoreBounds=True)
         item.addItem(self.neck_end, ignoreBounds=True)

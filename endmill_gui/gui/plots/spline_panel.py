@@ -55,11 +55,31 @@ class SplinePanel(QWidget):
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         header.setStretchLastSection(True)
         self.table.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
-        self.setMinimumWidth(300)
+        self.table.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self._reserve_width()
         layout.addWidget(self.table)
         layout.addStretch(1)
         self.rows: dict[str, dict] = {}
+
+    def _reserve_width(self) -> None:
+        """Make the table as wide as its widest rows, so that the dock never cuts a column.
+
+        Set before the window's first layout (placeholder rows with the longest method label
+        and numbers), because docks keep their split when a minimum width grows later.
+        """
+        placeholder = ("▶ " + max(METHOD_LABELS.values(), key=len), "88", "0.00000", "88 / 88")
+        for col, text in enumerate(placeholder):
+            self.table.setItem(0, col, QTableWidgetItem(text))
+        bold = QFont()
+        bold.setBold(True)
+        self.table.item(0, 0).setFont(bold)
+        header = self.table.horizontalHeader()
+        header.setStretchLastSection(False)
+        self.table.resizeColumnsToContents()
+        self.table.setMinimumWidth(header.length() + 2 * self.table.frameWidth())
+        header.setStretchLastSection(True)
+        self.table.clearContents()  # empty until the first fits arrive
 
     def show_frame(self, frame: Frame) -> None:
         """Fill the table from ``frame.splines`` (full frames only)."""
@@ -96,9 +116,7 @@ class SplinePanel(QWidget):
         self.table.resizeRowsToContents()
         rows = self.table.verticalHeader().length()
         header_height = self.table.horizontalHeader().sizeHint().height()
-        scroll = self.table.horizontalScrollBar()
-        extra = scroll.sizeHint().height() if scroll.isVisible() else 0
-        self.table.setFixedHeight(rows + header_height + extra + 2 * self.table.frameWidth())
+        self.table.setFixedHeight(rows + header_height + 2 * self.table.frameWidth())
         self.summary.setText(
             f"Cutting edge of tooth 0 as a B-spline, tolerance ε = {d.spline_tolerance:g} mm"
             f" (Taylor order {d.taylor_order}); ▶ marks the chosen method. Fewer control points"

@@ -139,10 +139,10 @@ def save_viewport(w: MainWindow, path, scale: int = 1, transparent: bool = False
     """The viewport image, ``scale`` (1-4) x its size, PNG (optionally transparent) or JPEG."""
     if int(scale) != scale or not 1 <= scale <= 4:
         raise ValueError(f"screenshot scale must be a whole number 1..4, got {scale!r}")
-    if not transparent:
-        return w.export_viewport(path, int(scale))
     files.set_last_folder(path)
-    return save_image(image_from_array(matted_image(w, int(scale))), path)
+    scale = int(scale)
+    pixels = matted_image(w, scale) if transparent else w.viewport.image(scale)
+    return save_image(image_from_array(pixels), path)
 
 
 def save_window(w: MainWindow, path) -> Path:

@@ -284,10 +284,8 @@ class MainWindow(QMainWindow):
 
     # --- exports ------------------------------------------------------------------------
     def export_viewport(self, path, scale: int = 1, transparent: bool = False) -> Path:
-        """Save the viewport image (PNG/JPEG) at ``scale`` x its size."""
-        files.set_last_folder(path)
-        image = export.image_from_array(self.viewport.image(scale, transparent))
-        return export.save_image(image, path)
+        """Save the viewport image (PNG/JPEG) at ``scale`` x its size (`export.save_viewport`)."""
+        return export.save_viewport(self, path, scale, transparent)
 
     def export_window(self, path) -> Path:
         """Save an image of the whole window (the viewport composited in)."""

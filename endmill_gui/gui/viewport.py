@@ -84,11 +84,12 @@ class Viewport(QWidget):
             self.plotter.disable_parallel_projection()
         self.plotter.render()
 
-    def image(self, scale: int = 1, transparent: bool = False) -> np.ndarray:
-        """The viewport image at ``scale`` x its size, (H, W, 3 or 4) uint8."""
-        return self.plotter.screenshot(
-            None, transparent_background=transparent, return_img=True, scale=scale
-        )
+    def image(self, scale: int = 1) -> np.ndarray:
+        """The viewport image at ``scale`` x its size, (H, W, 3) uint8, background included.
+
+        An on-screen window has no alpha channel; `export.matted_image` makes a transparent one.
+        """
+        return self.plotter.screenshot(None, return_img=True, scale=scale)
 
     def close(self) -> bool:
         """Close the plotter and its render window."""

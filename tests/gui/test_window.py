@@ -206,6 +206,10 @@ def test_viewport_screenshot_size_and_scale(window, tmp_path):
     assert (i1.width(), i1.height()) == tuple(size)
     assert (i2.width(), i2.height()) == (2 * size[0], 2 * size[1])
     assert i2.hasAlphaChannel()
+    # the background is transparent (corner), the tool opaque (it covers the centre row somewhere)
+    assert i2.pixelColor(2, 2).alpha() == 0
+    row = [i2.pixelColor(x, i2.height() // 2).alpha() for x in range(0, i2.width(), 4)]
+    assert max(row) == 255
     arr = np.array(w.viewport.image())
     centre = arr[
         arr.shape[0] // 4 : 3 * arr.shape[0] // 4, arr.shape[1] // 3 : 2 * arr.shape[1] // 3

@@ -34,17 +34,16 @@ def per_call_ms(func, calls: int) -> float:
     return 1e3 * (time.perf_counter() - t0) / calls
 
 
-def green_versus_thesis(design, rounds: int = 9) -> dict[str, tuple[float, float]]:
+def green_versus_thesis(design, poly, tooth, rounds: int = 9) -> dict[str, tuple[float, float]]:
     """Median ms per call and median speed-up over the thesis's method at (100, 1000).
 
-    For Green's theorem on the whole reference polygon and on one tooth turned n times
+    For Green's theorem on the whole reference polygon ``poly`` and on its first ``tooth``
+    turned n times
     (`section.symmetric_properties`, the way the thesis turns its one tooth, eq. 4.24-4.26).
     Green's theorem takes microseconds, so each round times a batch of calls (a clock read
     per call would be a tenth of the figure); the rounds alternate between the methods so
     that all see the same state of a shared machine, and the ratio is taken per round.
     """
-    poly = flute.reference_polygon(design)
-    tooth = poly[: len(poly) // design.flutes]
     methods = {
         "thesis": (lambda: inertia.thesis_differential(design, 100, 1000), 1),
         "polygon": (lambda: section.properties(poly), 2000),
@@ -113,12 +112,13 @@ def main() -> None:
         exact = section.properties(flute.reference_polygon(design, tol=1e-5))  # 0.01 µm
         poly = flute.reference_polygon(design)
         n = design.flutes
+        tooth = poly[: len(poly) // n]
         results = {
             "thesis": inertia.thesis_differential(design, 100, 1000),
             "polygon": section.properties(poly),
-            "tooth": section.symmetric_properties(poly[: len(poly) // n], n),
+            "tooth": section.symmetric_properties(tooth, n),
         }
-        timing = green_versus_thesis(design)
+        timing = green_versus_thesis(design, poly, tooth)
 
         def error(p, ex=exact):
             return max(abs(p.ix - ex.ix), abs(p.iy - ex.iy), abs(p.ixy - ex.ixy)) / ex.ix

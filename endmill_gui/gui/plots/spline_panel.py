@@ -57,6 +57,8 @@ class SplinePanel(QWidget):
         self.table.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self._bold = QFont()
+        self._bold.setBold(True)
         self._reserve_width()
         layout.addWidget(self.table)
         layout.addStretch(1)
@@ -71,9 +73,7 @@ class SplinePanel(QWidget):
         placeholder = ("▶ " + max(METHOD_LABELS.values(), key=len), "88", "0.00000", "88 / 88")
         for col, text in enumerate(placeholder):
             self.table.setItem(0, col, QTableWidgetItem(text))
-        bold = QFont()
-        bold.setBold(True)
-        self.table.item(0, 0).setFont(bold)
+        self.table.item(0, 0).setFont(self._bold)
         header = self.table.horizontalHeader()
         header.setStretchLastSection(False)
         self.table.resizeColumnsToContents()
@@ -87,8 +87,6 @@ class SplinePanel(QWidget):
             return
         d = frame.design
         self.rows = frame.splines
-        bold = QFont()
-        bold.setBold(True)
         for row, method in enumerate(SPLINE_METHODS):
             result = frame.splines[method]
             chosen = method == d.spline_method
@@ -105,7 +103,7 @@ class SplinePanel(QWidget):
                 )
             for col, text in enumerate(cells):
                 cell = QTableWidgetItem(text)
-                cell.setFont(bold if chosen else QFont())
+                cell.setFont(self._bold if chosen else QFont())
                 if col:
                     cell.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
                 if "error" in result:

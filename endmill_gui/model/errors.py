@@ -29,3 +29,16 @@ def check_count(value, least: int, what: str) -> None:
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
         raise DesignError(f"{what} must be a whole number >= {least}, got {value!r}", ())
+
+
+def format_number(value, spec: str = "g") -> str:
+    """``value`` formatted with ``spec`` for a message, never as "-0" (e.g. ``-0.0`` → ``"0"``).
+
+    Whole numbers too large for a float keep their leading digits and their digit count.
+    """
+    if isinstance(value, numbers.Integral) and abs(value) >= 10**16:
+        digits = str(abs(value))
+        sign = "-" if value < 0 else ""
+        return f"{sign}{digits[:8]}… ({len(digits)} digits)"
+    text = format(value, spec)
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text

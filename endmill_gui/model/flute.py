@@ -375,8 +375,10 @@ def check_profile(d: ToolDesign) -> None:
     """Raise `DesignError` naming the fields to change if the gap profile cannot be built.
 
     Checks, in order: E and D inside the tool circle, the core below B and D, the flute inside
-    the annulus r0 .. R_K, the gap progressing counter-clockwise without crossing itself, and
-    neighbouring gaps not overlapping.
+    the annulus r0 .. R_K, the gap progressing counter-clockwise without crossing itself,
+    neighbouring gaps not overlapping, and the neck's sections simple (`neck.check`). So every
+    section the body is built from is simple: the fluted ones are similar copies of the
+    reference section, the shank's is a circle.
     """
     points, control, weights, _ = _thesis_profile(d)
     rk, r0 = d.reference_radius, d.core_radius
@@ -451,6 +453,9 @@ def check_profile(d: ToolDesign) -> None:
                 "smaller rake_length or land_length, or move the control points",
                 ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
             )
+    from . import neck  # neck builds on this module's polygons
+
+    neck.check(d)
 
 
 def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:

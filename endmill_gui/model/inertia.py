@@ -2,15 +2,16 @@
 
 - `along_z`: in the fluted part every section is the reference section scaled by S(z) and
   turned by ψ(z), so its moments follow from the reference section's alone (thesis eq. 4.27-4.39:
-  S² for the area, S for the centroid, S⁴ and the rotation law for Ix, Iy, Ixy); in the neck each
-  section is computed (Green's theorem on `section.rings`); on the shank the circle's closed form
-  π r⁴/4 is used, because the shank polygon of `section.rings` keeps the flute's uneven vertex
-  spacing and its area is about 2e-4 low.
+  S² for the area, S for the centroid, S⁴ and the rotation law for Ix, Iy, Ixy); in the neck and
+  on the shank each section is computed (`section.rings_properties`: Green's theorem with the
+  disk's circle arcs exact), so the shank is the exact circle π r⁴/4 and the neck meets it
+  without a jump.
 - `versus`: the reference section while one numeric field varies (Table 4.1 for the flute
   count, Table 5.1 for the rake angle); an infeasible value is reported, not raised.
 - `thesis_differential`: the thesis's own portion A / portion B element sums (eq. 4.1-4.26),
   kept only to compare with Green's theorem.
-- `effective_radius_approximation`: the shop-floor rule I ≈ π(0.8·r)⁴/4 (ch. 1.4).
+- `effective_radius_approximation`: the shop-floor rule I ≈ π(0.8·r)⁴/4 (ch. 1.4) for the
+  fluted part, where it applies.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from scipy.optimize import brentq
 
 from . import edges, envelope, flute, section
 from .design import ToolDesign
-from .errors import DesignError, check_count
+from .errors import DesignError, check_count, format_number
 from .section import PROPERTY_FIELDS, SectionProperties
 
 FLUTED, NECK, SHANK = 0, 1, 2
@@ -81,13 +82,6 @@ def _fluted(ref: SectionProperties, scale: np.ndarray, psi: np.ndarray) -> list[
     ]
 
 
-def _circle(radius: np.ndarray) -> list[np.ndarray]:
-    """`PROPERTY_FIELDS` columns of full circles about the axis (I = π r⁴/4)."""
-    zero = np.zeros_like(radius)
-    moment = math.pi * radius**4 / 4
-    return [math.pi * radius**2, zero, zero, moment, moment, zero, moment, moment, zero]
-
-
 def along_z(d: ToolDesign, z) -> np.recarray:
     """Section properties at each height ``z`` along the whole tool.
 
@@ -102,37 +96,41 @@ def along_z(d: ToolDesign, z) -> np.recarray:
     (K,) numpy.recarray
         Fields ``z`` and `PROPERTY_FIELDS` (as `section.SectionProperties`, tool frame) and
         ``zone`` (`FLUTED`, `NECK` or `SHANK`, names in `ZONE_NAMES`). Fluted part: eq.
-        4.27-4.39 from the reference section; neck: each section by Green's theorem; shank:
-        the exact circle. At a ball tip (S = 0) every property is 0. The neck's moments rise
-        toward the shank's when the shank is at least as wide as the end of the flutes.
+        4.27-4.39 from the reference section; neck and shank: `section.rings_properties`
+        (the shank is the exact circle). At a ball tip (S = 0) every property is 0. The
+        neck's moments rise toward the shank's when the shank is at least as wide as the end
+        of the flutes.
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     if z.ndim != 1:
         raise DesignError(f"z must be a 1-D array of heights, got shape {z.shape}", ())
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
-        raise DesignError(f"z must lie on the tool, {lo:g} .. {hi:g} mm", ())
+        raise DesignError(
+            f"z must lie on the tool, {format_number(lo)} .. {format_number(hi)} mm", ()
+        )
     zone = np.where(z <= d.flute_end, FLUTED, np.where(z < d.neck_end, NECK, SHANK))
     columns = np.empty((len(PROPERTY_FIELDS), z.size))
-    fluted, neck, shank = zone == FLUTED, zone == NECK, zone == SHANK
+    fluted = zone == FLUTED
     if fluted.any():
         zf = z[fluted]
         scale = envelope.radius(d, zf) / d.reference_radius
         columns[:, fluted] = _fluted(reference_properties(d), scale, edges.lag_angle(d, zf))
-    if neck.any():
-        rec = section.properties_stack(section.rings(d, z[neck]))
-        columns[:, neck] = [rec[name] for name in PROPERTY_FIELDS]
-    if shank.any():
-        columns[:, shank] = _circle(np.full(int(shank.sum()), d.shank_radius))
+    if not fluted.all():
+        rec = section.rings_properties(d, z[~fluted])
+        columns[:, ~fluted] = [rec[name] for name in PROPERTY_FIELDS]
     return np.rec.fromarrays([z, *columns, zone.astype(np.int8)], names=ALONG_Z_FIELDS)
 
 
 def effective_radius_approximation(d: ToolDesign, z, factor: float = 0.8) -> np.ndarray:
     """The shop-floor estimate I ≈ π(factor·r(z))⁴/4 (mm⁴) of ch. 1.4, same shape as ``z``.
 
-    r(z) is the envelope radius in the fluted part (`section.outer_radius` beyond it).
+    r(z) is the envelope radius. The rule is about fluted sections: on the neck and the
+    shank (z > L - Ls) the result is NaN.
     """
-    return math.pi * (factor * section.outer_radius(d, z)) ** 4 / 4
+    z = np.asarray(z, dtype=float)
+    rule = math.pi * (factor * envelope.radius(d, np.minimum(z, d.flute_end))) ** 4 / 4
+    return np.where(z <= d.flute_end, rule, np.nan)
 
 
 # --- studies -------------------------------------------------------------------------------

@@ -4,78 +4,32 @@ Three zones along z (all in mm, tool frame):
 
 - fluted part, -R <= z <= L - Ls: the reference section scaled by S(z) = r(z)/R_K and turned
   by ψ(z) (thesis eq. 4.27-4.28 and 4.37);
-- neck, L - Ls < z < L - Ls + run-out: the grinding wheel lifts out of the flute. Its depth
-  falls along the wheel's arc, d(u) = d0 - Rw + sqrt(Rw² - u²) with u the height above the
-  flutes, d0 the flute depth at the end of the flutes and Rw = (l² + d0²) / (2 d0) the wheel
-  radius that makes the run-out length l. Each section point keeps its place within the
-  profile: its depth below the outer circle is scaled by g = d(u)/d0, the outer radius blends
-  linearly from R_L to the shank radius, and its polar angle blends (by 1 - g) toward an
-  angle that grows evenly with arc length within each gap, so that at g = 0 the section is
-  the shank circle. ψ keeps turning at the end-of-flute rate;
+- neck, L - Ls < z < L - Ls + run-out: the grinding wheel lifts out of the flute; the section
+  is the fluted section united with a disk that grows from the core to the outer circle
+  (`neck`, which also proves it simple); ψ keeps turning at the end-of-flute rate;
 - shank: the circle of the shank radius.
 
 Every section of one design has the same vertices in the same order (the mesh sweeps them).
+A similar copy of a simple polygon is simple, so the fluted sections are simple when the
+reference section is (`flute.check_profile`); `neck.check` proves the neck's.
 
 `properties` gives the area, centroid and second moments of a polygon exactly by Green's
 theorem (DESIGN.md); `properties_stack` does the same for many polygons with one vertex count
-at once and returns a record array with the same field names.
+at once and returns a record array with the same field names; `rings_properties` adds the
+exact circle arcs of the neck and shank sections.
 """
 
 from __future__ import annotations
 
 import cmath
-import functools
 import math
 from typing import NamedTuple
 
 import numpy as np
 
-from . import edges, envelope, flute
+from . import edges, flute, neck
 from .design import ToolDesign
-from .errors import DesignError, check_count
-
-
-def wheel_radius(d: ToolDesign) -> float:
-    """Radius Rw = (l² + d0²) / (2 d0) (mm) of the wheel whose arc makes the run-out length l.
-
-    `ToolDesign` keeps l >= d0, so Rw >= d0 and the arc reaches the surface.
-    """
-    depth = d.flute_depth
-    return (d.neck_runout_length**2 + depth**2) / (2 * depth)
-
-
-def depth_fraction(d: ToolDesign, z) -> np.ndarray:
-    """g(z): flute depth relative to its depth at the end of the flutes, 1 .. 0 (neck)."""
-    u = np.clip(np.asarray(z, dtype=float) - d.flute_end, 0.0, d.neck_runout_length)
-    depth, rw = d.flute_depth, wheel_radius(d)
-    return np.clip((depth - rw + np.sqrt(np.maximum(rw**2 - u**2, 0.0))) / depth, 0.0, 1.0)
-
-
-def outer_radius(d: ToolDesign, z) -> np.ndarray:
-    """Radius (mm) of the circle that bounds the section: r(z), then R_L → shank radius."""
-    z = np.asarray(z, dtype=float)
-    blend = np.clip((z - d.flute_end) / d.neck_runout_length, 0.0, 1.0)
-    neck = d.top_radius + (d.shank_radius - d.top_radius) * blend
-    return np.where(z <= d.flute_end, envelope.radius(d, z), neck)
-
-
-@functools.lru_cache(maxsize=32)
-def _polar_reference(d: ToolDesign, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Reference section in polar form: ρ/R_K, angle φ and the even-by-arc-length angle."""
-    poly = flute.reference_polygon(d, tol)
-    rho = np.hypot(poly[:, 0], poly[:, 1]) / d.reference_radius
-    phi = np.unwrap(np.arctan2(poly[:, 1], poly[:, 0]))
-    step = np.linalg.norm(np.diff(poly, axis=0, append=poly[:1]), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(step)[:-1]])
-    per_gap = len(poly) // d.flutes  # every gap has the same vertex count
-    gap = np.arange(len(poly)) // per_gap
-    start = arc[gap * per_gap]
-    length = np.add.reduceat(step, np.arange(0, len(poly), per_gap))
-    spacing = 2 * math.pi / d.flutes
-    even = spacing * (gap + (arc - start) / length[gap])
-    for a in (rho, phi, even):
-        a.setflags(write=False)
-    return rho, phi, even
+from .errors import DesignError, check_count, format_number
 
 
 def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
@@ -89,26 +43,72 @@ def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
     tol : float
         Polygon tolerance of the reference section (mm).
     """
+    return _rings(d, z, tol)[0]
+
+
+def _rings(d: ToolDesign, z, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`rings`, the mask (K, M) of vertices on the neck's disk circle and its radius (K,) mm."""
     z = np.atleast_1d(np.asarray(z, dtype=float))
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
-        raise DesignError(f"z must lie on the tool, {lo:g} .. {hi:g} mm", ())
-    rho, phi, even = _polar_reference(d, tol)
-    g = depth_fraction(d, z)[:, None]
-    radius = outer_radius(d, z)[:, None] * (1.0 - (1.0 - rho[None]) * g)
-    angle = even[None] + g * (phi[None] - even[None])
+        raise DesignError(f"z must lie on the tool, {_range(lo, hi)} mm", ())
+    relative, angle, on_circle = neck.polar_rings(d, z, tol)
+    outer = neck.outer_radius(d, z)
+    radius = outer[:, None] * relative
     angle = angle + edges.lag_angle(d, np.minimum(z, d.neck_end))[:, None]
-    return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
+    ring = np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
+    return ring, on_circle, outer * neck.disk_radius(d, z)
 
 
 def polygon_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
     """The section cut at height ``z`` (mm): (M, 2) in mm, counter-clockwise, not closed.
 
     In the fluted part this is the reference section scaled by S(z) and turned by ψ(z)
-    (eq. 4.37); in the neck the partial flute; on the shank the full circle (module docstring).
-    At a ball tip (z = -R, Rs = 0) the section shrinks to the axis point.
+    (eq. 4.37); in the neck the fluted section united with the growing disk (`neck`); on the
+    shank the full circle. At a ball tip (z = -R, Rs = 0) the section shrinks to the axis
+    point.
     """
     return rings(d, [z], tol)[0]
+
+
+def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.recarray:
+    """`properties_stack` of `rings`, with the neck's and shank's circle arcs taken exactly.
+
+    An edge whose two vertices lie on the disk's circle (radius c·r) stands for the arc
+    between them: the circular segment between chord and arc is added in closed form
+    (sector minus the origin triangle Green's theorem counts). So the shank's section is
+    the exact circle, π r⁴/4, and the neck hands over to it without a jump.
+    """
+    ring, on_circle, radius = _rings(d, z, tol)
+    poly = _as_polygons(ring)
+    with np.errstate(all="ignore"):
+        sums = list(_green_sums(poly))
+    arc = on_circle & np.roll(on_circle, -1, axis=1)
+    if arc.any():
+        z0 = np.ascontiguousarray(poly).view(np.complex128)[..., 0]
+        z1 = np.roll(z0, -1, axis=1)
+        k, i = np.nonzero(arc)
+        a, b, r = z0[k, i], z1[k, i], radius[k]
+        sweep = np.angle(b / a)  # small and positive: the circle runs counter-clockwise
+        ua, ub = a / np.abs(a), b / np.abs(b)
+        sector = (  # 6 ∫z dA, 12 ∫z² dA, 12 ∫|z|² dA, 2A of the sector a → b
+            2 * r**3 * (ub - ua) / 1j,
+            3 * r**4 * (ub**2 - ua**2) / (2j),
+            3 * r**4 * sweep,
+            r**2 * sweep,
+        )
+        triangle = _edge_sums(a[:, None], b[:, None])
+        for j in range(4):
+            np.add.at(sums[j], k, sector[j] - np.asarray(triangle[j]).ravel())
+    finite = all(np.isfinite(v).all() for v in sums)
+    if not (finite and (sums[3].real > 0.0).all()):
+        _refuse(finite)
+    return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)
+
+
+def _range(lo: float, hi: float) -> str:
+    """``"lo .. hi"`` with `format_number` (no "-0")."""
+    return f"{format_number(lo)} .. {format_number(hi)}"
 
 
 # --- section properties (Green's theorem) -----------------------------------------------------

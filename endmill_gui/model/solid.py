@@ -8,8 +8,8 @@ the shank's end:
    meridian angle on the torus (the vertices ride on scaled copies of the meridian, so the
    chord sag is R·Δη²/8) and in lag angle (between two rings a vertex moves on a chord of its
    helix: the interpolated section is the true one scaled by √(1 - 2t(1-t)(1 - cos Δψ)), off by
-   at most ρ·Δψ²/8). The neck adds levels at steps in ψ and in the depth fraction g; the shank
-   is one band of quads up to its end face.
+   at most ρ·Δψ²/8). The neck adds levels at steps in its vertices' motion and in the depth
+   fraction g; the shank is one band of quads up to its end face.
 2. Tip. A flat or bull-nose end has a section of finite size at z = -R: it is triangulated
    (earcut on the reference polygon; the triangulation is scale invariant). A ball or tapered
    ball shrinks to the axis point: the rings start just above the tip and one apex vertex at
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import mapbox_earcut as earcut
 import numpy as np
 
-from . import edges, envelope, flute, section
+from . import edges, envelope, flute, neck, section
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -68,6 +68,7 @@ QUALITIES = {
     ),
 }
 _SAMPLES = 512  # samples of the meridian from which the levels of the fluted part are spaced
+_NECK_SAMPLES = 128  # sample steps from which the neck's levels are spaced
 _TIP_SOFTENING = 0.05  # relative radius below which the tip's rings stop getting denser
 _BALL_FIRST_RING = 0.1  # radius of a ball's first ring relative to R_K
 
@@ -132,21 +133,26 @@ def fluted_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
 def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
     """Ring heights (mm) above the flutes up to the shank, excluding L - Ls itself.
 
-    In the neck a vertex turns with ψ and also slides from its profile angle toward its
-    even-by-arc-length angle as the depth fraction g falls (`section` module): its turn per
-    step is at most |Δψ| + |Δg|·(largest slide), measured against ``lag_step``; the change
-    of g itself is measured against ``depth_step``.
+    In the neck a vertex turns with ψ and also moves onto the growing disk's circle and along
+    it (`neck`), fastest where the circle grazes the flute. The vertices are followed on
+    2·`_NECK_SAMPLES` + 1 sample sections. Per pair of sample steps, three measures against the
+    quality: the largest vertex step as an angle seen from the axis against ``lag_step`` (the
+    slices of quads that slide along a small circle sag like r·Δθ²/8); how far the
+    middle section strays from halfway between its neighbours (the sag of linear
+    interpolation, falling with the square of the step) against the fluted part's chord sag
+    R_K·lag_step²/8; the change of the depth fraction g against ``depth_step``.
     """
-    ends = section.rings(d, [d.flute_end, d.neck_end], quality.tolerance)
-    turned = np.arctan2(ends[..., 1], ends[..., 0])
-    psi_end = edges.lag_angle(d, np.array([d.flute_end, d.neck_end]))
-    slide = np.abs(np.angle(np.exp(1j * (turned[1] - turned[0] - psi_end[1] + psi_end[0]))))
-    z = np.linspace(d.flute_end, d.neck_end, _SAMPLES)
-    dpsi = np.abs(np.diff(edges.lag_angle(d, z)))
-    dg = np.abs(np.diff(section.depth_fraction(d, z)))
-    step = np.maximum((dpsi + dg * slide.max()) / quality.lag_step, dg / quality.depth_step)
-    cost = np.concatenate([[0.0], np.cumsum(step + 1e-12)])
-    levels = _resample(cost, z)
+    z = np.linspace(d.flute_end, d.neck_end, 2 * _NECK_SAMPLES + 1)
+    ring = section.rings(d, z, quality.tolerance)
+    radius = np.linalg.norm(ring[2::2], axis=2)
+    step = (np.linalg.norm(ring[2::2] - ring[:-2:2], axis=2) / radius).max(axis=1)
+    sag = np.linalg.norm(ring[1::2] - (ring[2::2] + ring[:-2:2]) / 2, axis=2).max(axis=1)
+    allowed = d.reference_radius * quality.lag_step**2 / 4
+    dg = np.abs(np.diff(neck.depth_fraction(d, z[::2])))
+    cost = np.maximum.reduce(
+        [step / quality.lag_step, np.sqrt(sag / allowed), dg / quality.depth_step]
+    )
+    levels = _resample(np.concatenate([[0.0], np.cumsum(cost + 1e-12)]), z[::2])
     levels[-1] = d.neck_end
     return levels[1:]
 

@@ -70,7 +70,20 @@ def test_shank_circle_radius_10():
     rec = inertia.along_z(d, [d.neck_end, d.shank_end])
     np.testing.assert_allclose(rec.ix, 7853.9816, rtol=1e-7)
     np.testing.assert_allclose(rec.iy, 7853.9816, rtol=1e-7)
-    assert np.all(rec.ixy == 0.0)
+    assert np.all(np.abs(rec.ixy) < 1e-14 * rec.ix)
+    np.testing.assert_allclose(rec.area, math.pi * 100, rtol=1e-14)
+
+
+def test_neck_hands_over_to_the_shank_circle_without_a_jump():
+    # the neck's last section and the shank's are both the exact circle (arcs taken exactly);
+    # the polygon of the shank's vertices alone is 6.6e-5 .. 3.3e-4 low
+    for d in (ToolDesign(), ToolDesign.preset("thesis-table-4.3"), ToolDesign(flutes=3)):
+        z = d.neck_end
+        rec = inertia.along_z(d, [z - 1e-9 * d.neck_runout_length, z, d.shank_end])
+        exact = math.pi * d.shank_radius**4 / 4
+        np.testing.assert_allclose(rec.ix[1:], exact, rtol=1e-13)
+        np.testing.assert_allclose(rec.area[1:], math.pi * d.shank_radius**2, rtol=1e-13)
+        np.testing.assert_allclose(rec.ix[0], exact, rtol=1e-6)  # continuous: no jump
 
 
 def test_ball_tip_is_zero_not_nan():

@@ -164,5 +164,8 @@ def test_slices_lie_on_the_section(design, quality):
     for z in heights:
         points, area = slice_polyline(mesh, z)
         poly = section.polygon_at(design, z)
-        assert distance_to_polygon(points, poly).max() <= 1e-3 * design.diameter
+        # in the neck the corners where the disk's circle meets the flute slide along the
+        # section; the quads follow them to first order only
+        allowed = 1e-3 if z <= design.flute_end else 2e-3
+        assert distance_to_polygon(points, poly).max() <= allowed * design.diameter
         assert area == pytest.approx(shoelace(poly), rel=5e-3)

@@ -18,6 +18,7 @@ from PySide6.QtWidgets import (
 
 from .. import __version__
 from ..model import ToolDesign
+from ..model.errors import format_range
 
 REFERENCE_COLUMNS = ("Group", "Field", "Label", "Symbol", "Unit", "Range", "Default", "Meaning")
 
@@ -29,7 +30,7 @@ def reference_rows() -> list[tuple[str, ...]]:
     for name in ToolDesign.field_names():
         info = ToolDesign.field_info(name)
         valid = (
-            " | ".join(info.choices) if info.choices else f"{info.minimum:g} .. {info.maximum:g}"
+            " | ".join(info.choices) if info.choices else format_range(info.minimum, info.maximum)
         )
         value = getattr(default, name)
         shown = "auto" if value is None else str(value)

@@ -184,7 +184,8 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
             raise ValueError("the plot along z has no data yet")
         names = ("z", "ix", "iy", "i1", "i2", "approx")
         header = ["z_mm"] + [f"{n}_mm4" for n in names[1:]]
-        return header, np.column_stack([curves[n] for n in names]).tolist()
+        rows = np.column_stack([curves[n] for n in names]).tolist()  # the rule: fluted part only
+        return header, [[v if np.isfinite(v) else "" for v in row] for row in rows]
     if key == "versus":
         view = w.versus
         sweep = view.data

@@ -30,6 +30,7 @@ from superqt.utils import signals_blocked
 
 from ..model import DesignError, FieldInfo, ToolDesign, flute
 from ..model.design import GROUPS
+from ..model.errors import format_range
 from .controller import DesignController
 
 _UNIT_SUFFIX = {"mm": " mm", "deg": " °", "": ""}
@@ -49,7 +50,7 @@ def field_tooltip(name: str, info: FieldInfo) -> str:
     if info.choices:
         valid = "one of " + ", ".join(info.choices)
     else:
-        valid = f"{info.minimum:g} .. {info.maximum:g} {info.unit}".rstrip()
+        valid = format_range(info.minimum, info.maximum, info.unit)
     return f"<b>{info.label}</b> (<code>{name}</code>)<br>{info.tooltip}<br><i>Valid: {valid}</i>"
 
 

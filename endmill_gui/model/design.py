@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
-from .errors import DesignError
+from .errors import DesignError, format_number, format_range
 from .files import atomic_write_text
 
 SCHEMA = "endmill-studio/design"
@@ -421,10 +421,17 @@ class ToolDesign:
 
     @classmethod
     def from_json_text(cls, text: str) -> ToolDesign:
-        """Parse `to_json_text` output; raises `DesignError` on any defect."""
+        """Parse `to_json_text` output; raises `DesignError` on any defect.
+
+        A leading UTF-8 byte-order mark is accepted; a document nested too deeply for the
+        parser (e.g. ``[`` × 100000) or an integer too long to read is refused like any
+        other damaged file.
+        """
         try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
+            doc = json.loads(text.removeprefix("\ufeff"))
+        except RecursionError:
+            raise DesignError("not a valid JSON design file: nested too deeply") from None
+        except ValueError as exc:  # JSONDecodeError, or an integer of over 4300 digits
             raise DesignError(f"not a valid JSON design file: {exc}") from None
         if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
             raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
@@ -474,11 +481,9 @@ def _check_field(name: str, value: Any, info: FieldInfo) -> None:
         raise DesignError(f"{what} must be a whole number, got {value!r}", (name,))
     if not info.minimum <= value <= info.maximum:  # exact for any int, too large for a float
         unit = f" {info.unit}" if info.unit else ""
-        digits = str(value)
-        shown = f"{value:g}" if abs(value) < 1e300 else f"{digits[:8]}… ({len(digits)} digits)"
         raise DesignError(
-            f"{what} = {shown}{unit} is outside its range "
-            f"{info.minimum:g} .. {info.maximum:g}{unit}",
+            f"{what} = {format_number(value)}{unit} is outside its range "
+            f"{format_range(info.minimum, info.maximum, info.unit)}",
             (name,),
         )
 

@@ -42,3 +42,9 @@ def format_number(value, spec: str = "g") -> str:
         return f"{sign}{digits[:8]}… ({len(digits)} digits)"
     text = format(value, spec)
     return text[1:] if text.startswith("-") and float(text) == 0.0 else text
+
+
+def format_range(lo, hi, unit: str = "") -> str:
+    """``"lo .. hi unit"`` for a message, both ends by `format_number` (no "-0")."""
+    text = f"{format_number(lo)} .. {format_number(hi)}"
+    return f"{text} {unit}" if unit else text

@@ -25,7 +25,7 @@ from scipy.optimize import brentq
 
 from . import edges, envelope, flute, section
 from .design import ToolDesign
-from .errors import DesignError, check_count, format_number
+from .errors import DesignError, check_count, format_range
 from .section import PROPERTY_FIELDS, SectionProperties
 
 FLUTED, NECK, SHANK = 0, 1, 2
@@ -107,7 +107,7 @@ def along_z(d: ToolDesign, z) -> np.recarray:
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
         raise DesignError(
-            f"z must lie on the tool, {format_number(lo)} .. {format_number(hi)} mm", ()
+            f"z must lie on the tool, {format_range(lo, hi, 'mm')}", ()
         )
     zone = np.where(z <= d.flute_end, FLUTED, np.where(z < d.neck_end, NECK, SHANK))
     columns = np.empty((len(PROPERTY_FIELDS), z.size))

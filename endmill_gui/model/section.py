@@ -29,7 +29,7 @@ import numpy as np
 
 from . import edges, flute, neck
 from .design import ToolDesign
-from .errors import DesignError, check_count, format_number
+from .errors import DesignError, check_count, format_range
 
 
 def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
@@ -51,7 +51,7 @@ def _rings(d: ToolDesign, z, tol: float) -> tuple[np.ndarray, np.ndarray, np.nda
     z = np.atleast_1d(np.asarray(z, dtype=float))
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
-        raise DesignError(f"z must lie on the tool, {_range(lo, hi)} mm", ())
+        raise DesignError(f"z must lie on the tool, {format_range(lo, hi, 'mm')}", ())
     relative, angle, on_circle = neck.polar_rings(d, z, tol)
     outer = neck.outer_radius(d, z)
     radius = outer[:, None] * relative
@@ -104,11 +104,6 @@ def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     if not (finite and (sums[3].real > 0.0).all()):
         _refuse(finite)
     return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)
-
-
-def _range(lo: float, hi: float) -> str:
-    """``"lo .. hi"`` with `format_number` (no "-0")."""
-    return f"{format_number(lo)} .. {format_number(hi)}"
 
 
 # --- section properties (Green's theorem) -----------------------------------------------------

@@ -141,11 +141,15 @@ def test_plot_csv_columns_and_rows(window, tmp_path):
 
     rows = list(csv.reader(export.save_plot(window, "along_z", tmp_path / "z.csv").open()))
     assert rows[0] == ["z_mm", "ix_mm4", "iy_mm4", "i1_mm4", "i2_mm4", "approx_mm4"]
-    table = np.array(rows[1:], dtype=float)
+    table = np.array([[float(v) if v else np.nan for v in row] for row in rows[1:]])
     assert len(table) == len(f.along_z["z"])
-    # the shank is a full circle: I = π r⁴ / 4
-    r = ToolDesign().reference_radius
-    assert table[-1, 1] == pytest.approx(np.pi * r**4 / 4, rel=1e-3)
+    # the shank is a full circle: I = π r⁴ / 4, exactly
+    r = ToolDesign().shank_radius
+    assert table[-1, 1] == pytest.approx(np.pi * r**4 / 4, rel=1e-12)
+    # the 80 % rule only where it applies: the fluted part, empty over neck and shank
+    fluted = table[:, 0] <= ToolDesign().flute_end
+    assert np.isfinite(table[fluted, 5]).all()
+    assert not np.isfinite(table[~fluted, 5]).any()
 
     rows = list(csv.reader(export.save_plot(window, "versus", tmp_path / "n.csv").open()))
     assert rows[0] == ["flutes", "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"]

@@ -1,7 +1,8 @@
 """Inertia along z: Ix, Iy, i1, i2 over the whole tool, with the 80 % rule of thumb.
 
 The curves cover the fluted part, the neck and the shank; the effective-radius approximation
-(thesis ch. 1.4) is dashed; a draggable marker sets the section height.
+(thesis ch. 1.4) is dashed over the fluted part only, where it applies (it is NaN beyond,
+`inertia.effective_radius_approximation`); a draggable marker sets the section height.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ class AlongZPlot(QWidget):
             self.plot.add_legend(curve, label)
             self.curves[key] = curve
         self.curves["approx"] = item.plot(pen=style.pen("approx", 1.5, dashed=True))
-        self.plot.add_legend(self.curves["approx"], "π(0.8 r)⁴/4 rule of thumb (ch. 1.4)")
+        self.plot.add_legend(self.curves["approx"], "π(0.8 r)⁴/4 rule of thumb (ch. 1.4), fluted part")
         # the two lines are close: "flute end" reads left of its line, "shank" right of its
         # own, both at mid-height, where the curves (low before the neck, high after) are not
         self.flute_end = pg.InfiniteLine(
@@ -89,7 +90,7 @@ class AlongZPlot(QWidget):
         """Update the curves and the marker from ``frame`` in place."""
         data = self.data = frame.along_z
         for key, curve in self.curves.items():
-            curve.setData(data["z"], data[key])
+            curve.setData(data["z"], data[key], connect="finite")
         d = frame.design
         self.marker.setBounds((d.tip_z, d.shank_end))
         self.set_marker(frame.z)

@@ -54,7 +54,8 @@ class AlongZPlot(QWidget):
             self.plot.add_legend(curve, label)
             self.curves[key] = curve
         self.curves["approx"] = item.plot(pen=style.pen("approx", 1.5, dashed=True))
-        self.plot.add_legend(self.curves["approx"], "π(0.8 r)⁴/4 rule of thumb (ch. 1.4), fluted part")
+        rule = "π(0.8 r)⁴/4 rule of thumb (ch. 1.4), fluted part"
+        self.plot.add_legend(self.curves["approx"], rule)
         # the two lines are close: "flute end" reads left of its line, "shank" right of its
         # own, both at mid-height, where the curves (low before the neck, high after) are not
         self.flute_end = pg.InfiniteLine(

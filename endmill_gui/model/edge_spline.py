@@ -25,10 +25,13 @@ Parameter: u is normalised meridian arc length, the spacing `edges.edge_z` uses 
 ``taylor`` and ``interpolate``; ``lsq`` starts from it and corrects it). The torus/cone
 tangency sits at u_t = R·(π/2 - α) / (R·(π/2 - α) + L / cos α).
 
-Error: `EdgeSplineFit.max_error` is the largest distance from 10,000 analytic edge points
-(evenly spaced in u) to the spline curve. Each distance is the smaller of |S(u_i) - H_i| and
-|S(u_i') - H_i| after one Gauss-Newton step u_i' toward the closest point, so it is the true
-distance to within the step's convergence and never less than it.
+Error: `EdgeSplineFit.max_error` is the two-sided (Hausdorff) distance between spline and
+edge, the larger of two one-sided ones: from 10,000 analytic edge points (evenly spaced in u)
+to the spline curve, each the smaller of |S(u_i) - H_i| and |S(u_i') - H_i| after one
+Gauss-Newton step u_i' toward the closest point (the true distance to within the step's
+convergence, never less); and from 10,000 spline points S(u_i) to the polyline of the
+analytic points (its chords sag below 1e-9 mm for these edges). A spline that meets ε on the
+edge points but strays between them or overshoots the edge's ends does not pass.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from functools import partial
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
 from scipy.optimize import brentq
+from scipy.spatial import cKDTree
 
 from . import edges, envelope, jets
 from .design import ToolDesign
@@ -151,10 +155,11 @@ def _surfaces(d: ToolDesign) -> list[tuple[bool, float, float]]:
 
 
 # --- error ---------------------------------------------------------------------------------
-def _reference(d: ToolDesign) -> tuple[np.ndarray, np.ndarray]:
-    """The 10,000 analytic points (u, H) every fit is measured against."""
+def _reference(d: ToolDesign) -> tuple[np.ndarray, np.ndarray, cKDTree]:
+    """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree."""
     u = np.linspace(0.0, 1.0, N_REFERENCE)
-    return u, _edge_at(d, u)
+    points = _edge_at(d, u)
+    return u, points, cKDTree(points)
 
 
 def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -173,9 +178,35 @@ def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray) -> np.ndarray
     return np.minimum(np.linalg.norm(offset, axis=1), refined)
 
 
-def _max_error(spline: BSpline, reference: tuple[np.ndarray, np.ndarray], u_start=None) -> float:
-    u, points = reference
-    return float(np.max(_distances(spline, points, u if u_start is None else u_start)))
+def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
+    """Two-sided (Hausdorff) distance (mm) between the spline and the analytic edge.
+
+    The larger of: the distance from each of the 10,000 reference points to the spline
+    (`_distances`), and the distance from 10,000 spline points (evenly spaced in u) to the
+    reference polyline, whose chords lie within 1e-9 mm of the edge (module docstring).
+    """
+    u, points, tree = reference
+    to_spline = float(np.max(_distances(spline, points, u if u_start is None else u_start)))
+    return max(to_spline, float(np.max(_to_polyline(spline(u), points, tree))))
+
+
+def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:
+    """Distances (mm) from ``samples`` (K, 3) to the polyline through ``points`` (N, 3).
+
+    The nearest polyline vertex (``tree``, a k-d tree of ``points``) and the two chords at it
+    are searched: on a curve sampled as densely as the reference, the closest chord is one of
+    those two.
+    """
+    _, nearest = tree.query(samples)
+    best = np.full(len(samples), np.inf)
+    for first in (nearest - 1, nearest):
+        i = np.clip(first, 0, len(points) - 2)
+        a, b = points[i], points[i + 1]
+        ab = b - a
+        t = np.einsum("ij,ij->i", samples - a, ab) / np.einsum("ij,ij->i", ab, ab)
+        foot = a + np.clip(t, 0.0, 1.0)[:, None] * ab
+        best = np.minimum(best, np.linalg.norm(samples - foot, axis=1))
+    return best
 
 
 def _pieces(knots: np.ndarray, u_t: float, has_torus: bool) -> tuple[int, int]:
@@ -346,7 +377,7 @@ class _LsqProblem:
     Parameters
     ----------
     d : ToolDesign
-    reference : (u, points)
+    reference : (u, points, tree)
         The analytic reference of `_reference`.
     n_data : int
         About how many data points to fit (at least 60 per surface).

@@ -1,9 +1,10 @@
 """B-spline conversion of the cutting edge (thesis ch. 2.5, Table 2.3).
 
-Every error is re-measured here independently of `EdgeSplineFit.max_error`: the spline is
-sampled densely (a KD-tree of 400,000 curve points, refined by a local minimisation) and the
-distance from 10,000 analytic edge points (eq. 2.28 / 2.31 through `edges.edge_points`) to
-the curve is taken.
+Every error is re-measured here independently of `EdgeSplineFit.max_error`, both ways: the
+spline is sampled densely (a KD-tree of 400,000 curve points, refined by a local
+minimisation) and the distance from 10,000 analytic edge points (eq. 2.28 / 2.31 through
+`edges.edge_points`) to the curve is taken; and 20,000 spline points are measured against
+400,000 analytic edge points (the Hausdorff distance is the larger of the two).
 """
 
 import math
@@ -50,6 +51,13 @@ def distance_to_curve(spline, points):
     return max(refined)
 
 
+def distance_from_curve(spline, d):
+    """Largest distance from 20,000 spline points to the analytic edge (400,000 points)."""
+    dense = analytic_points(d, 400_001)
+    dist, _ = cKDTree(dense).query(spline(np.linspace(0, 1, 20_001)))
+    return float(dist.max())
+
+
 @pytest.fixture(scope="module")
 def t21():
     return ToolDesign.preset("thesis-table-2.1")
@@ -66,9 +74,21 @@ def test_lsq_meets_table_2_3_with_few_control_points(t21, t21_points, tol, thesi
     assert fit.method == "lsq"
     assert fit.n_control_points <= limit < thesis
     assert fit.max_error <= tol
-    independent = distance_to_curve(fit.spline, t21_points)
+    independent = max(
+        distance_to_curve(fit.spline, t21_points), distance_from_curve(fit.spline, t21)
+    )
     assert independent <= tol
     assert independent == pytest.approx(fit.max_error, rel=1e-3, abs=1e-7)
+
+
+def test_max_error_is_two_sided_hausdorff(t21, t21_points):
+    # issue 10: at 1.5 mm the exact edge stays within 0.448 mm of the spline, but the spline
+    # strays about 0.60 mm from the edge; max_error must report the larger
+    fit = edge_spline.fit(t21, 1.5)
+    one_way = distance_to_curve(fit.spline, t21_points)
+    other_way = distance_from_curve(fit.spline, t21)
+    assert other_way > 1.2 * one_way
+    assert fit.max_error == pytest.approx(other_way, rel=1e-3)
 
 
 def test_taylor_reproduces_the_thesis_trend(t21, t21_points):

@@ -195,3 +195,33 @@ def test_thesis_differential_refuses_bad_element_counts(nt, nl):
 def test_summary_refuses_bad_level_counts(n_levels):
     with pytest.raises(DesignError, match="n_levels"):
         inertia.summary(ToolDesign(), n_levels)
+
+
+@pytest.mark.parametrize(
+    "d",
+    [
+        ToolDesign(shank_radius=4.0),  # the neck narrows: weakest at its end
+        ToolDesign.preset("thesis-table-4.2"),  # tapered: weakest at the tip
+        ToolDesign(flutes=2, corner_radius=2.0, fillet_center_radius=4.0),
+        ToolDesign.preset("ball"),
+        ToolDesign(flutes=2, shank_radius=4.4),  # i2 weakest at the tip, i1 at the shank
+    ],
+    ids=["narrow-neck", "tapered", "2-flute-bull", "ball", "2-flute-narrow-shank"],
+)
+def test_summary_equals_a_brute_force_minimum_over_z(d):
+    # independent of along_z: every section built and measured by Green's theorem on its own
+    n = 120
+    z = np.linspace(d.tip_z, d.neck_end, n)
+    i2 = []
+    for h in z:
+        try:
+            i2.append(section.properties(section.polygon_at(d, h)).i2)
+        except DesignError:  # a ball's tip: the section is a point
+            i2.append(0.0)
+    i2 = np.array(i2)
+    s = inertia.summary(d, n)
+    # the neck's and shank's circle arcs are exact in along_z, chords here: 1e-3 apart at most
+    assert s.i2_min == pytest.approx(i2.min(), rel=1e-3, abs=1e-12 * i2.max())
+    assert s.i2_max == pytest.approx(i2.max(), rel=1e-3)
+    assert s.z_weakest == z[np.argmin(i2)]
+    assert s.shank == pytest.approx(math.pi * d.shank_radius**4 / 4, rel=1e-14)

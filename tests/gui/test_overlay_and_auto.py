@@ -1,0 +1,50 @@
+"""The section view's overlay and the panel's automatic values against independent geometry."""
+
+import math
+
+import numpy as np
+import pytest
+
+from endmill_gui.model import ToolDesign, edges, flute
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.mark.parametrize("z", [3.0, 20.0])
+def test_overlay_point_a_is_the_sections_tooth_tip(window, qtbot, z):
+    # point A of the drawn profile must sit on the section's tooth-tip vertex at that z,
+    # which the lag angle ψ(z) turns (not on the reference section's tip at ψ = 0)
+    w = window
+    w.along_z.marker.setValue(z)
+    qtbot.waitUntil(lambda: w.frame.z == pytest.approx(z) and not w.rebuilder.busy)
+    d = w.frame.design
+    x, y = w.section_view.points.getData()
+    tip = w.frame.section[0]  # vertex 0: tooth 0's tip
+    assert math.hypot(x[0] - tip[0], y[0] - tip[1]) < 1e-9 * d.diameter
+    edge = edges.edge_points(d, [z])[0]  # the exact cutting edge, an independent reference
+    assert math.hypot(x[0] - edge[0], y[0] - edge[1]) < 1e-9 * d.diameter
+    assert abs(edges.lag_angle(d, [z])[0]) > 0.05  # the test can tell ψ from 0
+    # the handles ride with the same turn: P5 lies on the core tangent at C of this section
+    c = np.array([x[2], y[2]])
+    p5 = w.section_view.handles["P5"].pos()
+    radius = np.linalg.norm(c)
+    along = (np.array([p5.x(), p5.y()]) - c) @ (c / radius)
+    assert abs(along) < 1e-9 * d.diameter
+
+
+def test_unticking_auto_leaves_the_reference_polygon_unchanged(window):
+    # the panel's automatic value must be the automatic rule's, not a constant: unticking
+    # "auto" turns the resolved value into a field value and the flute must not move
+    w = window
+    before = flute.reference_polygon(w.controller.design)
+    auto = [n for n in ToolDesign.field_names() if ToolDesign.field_info(n).auto]
+    assert auto
+    for name in auto:
+        editor = w.panel.editors[name]
+        assert editor.auto.isChecked()
+        editor.auto.setChecked(False)
+        assert getattr(w.controller.design, name) is not None
+        after = flute.reference_polygon(w.controller.design)
+        assert after.shape == before.shape
+        # the spin box rounds to its decimals: 0.001 mm or 0.01° at most moves it this far
+        assert np.abs(after - before).max() < 0.01, name

@@ -153,7 +153,8 @@ class ToolDesign:
     )  # fmt: skip
     flute_length: float = _num(
         26.0, "Flute length", "L", "mm", 0.5, 200.0, 0.5, _ENV,
-        "Axial length of the fluted part; the flutes end at z = L - Ls.",
+        "L of the envelope (thesis eq. 2.1-2.2): the flutes run from the tip, z = -R, to "
+        "z = L - Ls, so the fluted part is L + R - Ls long (L + R on a cylinder).",
     )  # fmt: skip
     taper_angle: float = _num(
         0.0, "Taper angle", "α", "deg", 0.0, 30.0, 0.1, _ENV,

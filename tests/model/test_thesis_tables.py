@@ -1,0 +1,156 @@
+"""The thesis's own numbers where they are sound (Du 2011, Tables 4.1-4.3 and 5.1).
+
+Where a table is not sound the test says how (DESIGN.md "Where the thesis needs care").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from endmill_gui.model import ToolDesign, edges, envelope, inertia
+
+# Table 4.2 (R = 3, Rs = 5, L = 40, α = 3°, θ = 30°): z, lag angle (rad), r (mm), S = r/Rs
+TABLE_4_2 = [
+    (-3.0000, 0.0000, 5.0000, 1.0000), (-0.9971, 0.3124, 7.8294, 1.5659),
+    (1.0027, 0.4584, 8.0567, 1.6113), (3.0025, 0.6010, 8.1615, 1.6323),
+    (5.0024, 0.7418, 8.2663, 1.6533), (7.0023, 0.8808, 8.3711, 1.6742),
+    (9.0021, 1.0180, 8.4759, 1.6952), (11.0019, 1.1536, 8.5807, 1.7161),
+    (13.0018, 1.2875, 8.6855, 1.7371), (15.0016, 1.4199, 8.7903, 1.7581),
+    (17.0015, 1.5506, 8.8951, 1.7790), (19.0013, 1.6798, 8.9999, 1.8000),
+    (21.0012, 1.8076, 9.1047, 1.8209), (23.0010, 1.9338, 9.2096, 1.8419),
+    (25.0009, 2.0587, 9.3144, 1.8629), (27.0008, 2.1821, 9.4192, 1.8838),
+    (29.0006, 2.3042, 9.5240, 1.9048), (31.0005, 2.4249, 9.6288, 1.9258),
+    (33.0003, 2.5443, 9.7336, 1.9467), (35.0001, 2.6625, 9.8384, 1.9677),
+    (37.0000, 2.7794, 9.9432, 1.9886),
+]  # fmt: skip
+TABLE_4_2_IX = {-3.0: 37.859, 19.0013: 397.429, 37.0: 592.051}
+LAG_OFFSET = 0.0152  # rad: the table's lag angles sit this far below eq. 2.27 / 2.30
+
+# Table 4.1 (flat end, α0 = 8°, α1 = 6°, α2 = 10°, α3 = 30°): Ra -> r0, l_AB, l_DE, l_EF and
+# (Ix, Iy) for n = 2..6 as printed
+TABLE_4_1 = {
+    3: ((2.0, 0.6, 1.0, 0.4),
+        [(20.76, 31.82), (33.17, 33.17), (36.12, 36.12), (38.82, 38.82), (41.06, 41.06)]),
+    4: ((2.8, 0.8, 1.0, 0.4),
+        [(72.32, 105.29), (106.18, 106.18), (113.55, 113.55), (121.17, 121.17),
+         (127.52, 127.52)]),
+    5: ((3.6, 1.0, 2.0, 1.0),
+        [(231.76, 290.85), (325.87, 325.87), (337.60, 337.60), (353.37, 353.37),
+         (364.83, 634.83)]),
+    6: ((4.4, 1.2, 2.0, 1.0),
+        [(441.55, 601.92), (620.11, 620.11), (671.70, 671.70), (683.82, 683.82),
+         (730.86, 730.86)]),
+    7: ((5.2, 1.2, 2.6, 1.4),
+        [(856.15, 1147.13), (1261.82, 1621.82), (1290.12, 1290.12), (1351.80, 1351.80),
+         (1438.24, 1438.24)]),
+    8: ((6.0, 1.4, 2.6, 1.4),
+        [(1358.73, 1903.22), (2028.31, 2028.31), (2136.79, 2136.79), (2261.82, 2261.82),
+         (2347.82, 2347.82)]),
+}  # fmt: skip
+TABLE_4_1_TYPOS = {(5, 6): (634.83, 364.83), (7, 3): (1621.82, 1261.82)}  # (Ra, n): printed, meant
+
+TABLE_5_1_RAKE = [2, 5, 8, 11, 14, 17]
+TABLE_5_1_IX = [3977.21, 4020.71, 4054.56, 4096.77, 4128.18, 4165.20]
+
+
+@pytest.fixture(scope="module")
+def t42():
+    return ToolDesign.preset("thesis-table-4.2")
+
+
+def test_table_4_2_radius_and_scale(t42):
+    z, _, r, s = np.array(TABLE_4_2).T
+    got = envelope.radius(t42, z)
+    np.testing.assert_allclose(got, r, atol=1e-4)  # the table's 4 decimals (and its z's)
+    # S is r over the tip radius Rs, the thesis's reference radius
+    np.testing.assert_allclose(got / t42.fillet_center_radius, s, atol=1e-4)
+
+
+def test_table_4_2_lag_angles_with_the_documented_offset(t42):
+    z, lag, _, _ = np.array(TABLE_4_2[1:]).T  # at the tip both are 0
+    got = edges.lag_angle(t42, z)
+    np.testing.assert_allclose(got - LAG_OFFSET, lag, atol=2e-4)
+    assert edges.lag_angle(t42, [t42.tip_z])[0] == pytest.approx(0.0, abs=1e-12)
+    # the offset is constant: the slopes agree to the table's rounding
+    np.testing.assert_allclose(np.diff(got), np.diff(lag), atol=2e-4)
+
+
+def test_table_4_2_inertia_is_4_3_times_below_its_stated_radius(t42):
+    # not sound: the table's Ix sits a constant factor 4.315 below the section its own
+    # parameters give at Rs = 5 (README "Where we differ"); the S⁴ growth along z is sound
+    rec = inertia.along_z(t42, list(TABLE_4_2_IX))
+    ratio = rec.ix / np.array(list(TABLE_4_2_IX.values()))
+    np.testing.assert_allclose(ratio, 4.315, rtol=2e-3)
+    assert np.all(rec.ix == pytest.approx(rec.iy, rel=1e-12))
+
+
+def test_table_4_3_shank_circle():
+    d = ToolDesign.preset("thesis-table-4.3")
+    rec = inertia.along_z(d, [d.neck_end, d.shank_end])
+    assert d.neck_end == pytest.approx(40.0)  # the table's last neck row: z = 40, 7854 mm⁴
+    np.testing.assert_allclose(rec.ix, 7854.0, atol=0.5)
+    np.testing.assert_allclose(rec.ix, math.pi * 10**4 / 4, rtol=1e-13)
+
+
+def table_4_1_design(ra: float, n: int) -> ToolDesign:
+    (r0, lab, lde, lef), _ = TABLE_4_1[ra]
+    return ToolDesign(
+        fillet_center_radius=float(ra), corner_radius=0.0, flutes=n, core_radius=r0,
+        core_contact_angle=8.0, rake_angle=6.0, relief_angle=10.0, clearance_angle=30.0,
+        rake_length=lab, clearance_length=lde, land_length=lef, shank_radius=float(ra),
+        neck_runout_length=2.0 * ra, flute_length=4.0 * ra,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("ra", [3, 5, 7])
+def test_table_4_1_ix_equals_iy_from_three_flutes_and_its_typos(ra):
+    # sound: n >= 3 gives Ix = Iy (and Ixy = 0), n = 2 does not; the table agrees but for two
+    # rows whose Iy has two digits swapped
+    _, printed = TABLE_4_1[ra]
+    for n, (ix, iy) in zip(range(2, 7), printed, strict=True):
+        p = inertia.reference_properties(table_4_1_design(ra, n))
+        if n == 2:
+            assert p.ix != pytest.approx(p.iy, rel=1e-2)
+            assert ix < iy  # the thesis's 2-flute Ix < Iy, as ours
+            assert p.ix < p.iy
+            continue
+        assert p.ix == pytest.approx(p.iy, rel=1e-12)
+        assert abs(p.ixy) < 1e-12 * p.ix
+        if (ra, n) in TABLE_4_1_TYPOS:
+            wrong, meant = TABLE_4_1_TYPOS[(ra, n)]
+            assert iy == wrong
+            assert meant == ix
+            assert sorted(f"{wrong:.2f}") == sorted(f"{meant:.2f}")  # the same digits
+        else:
+            assert ix == iy
+
+
+def test_table_4_1_typos_are_the_only_unequal_rows():
+    unequal = {
+        (ra, n)
+        for ra, (_, rows) in TABLE_4_1.items()
+        for n, (ix, iy) in zip(range(2, 7), rows, strict=True)
+        if n >= 3 and ix != iy
+    }
+    assert unequal == set(TABLE_4_1_TYPOS)
+
+
+def test_table_5_1_trend_is_reversed_by_eq_3_6():
+    # not sound: eq. 3.6 as printed puts B lower as α1 grows, removing tooth material, so Ix
+    # falls with the rake angle; the table rises. With the rake angle's sign flipped the
+    # trend is the table's (README "Where we differ").
+    d = ToolDesign.preset("thesis-table-4.3")
+    ours = [p.properties.ix for p in inertia.versus(d, "rake_angle", TABLE_5_1_RAKE)]
+    flipped = [
+        p.properties.ix for p in inertia.versus(d, "rake_angle", [-a for a in TABLE_5_1_RAKE])
+    ]
+    assert np.all(np.diff(TABLE_5_1_IX) > 0)
+    assert np.all(np.diff(ours) < 0)
+    assert np.all(np.diff(flipped) > 0)
+    # the relative rise over 2° .. 17°: thesis 4.7 %, ours with the sign flipped 3.6 %
+    assert flipped[-1] / flipped[0] - 1 == pytest.approx(
+        TABLE_5_1_IX[-1] / TABLE_5_1_IX[0] - 1, abs=0.015
+    )

@@ -217,58 +217,7 @@ def test_atomic_write_leaves_no_partial_file(tmp_path, monkeypatch):
     assert sorted(os.listdir(tmp_path)) == ["design.json"]
 
 
-# --- random sweep ------------------------------------------------------------------------------
-def random_value(rng, name):
-    info = ToolDesign.field_info(name)
-    kind = rng.integers(10)
-    if info.choices:
-        return info.choices[rng.integers(len(info.choices))] if kind < 7 else "bogus"
-    lo, hi = info.minimum, info.maximum
-    if kind < 5:
-        value = rng.uniform(lo, hi)
-        return int(round(value)) if info.integer else float(value)
-    return [
-        math.nan,
-        math.inf,
-        -abs(rng.normal(1, 3)) - 1e-3,
-        hi + abs(rng.normal(1, 5)),
-        "3",
-        None,
-        True,
-    ][kind - 5 if kind < 9 else rng.integers(4, 7)]
-
-
-def scaled_profile(rk):
-    s = rk / 6.0
-    return dict(
-        core_radius=3.6 * s, rake_length=1.0 * s, clearance_length=1.2 * s, land_length=0.5 * s
-    )
-
-
-def random_design_fields(rng):
-    """Half the time a random envelope with a profile scaled to it, else 1-3 random fields."""
-    if rng.random() < 0.5:
-        rs = float(rng.choice([0.0, rng.uniform(0.2, 15)]))
-        r = float(rng.choice([0.0, rng.uniform(0.1, 8)]))
-        fields = dict(
-            fillet_center_radius=rs,
-            corner_radius=r,
-            flute_length=float(rng.uniform(0.5, 60)),
-            taper_angle=float(rng.choice([0.0, rng.uniform(0, 30)])),
-            helix_angle=float(rng.uniform(0, 60)),
-            flutes=int(rng.integers(2, 13)),
-            hand=str(rng.choice(["right", "left"])),
-            edge_law=str(rng.choice(["constant-helix", "constant-lead"])),
-            taylor_order=int(rng.integers(2, 10)),
-        )
-        rk = rs + r * math.cos(math.radians(fields["taper_angle"]))
-        fields.update(scaled_profile(max(rk, 1e-3)))
-        return fields
-    names = ToolDesign.field_names()
-    picked = rng.choice(len(names), size=rng.integers(1, 4), replace=False)
-    return {names[i]: random_value(rng, names[i]) for i in picked}
-
-
+# --- what a valid design must do (the sweeps in test_sweep.py call it) ------------------------
 def check_valid(d):
     z = np.linspace(*envelope.z_range(d), 500)
     assert np.all(np.isfinite(edges.lag_angle(d, z)))
@@ -283,23 +232,3 @@ def check_valid(d):
         assert np.isfinite(fit.max_error)
         assert fit.max_error <= tol
         assert np.all(np.isfinite(fit.spline.c))
-
-
-def test_random_sweep_valid_designs_work_invalid_ones_raise_design_error():
-    rng = np.random.default_rng(20110401)
-    valid = invalid = 0
-    for _ in range(300):
-        fields = random_design_fields(rng)
-        try:
-            d, err = ToolDesign().with_changes(**fields), None
-        except DesignError as caught:
-            d, err = None, caught
-        if err is not None:
-            invalid += 1
-            assert err.fields, str(err)
-            assert set(err.fields) <= set(ToolDesign.field_names())
-            continue
-        valid += 1
-        check_valid(d)
-    assert valid >= 60
-    assert invalid >= 60

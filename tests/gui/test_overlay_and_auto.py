@@ -48,3 +48,18 @@ def test_unticking_auto_leaves_the_reference_polygon_unchanged(window):
         assert after.shape == before.shape
         # the spin box rounds to its decimals: 0.001 mm or 0.01° at most moves it this far
         assert np.abs(after - before).max() < 0.01, name
+
+
+def test_open_refuses_a_deeply_nested_file_and_accepts_a_byte_order_mark(window, tmp_path):
+    w = window
+    before = w.controller.design
+    nested = tmp_path / "nested.endmill.json"
+    nested.write_text("[" * 100_000)
+    assert not w.open_path(nested)
+    assert w.controller.design == before
+    assert "nested too deeply" in w.last_report.text()
+    w.last_report.close()
+    bom = tmp_path / "bom.endmill.json"
+    bom.write_bytes(b"\xef\xbb\xbf" + ToolDesign.preset("flat").to_json_text().encode())
+    assert w.open_path(bom)
+    assert w.controller.design == ToolDesign.preset("flat")

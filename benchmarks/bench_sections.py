@@ -1,6 +1,7 @@
 """Benchmark of the cross-section and inertia core (issue 4); prints medians.
 
-Targets: reference section + properties <= 2 ms, along_z at 400 levels (neck included)
+Targets: validation of a new design (every body section proved simple, neck included)
+<= 2 ms, reference section + properties <= 2 ms, along_z at 400 levels (neck included)
 <= 10 ms, versus(d, "flutes", 2..8) <= 15 ms, Green's theorem >= 1000x faster than the
 thesis's differential method at (100, 1000) with a smaller error.
 """
@@ -13,7 +14,7 @@ import time
 
 import numpy as np
 
-from endmill_gui.model import ToolDesign, flute, inertia, section
+from endmill_gui.model import ToolDesign, flute, inertia, neck, section
 
 
 def median_ms(func, repeat: int = 30) -> float:
@@ -66,7 +67,7 @@ def clear_caches() -> None:
     """Drop every cached section so that each run builds it again."""
     for cached in (flute.labelled_reference_polygon, flute.gap_polyline, flute.profile):
         cached.cache_clear()
-    section._polar_reference.cache_clear()
+    neck.polar_reference.cache_clear()
 
 
 def main() -> None:
@@ -77,6 +78,20 @@ def main() -> None:
         fresh = d.with_changes(rake_angle=8.0 + 1e-6 * i)
         section.properties(flute.reference_polygon(fresh))
 
+    def validate(i):
+        # a fresh design each time: nothing comes from a cache
+        d.with_changes(rake_angle=8.0 + 1e-6 * i)
+
+    fresh = [d.with_changes(rake_angle=8.0 + 1e-6 * i) for i in range(100)]
+
+    def check_neck(i):
+        neck.check(fresh[i])  # its gap polyline is cached, as in validation
+
+    print(
+        f"validation of a new design (neck included):     {median_ms(validate, 100):7.3f} ms  "
+        "(target <= 2 ms)"
+    )
+    print(f"  of which neck.check (all neck sections):       {median_ms(check_neck, 100):7.3f} ms")
     print(
         f"reference section + properties (design built):  {median_ms(reference):7.3f} ms  "
         "(target <= 2 ms)"

@@ -106,9 +106,7 @@ def along_z(d: ToolDesign, z) -> np.recarray:
         raise DesignError(f"z must be a 1-D array of heights, got shape {z.shape}", ())
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
-        raise DesignError(
-            f"z must lie on the tool, {format_range(lo, hi, 'mm')}", ()
-        )
+        raise DesignError(f"z must lie on the tool, {format_range(lo, hi, 'mm')}", ())
     zone = np.where(z <= d.flute_end, FLUTED, np.where(z < d.neck_end, NECK, SHANK))
     columns = np.empty((len(PROPERTY_FIELDS), z.size))
     fluted = zone == FLUTED

@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from . import envelope, flute
+from . import edges, envelope, flute
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -109,6 +109,35 @@ def _crossings(rho: np.ndarray, phi: np.ndarray, arc: np.ndarray, c, inside) -> 
     return enter, leave, theta, sigma
 
 
+def _gap_polar(d: ToolDesign, c: np.ndarray, tol: float) -> tuple[np.ndarray, ...]:
+    """Tooth 0's gap (tip included, next tip not) in polar form for disks c (K,) > 0.
+
+    Returns the relative radius, the angle and the inside mask, each (K, M/n).
+    """
+    rho, phi, arc, tip = polar_reference(d, tol)
+    per_gap = len(tip) // d.flutes
+    g_rho, g_phi, g_arc = rho[: per_gap + 1], phi[: per_gap + 1], arc[: per_gap + 1]
+    inside = g_rho[None] < c[:, None]
+    inside[:, [0, -1]] = False  # the tooth tips
+    enter, leave, theta, sigma = _crossings(g_rho, g_phi, g_arc, c, inside)
+    index = np.arange(per_gap)
+    # vertex j of a run: the last entry edge before it and the first exit edge at or after it
+    first = np.maximum.accumulate(np.where(enter, index, 0), axis=1)
+    first = np.concatenate([np.zeros((len(c), 1), dtype=int), first[:, :-1]], axis=1)
+    last = np.minimum.accumulate(np.where(leave, index, per_gap - 1)[:, ::-1], axis=1)[:, ::-1]
+    row = np.arange(len(c))[:, None]
+    theta0, theta1 = theta[row, first], theta[row, last]
+    sigma0, sigma1 = sigma[row, first], sigma[row, last]
+    with np.errstate(all="ignore"):
+        share = np.clip((g_arc[None, :-1] - sigma0) / (sigma1 - sigma0), 0.0, 1.0)
+    share = np.nan_to_num(share, nan=0.0)
+    inside = inside[:, :-1]
+    angle = np.where(inside, theta0 + share * (theta1 - theta0), g_phi[None, :-1])
+    radius = np.where(inside, c[:, None], g_rho[None, :-1])
+    inside[:, 0] = c >= 1.0  # at c = 1 the tips are on the circle too
+    return radius, angle, inside
+
+
 def polar_rings(
     d: ToolDesign, z: np.ndarray, tol: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -118,40 +147,33 @@ def polar_rings(
     mask (K, M) of the vertices on the disk's circle (moved there, or a tooth tip at c = 1).
     Built for tooth 0's gap (tip to tip) and turned n times.
     """
-    rho, phi, arc, tip = polar_reference(d, tol)
+    rho, phi, _, tip = polar_reference(d, tol)
     m, n = len(tip), d.flutes
     c = disk_radius(d, z)
     radius = np.tile(rho[:-1], (len(c), 1))
     angle = np.tile(phi[:-1], (len(c), 1))
     on_circle = np.zeros((len(c), m), dtype=bool)
     rows = np.flatnonzero(c > 0.0)
-    if not rows.size:
-        return radius, angle, on_circle
-    per_gap = m // n
-    g_rho, g_phi, g_arc = rho[: per_gap + 1], phi[: per_gap + 1], arc[: per_gap + 1]
-    cn = c[rows]
-    inside = g_rho[None] < cn[:, None]
-    inside[:, [0, -1]] = False  # the tooth tips
-    enter, leave, theta, sigma = _crossings(g_rho, g_phi, g_arc, cn, inside)
-    index = np.arange(per_gap)
-    # vertex j of a run: the last entry edge before it and the first exit edge at or after it
-    first = np.maximum.accumulate(np.where(enter, index, 0), axis=1)
-    first = np.concatenate([np.zeros((len(rows), 1), dtype=int), first[:, :-1]], axis=1)
-    last = np.minimum.accumulate(np.where(leave, index, per_gap - 1)[:, ::-1], axis=1)[:, ::-1]
-    row = np.arange(len(rows))[:, None]
-    theta0, theta1 = theta[row, first], theta[row, last]
-    sigma0, sigma1 = sigma[row, first], sigma[row, last]
-    with np.errstate(all="ignore"):
-        share = np.clip((g_arc[None, :-1] - sigma0) / (sigma1 - sigma0), 0.0, 1.0)
-    share = np.nan_to_num(share, nan=0.0)
-    inside = inside[:, :-1]
-    gap_angle = np.where(inside, theta0 + share * (theta1 - theta0), g_phi[None, :-1])
-    turns = 2 * math.pi / n * np.arange(n)
-    angle[rows] = (gap_angle[:, None, :] + turns[None, :, None]).reshape(len(rows), m)
-    radius[rows] = np.tile(np.where(inside, cn[:, None], g_rho[None, :-1]), (1, n))
-    inside[:, 0] = cn >= 1.0  # at c = 1 the tips are on the circle too
-    on_circle[rows] = np.tile(inside, (1, n))
+    if rows.size:
+        g_radius, g_angle, g_inside = _gap_polar(d, c[rows], tol)
+        turns = 2 * math.pi / n * np.arange(n)
+        angle[rows] = (g_angle[:, None, :] + turns[None, :, None]).reshape(len(rows), m)
+        radius[rows] = np.tile(g_radius, (1, n))
+        on_circle[rows] = np.tile(g_inside, (1, n))
     return radius, angle, on_circle
+
+
+def gap_rings(d: ToolDesign, z: np.ndarray, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
+    """Tooth 0's gap of the neck sections at heights ``z`` (K,) > L - Ls: (K, M/n, 2) in mm.
+
+    The first M/n vertices of `section.rings` (the other gaps are turned copies), for
+    following the vertices cheaply.
+    """
+    z = np.asarray(z, dtype=float)
+    radius, angle, _ = _gap_polar(d, disk_radius(d, z), tol)
+    radius = radius * outer_radius(d, z)[:, None]
+    angle = angle + edges.lag_angle(d, np.minimum(z, d.neck_end))[:, None]
+    return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
 
 
 _NECK_FIELDS = (

@@ -79,27 +79,34 @@ def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     (sector minus the origin triangle Green's theorem counts). So the shank's section is
     the exact circle, π r⁴/4, and the neck hands over to it without a jump.
     """
-    ring, on_circle, radius = _rings(d, z, tol)
+    z = np.atleast_1d(np.asarray(z, dtype=float))
+    # every shank section is the same circle: build it once
+    unique, index = np.unique(np.minimum(z, d.neck_end), return_inverse=True)
+    ring, on_circle, radius = _rings(d, unique, tol)
     poly = _as_polygons(ring)
     with np.errstate(all="ignore"):
         sums = list(_green_sums(poly))
     arc = on_circle & np.roll(on_circle, -1, axis=1)
-    if arc.any():
-        z0 = np.ascontiguousarray(poly).view(np.complex128)[..., 0]
-        z1 = np.roll(z0, -1, axis=1)
-        k, i = np.nonzero(arc)
-        a, b, r = z0[k, i], z1[k, i], radius[k]
-        sweep = np.angle(b / a)  # small and positive: the circle runs counter-clockwise
-        ua, ub = a / np.abs(a), b / np.abs(b)
-        sector = (  # 6 ∫z dA, 12 ∫z² dA, 12 ∫|z|² dA, 2A of the sector a → b
-            2 * r**3 * (ub - ua) / 1j,
-            3 * r**4 * (ub**2 - ua**2) / (2j),
-            3 * r**4 * sweep,
-            r**2 * sweep,
+    k, i = np.nonzero(arc)
+    if k.size:
+        flat = np.ascontiguousarray(poly).view(np.complex128)[..., 0]
+        z0, z1 = flat[k, i], flat[k, (i + 1) % flat.shape[1]]
+        r = radius[k]
+        ua, ub = z0 / np.abs(z0), z1 / np.abs(z1)
+        sweep = np.angle(z1 / z0)  # small and positive: the circle runs counter-clockwise
+        w = z0.conj() * z1
+        s01 = z0 + z1
+        correction = (  # sector z0 → z1 minus the origin triangle `_edge_sums` counts
+            2 * r**3 * (ub - ua) / 1j - w.imag * s01,
+            3 * r**4 * (ub**2 - ua**2) / 2j - w.imag * (s01 * s01 - z0 * z1),
+            3 * r**4 * sweep - w.imag * (np.abs(s01) ** 2 - w.real),
+            r**2 * sweep - w.imag,
         )
-        triangle = _edge_sums(a[:, None], b[:, None])
-        for j in range(4):
-            np.add.at(sums[j], k, sector[j] - np.asarray(triangle[j]).ravel())
+        for j, c in enumerate(correction):
+            c = np.asarray(c, dtype=complex)
+            sums[j] = sums[j] + np.bincount(k, c.real, len(unique))
+            sums[j] = sums[j] + 1j * np.bincount(k, c.imag, len(unique))
+    sums = [v[index] for v in sums]
     finite = all(np.isfinite(v).all() for v in sums)
     if not (finite and (sums[3].real > 0.0).all()):
         _refuse(finite)

@@ -68,7 +68,7 @@ QUALITIES = {
     ),
 }
 _SAMPLES = 512  # samples of the meridian from which the levels of the fluted part are spaced
-_NECK_SAMPLES = 128  # sample steps from which the neck's levels are spaced
+_NECK_SAMPLES = 64  # sample steps from which the neck's levels are spaced
 _TIP_SOFTENING = 0.05  # relative radius below which the tip's rings stop getting denser
 _BALL_FIRST_RING = 0.1  # radius of a ball's first ring relative to R_K
 
@@ -143,7 +143,8 @@ def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
     R_K·lag_step²/8; the change of the depth fraction g against ``depth_step``.
     """
     z = np.linspace(d.flute_end, d.neck_end, 2 * _NECK_SAMPLES + 1)
-    ring = section.rings(d, z, quality.tolerance)
+    z[0] = np.nextafter(d.flute_end, np.inf)  # on the neck side (the same section)
+    ring = neck.gap_rings(d, z, quality.tolerance)  # the other gaps are turned copies
     radius = np.linalg.norm(ring[2::2], axis=2)
     step = (np.linalg.norm(ring[2::2] - ring[:-2:2], axis=2) / radius).max(axis=1)
     sag = np.linalg.norm(ring[1::2] - (ring[2::2] + ring[:-2:2]) / 2, axis=2).max(axis=1)

@@ -332,6 +332,10 @@ def reference_polygon(
 
 # --- validity --------------------------------------------------------------------------------
 _PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
+# the fields that shape the flute NURBS (named by errors about its shape)
+CONTROL_FIELDS = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
+                  "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
+                  "w6", "core_contact_angle")  # fmt: skip
 
 
 def _segments_cross(p: np.ndarray, q: np.ndarray, skip_adjacent: bool) -> bool:
@@ -424,9 +428,7 @@ def check_profile(d: ToolDesign) -> None:
             "clearance_angle (α3) or shorten land_length and clearance_length",
             ("relief_angle", "clearance_angle", "land_length", "clearance_length"),
         )
-    ctrl_fields = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
-                   "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
-                   "w6", "core_contact_angle", "core_radius")  # fmt: skip
+    ctrl_fields = CONTROL_FIELDS + ("core_radius",)
     # the checks below run on the polyline that `reference_polygon` is made of (the same
     # arguments as there, so that the cache serves both: lru_cache keys on the call's form)
     gap, labels = gap_polyline(d, PROFILE_TOLERANCE, None)

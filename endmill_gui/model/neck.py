@@ -176,12 +176,6 @@ def gap_rings(d: ToolDesign, z: np.ndarray, tol: float = flute.PROFILE_TOLERANCE
     return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
 
 
-_NECK_FIELDS = (
-    "p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle", "p4_distance",
-    "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5", "w6", "core_contact_angle",
-)  # fmt: skip
-
-
 def check(d: ToolDesign, tol: float = flute.PROFILE_TOLERANCE) -> None:
     """Raise `DesignError` unless every neck section is simple (module docstring's proof).
 
@@ -224,5 +218,5 @@ def check(d: ToolDesign, tol: float = flute.PROFILE_TOLERANCE) -> None:
                 f"(at {share:.0f} % of the flute depth, in the neck) it would close a pocket "
                 "that the wheel cannot have left; move the flute control points P1-P6 "
                 "(shorter handles), change their weights or the core contact angle (α0)",
-                _NECK_FIELDS,
+                flute.CONTROL_FIELDS,
             )

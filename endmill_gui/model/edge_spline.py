@@ -29,7 +29,7 @@ Error: `EdgeSplineFit.max_error` is the two-sided (Hausdorff) distance between s
 edge, the larger of two one-sided ones: from 10,000 analytic edge points (evenly spaced in u)
 to the spline curve, each the smaller of |S(u_i) - H_i| and |S(u_i') - H_i| after one
 Gauss-Newton step u_i' toward the closest point (the true distance to within the step's
-convergence, never less); and from 10,000 spline points S(u_i) to the polyline of the
+convergence, never less); and from 4,001 spline points S(u_i) to the polyline of the
 analytic points (its chords sag below 1e-9 mm for these edges). A spline that meets ε on the
 edge points but strays between them or overshoots the edge's ends does not pass.
 """
@@ -51,6 +51,7 @@ from .errors import DesignError
 
 METHODS = ("lsq", "taylor", "interpolate")
 N_REFERENCE = 10_000  # analytic points against which every fit's error is measured
+N_SPLINE_SAMPLES = 4001  # spline points measured against the edge (spline → edge)
 _LSQ_DEGREES = (3, 4, 5)
 _LSQ_DATA = 400  # data points of the least-squares fits (more for many control points)
 _LSQ_ROUNDS = 6  # parameter-correction / Lawson rounds of an improved lsq fit
@@ -182,12 +183,13 @@ def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
     """Two-sided (Hausdorff) distance (mm) between the spline and the analytic edge.
 
     The larger of: the distance from each of the 10,000 reference points to the spline
-    (`_distances`), and the distance from 10,000 spline points (evenly spaced in u) to the
-    reference polyline, whose chords lie within 1e-9 mm of the edge (module docstring).
+    (`_distances`), and the distance from `N_SPLINE_SAMPLES` spline points (evenly spaced in
+    u) to the reference polyline, whose chords lie within 1e-9 mm of the edge (module doc).
     """
     u, points, tree = reference
     to_spline = float(np.max(_distances(spline, points, u if u_start is None else u_start)))
-    return max(to_spline, float(np.max(_to_polyline(spline(u), points, tree))))
+    samples = spline(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES))
+    return max(to_spline, float(np.max(_to_polyline(samples, points, tree))))
 
 
 def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:

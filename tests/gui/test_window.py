@@ -112,7 +112,7 @@ def test_curves_along_z_follow_on_release(window, qtbot, settle):
     assert window.frame.along_z is None
     np.testing.assert_array_equal(window.along_z.curves["ix"].getData()[1], ix0)
     _, rows = export.plot_table(window, "along_z")
-    np.testing.assert_array_equal(np.array(rows)[:, 1], ix0)
+    np.testing.assert_array_equal(np.array([row[1] for row in rows], dtype=float), ix0)
     slider.setSliderDown(False)
     f = settle(window)
     z, ix = window.along_z.curves["ix"].getData()

@@ -53,7 +53,7 @@ def bad_inputs(tmp_path):
     corrupt.write_text('{"schema": "endmill-studio/design", "version": 1, "design": {')
     invalid = tmp_path / "invalid.json"
     doc = json.loads(ToolDesign().to_json_text())
-    doc["design"]["core_radius"] = 7.0
+    doc["design"]["core_ratio"] = 0.9  # reaches point B
     invalid.write_text(json.dumps(doc))
     return {"corrupt": corrupt, "missing": tmp_path / "nope.json", "invalid": invalid}
 
@@ -73,7 +73,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, kind, command):
     assert len(err.strip().splitlines()) == 1
     assert err.startswith("endmill: error:")
     if kind == "invalid":
-        assert "core_radius" in err
+        assert "core_radius" in err  # the size in mm the message speaks of
     produced = {p.name for p in tmp_path.iterdir()} - {"corrupt.json", "invalid.json"}
     assert produced == set()
 

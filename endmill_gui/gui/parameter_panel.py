@@ -54,7 +54,7 @@ def field_tooltip(name: str, info: FieldInfo) -> str:
 
 
 def automatic_value(d: ToolDesign, name: str) -> float:
-    """The value the automatic rule gives an ``info.auto`` field (mm or degrees)."""
+    """The value the automatic rule gives an ``info.auto`` field (its unit: D or degrees)."""
     point = "P" + name[1]
     xy = flute.profile(d).control[point]
     return flute.control_point_fields(d, point, xy)[name]

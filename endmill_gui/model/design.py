@@ -1,9 +1,10 @@
 """`ToolDesign`: the immutable, validated parameter set of one end mill.
 
-Every field is flat (mm and degrees) and carries metadata (label, thesis symbol, unit, range,
-slider step, group, tooltip) from which the GUI builds its parameter panel. Optional flute
-control-point fields are ``None`` when the documented automatic rule places them
-(see `endmill_gui.model.flute`).
+Every field is flat (mm, degrees, or a multiple of the cutting diameter D) and carries metadata
+(`fields.FieldInfo`: label, thesis symbol, unit, range, slider step, group, tooltip) from which
+the GUI builds its parameter panel. Optional flute control-point fields are ``None`` when the
+documented automatic rule places them (see `endmill_gui.model.flute`). Design files are
+versioned; `migrations` reads the older versions.
 """
 
 from __future__ import annotations
@@ -15,255 +16,200 @@ import numbers
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from .errors import DesignError
+from .fields import (
+    END_TYPES,
+    GROUPS,
+    DERIVED_FROM,
+    SIZES,
+    FieldInfo,
+    choice,
+    control_distance,
+    free_point,
+    num,
+    weight,
+)
 from .files import atomic_write_text
+from .migrations import SCHEMA_VERSION, fields_from_sizes, upgrade
 
 SCHEMA = "endmill-studio/design"
-SCHEMA_VERSION = 1
-
-GROUPS = (
-    "Envelope",
-    "Helix & edges",
-    "Flute profile",
-    "Flute control points & weights",
-    "Neck & shank",
-    "Spline conversion",
-)
-
-
-@dataclass(frozen=True)
-class FieldInfo:
-    """What the GUI and the documentation need to know about one design field.
-
-    Attributes
-    ----------
-    label : str
-        Short human name.
-    symbol : str
-        Thesis symbol (Du, 2011), empty when the thesis has none.
-    unit : str
-        ``"mm"``, ``"deg"`` or ``""``.
-    minimum, maximum : float
-        Valid range (inclusive) for numeric fields.
-    step : float
-        Slider step.
-    group : str
-        Panel group, one of `GROUPS`.
-    tooltip : str
-        Meaning of the field.
-    choices : tuple of str
-        Allowed values of a text field; empty for numeric fields.
-    auto : bool
-        ``True`` when ``None`` is allowed and means "placed by the automatic rule".
-    integer : bool
-        ``True`` for whole-number fields.
-    """
-
-    label: str
-    symbol: str
-    unit: str
-    minimum: float
-    maximum: float
-    step: float
-    group: str
-    tooltip: str
-    choices: tuple[str, ...] = ()
-    auto: bool = False
-    integer: bool = False
-
-    @property
-    def numeric(self) -> bool:
-        """Whether the field holds a number (not a choice)."""
-        return not self.choices
-
-    @property
-    def decimals(self) -> int:
-        """Decimals a spin box needs to show one slider step."""
-        if self.integer:
-            return 0
-        return max(0, -math.floor(math.log10(self.step))) + 1
-
-
-def _num(default, label, symbol, unit, lo, hi, step, group, tooltip, *, auto=False, integer=False):
-    info = FieldInfo(label, symbol, unit, lo, hi, step, group, tooltip, auto=auto, integer=integer)
-    return dataclasses.field(default=default, metadata={"info": info})
-
-
-def _choice(default, label, choices, group, tooltip):
-    info = FieldInfo(label, "", "", math.nan, math.nan, 1.0, group, tooltip, choices=choices)
-    return dataclasses.field(default=default, metadata={"info": info})
-
 
 _ENV, _HELIX, _PROFILE, _CTRL, _NECK, _SPLINE = GROUPS
 
 
-def _control_distance(k: int, where: str):
-    return _num(
-        None, f"P{k} distance", f"P{k}", "mm", 0.0, 50.0, 0.05, _CTRL,
-        f"Distance of flute control point P{k} from {where} along its constraint line "
-        "(thesis eq. 3.8-3.13). Empty = automatic rule.",
-        auto=True,
-    )  # fmt: skip
+class _Size:
+    """A derived size in mm: an input field times D or R_K (see `fields.SIZES`)."""
 
+    def __set_name__(self, owner, name: str) -> None:
+        self.field, basis = SIZES[name]
+        self.basis = "diameter" if basis == "D" else "reference_radius"
+        self.__doc__ = f"{name} (mm) = {self.field} × {basis}."
 
-def _free_point(k: int, coordinate: str):
-    if coordinate == "radius":
-        return _num(
-            None, f"P{k} radius", f"P{k}", "mm", 0.0, 100.0, 0.05, _CTRL,
-            f"Distance of the free flute control point P{k} from the tool axis, at the "
-            "reference radius R_K (thesis eq. 3.9-3.10). Empty = automatic rule.",
-            auto=True,
-        )  # fmt: skip
-    return _num(
-        None, f"P{k} angle", f"P{k}", "deg", -180.0, 180.0, 0.1, _CTRL,
-        f"Polar angle of the free flute control point P{k}, measured like the core contact "
-        "angle from tooth tip A (thesis eq. 3.9-3.10). Empty = automatic rule.",
-        auto=True,
-    )  # fmt: skip
-
-
-def _weight(k: int):
-    return _num(
-        1.0, f"Weight w{k}", f"w{k}", "", 0.05, 20.0, 0.05, _CTRL,
-        f"NURBS weight of control point P{k} (thesis eq. 3.14); 1 = polynomial, larger pulls "
-        "the flute toward the point.",
-    )  # fmt: skip
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        value = getattr(obj, self.field)
+        return None if value is None else value * getattr(obj, self.basis)
 
 
 @dataclass(frozen=True)
 class ToolDesign:
     """One solid carbide end mill, fully described (thesis ch. 2-4).
 
-    All lengths are in mm, all angles in degrees. The default is a 4-flute Ø12 mm corner-radius
-    end mill. Construction validates every field and the buildability of the flute profile;
-    an invalid design raises `DesignError` naming the fields to change.
+    The inputs are what a tool designer gives: the cutting diameter D, the end type and the
+    corner radius R, lengths in mm, angles in degrees, and the flute profile's radial sizes as
+    multiples of D (the core as core diameter / D). The thesis's Rs, R_K and the profile sizes
+    in mm are derived properties (`fillet_center_radius`, `reference_radius`, `core_radius`,
+    ...). The default is a 4-flute Ø12 mm corner-radius end mill. Construction validates every
+    field and the buildability of the flute profile; an invalid design raises `DesignError`
+    naming the fields to change.
     """
 
     # --- envelope (thesis ch. 2.2) ---------------------------------------------------------
-    fillet_center_radius: float = _num(
-        5.5, "Fillet centre radius", "Rs", "mm", 0.0, 50.0, 0.05, _ENV,
-        "Radial distance from the tool axis to the centre of the corner fillet. "
-        "0 makes a ball end (with the corner radius as ball radius).",
+    end_type: str = choice(
+        "corner-radius", "End type", END_TYPES, _ENV,
+        "flat: corner radius 0. corner-radius: a torus corner of radius R. ball: the corner "
+        "radius reaches the axis, R = D / (2·cos α), and follows D.",
     )  # fmt: skip
-    corner_radius: float = _num(
-        0.5, "Corner radius", "R", "mm", 0.0, 25.0, 0.05, _ENV,
-        "Radius of the corner fillet (torus). 0 makes a flat end.",
+    diameter: float = num(
+        12.0, "Cutting diameter", "D", "mm", 0.2, 150.0, 0.05, _ENV,
+        "Nominal cutting diameter D = 2·R_K at the torus/cone tangency. The flute profile "
+        "scales with it.",
     )  # fmt: skip
-    flute_length: float = _num(
+    corner_radius: float = num(
+        0.5, "Corner radius", "R", "mm", 0.0, 100.0, 0.05, _ENV,
+        "Radius of the corner fillet (torus): 0 for a flat end, between 0 and D / (2·cos α) "
+        "for a corner-radius end; a ball end's follows from D.",
+    )  # fmt: skip
+    flute_length: float = num(
         26.0, "Flute length", "L", "mm", 0.5, 200.0, 0.5, _ENV,
         "Axial length of the fluted part; the flutes end at z = L - Ls.",
     )  # fmt: skip
-    taper_angle: float = _num(
+    taper_angle: float = num(
         0.0, "Taper angle", "α", "deg", 0.0, 30.0, 0.1, _ENV,
         "Cone half-angle of a tapered tool; 0 = cylindrical.",
     )  # fmt: skip
     # --- helix and cutting edges (thesis ch. 2.3-2.4) ---------------------------------------
-    helix_angle: float = _num(
+    helix_angle: float = num(
         35.0, "Helix angle", "θ", "deg", 0.0, 60.0, 0.5, _HELIX,
         "Angle between the cutting edge and the meridian of the envelope (thesis ch. 2.3). "
         "With the constant-lead law it sets the lead, 2π·R_K / tanθ: the helix angle of a "
         "cylinder of radius R_K with that lead.",
     )  # fmt: skip
-    flutes: int = _num(
+    flutes: int = num(
         4, "Flutes", "n", "", 2, 12, 1, _HELIX,
         "Number of teeth (and flutes).", integer=True,
     )  # fmt: skip
-    hand: str = _choice(
+    hand: str = choice(
         "right", "Hand", ("right", "left"), _HELIX,
         "Helix hand; the cut hand follows it (right-hand helix, right-hand cut).",
     )  # fmt: skip
-    edge_law: str = _choice(
+    edge_law: str = choice(
         "constant-helix", "Edge law", ("constant-helix", "constant-lead"), _HELIX,
         "constant-helix: the same helix angle everywhere on the envelope (thesis eq. 2.13, "
         "2.23). constant-lead: the lag angle grows linearly with z (Engin & Altintas); a ball "
         "end needs it, because the constant-helix lag angle is infinite at a ball tip.",
     )  # fmt: skip
     # --- flute profile at the reference radius R_K (thesis ch. 3.3) ------------------------
-    core_radius: float = _num(
-        3.6, "Core radius", "r0", "mm", 0.05, 100.0, 0.05, _PROFILE,
-        "Radius of the core circle that the flute touches at C, at the reference radius R_K.",
+    core_ratio: float = num(
+        0.6, "Core diameter", "2r0/D", "D", 0.05, 0.95, 0.005, _PROFILE,
+        "Diameter of the core circle that the flute touches at C, as a multiple of D "
+        "(0.60 = 0.60·D), at the reference radius R_K.",
     )  # fmt: skip
-    core_contact_angle: float = _num(
+    core_contact_angle: float = num(
         12.0, "Core contact angle", "α0", "deg", -30.0, 170.0, 0.5, _PROFILE,
         "Polar angle of C, where the flute touches the core, measured from tooth tip A "
         "toward the next tooth (thesis eq. 3.7).",
     )  # fmt: skip
-    rake_angle: float = _num(
+    rake_angle: float = num(
         8.0, "Rake angle", "α1", "deg", -20.0, 30.0, 0.5, _PROFILE,
         "Radial rake angle of the rake face AB (thesis eq. 3.6).",
     )  # fmt: skip
-    relief_angle: float = _num(
+    relief_angle: float = num(
         10.0, "Relief angle", "α2", "deg", 0.0, 45.0, 0.5, _PROFILE,
         "Primary relief angle of the land EF behind the next tooth tip F (thesis eq. 3.2).",
     )  # fmt: skip
-    clearance_angle: float = _num(
+    clearance_angle: float = num(
         25.0, "Clearance angle", "α3", "deg", 0.0, 80.0, 0.5, _PROFILE,
         "Secondary clearance angle of DE (thesis eq. 3.4).",
     )  # fmt: skip
-    rake_length: float = _num(
-        1.0, "Rake face length", "l_AB", "mm", 0.01, 50.0, 0.05, _PROFILE,
-        "Length of the straight rake face AB.",
+    rake_length_ratio: float = num(
+        1.0 / 12.0, "Rake face length", "l_AB", "D", 0.001, 1.0, 0.0005, _PROFILE,
+        "Length of the straight rake face AB, as a multiple of D.",
     )  # fmt: skip
-    clearance_length: float = _num(
-        1.2, "Clearance length", "l_ED", "mm", 0.0, 50.0, 0.05, _PROFILE,
-        "Length of the secondary clearance DE.",
+    clearance_length_ratio: float = num(
+        0.1, "Clearance length", "l_ED", "D", 0.0, 1.0, 0.0005, _PROFILE,
+        "Length of the secondary clearance DE, as a multiple of D.",
     )  # fmt: skip
-    land_length: float = _num(
-        0.5, "Land length", "l_EF", "mm", 0.0, 50.0, 0.05, _PROFILE,
-        "Length of the primary relief land EF.",
+    land_length_ratio: float = num(
+        0.5 / 12.0, "Land length", "l_EF", "D", 0.0, 1.0, 0.0005, _PROFILE,
+        "Length of the primary relief land EF, as a multiple of D.",
     )  # fmt: skip
     # --- flute NURBS control points and weights (thesis eq. 3.8-3.14) -----------------------
-    p1_distance: float | None = _control_distance(1, "D, beyond D on the line ED")
-    p2_radius: float | None = _free_point(2, "radius")
-    p2_angle: float | None = _free_point(2, "angle")
-    p3_radius: float | None = _free_point(3, "radius")
-    p3_angle: float | None = _free_point(3, "angle")
-    p4_distance: float | None = _control_distance(4, "C, toward D on the core tangent at C")
-    p5_distance: float | None = _control_distance(5, "C, toward B on the core tangent at C")
-    p6_distance: float | None = _control_distance(6, "B, beyond B on the line AB")
-    w1: float = _weight(1)
-    w2: float = _weight(2)
-    w3: float = _weight(3)
-    w4: float = _weight(4)
-    w5: float = _weight(5)
-    w6: float = _weight(6)
+    p1_distance_ratio: float | None = control_distance(1, "D, beyond D on the line ED")
+    p2_radius_ratio: float | None = free_point(2, "radius")
+    p2_angle: float | None = free_point(2, "angle")
+    p3_radius_ratio: float | None = free_point(3, "radius")
+    p3_angle: float | None = free_point(3, "angle")
+    p4_distance_ratio: float | None = control_distance(4, "C, toward D on the core tangent at C")
+    p5_distance_ratio: float | None = control_distance(5, "C, toward B on the core tangent at C")
+    p6_distance_ratio: float | None = control_distance(6, "B, beyond B on the line AB")
+    w1: float = weight(1)
+    w2: float = weight(2)
+    w3: float = weight(3)
+    w4: float = weight(4)
+    w5: float = weight(5)
+    w6: float = weight(6)
     # --- neck (flute run-out) and shank (thesis ch. 4.5) -----------------------------------
-    neck_runout_length: float = _num(
+    neck_runout_length: float = num(
         6.0, "Run-out length", "", "mm", 0.1, 200.0, 0.1, _NECK,
         "Axial length over which the grinding wheel lifts out of the flute above the fluted "
         "part; the flute depth falls to zero along the wheel's arc. The wheel radius follows.",
     )  # fmt: skip
-    shank_radius: float = _num(
-        6.0, "Shank radius", "", "mm", 0.1, 100.0, 0.05, _NECK,
-        "Radius of the cylindrical shank the neck runs into.",
+    shank_diameter: float = num(
+        12.0, "Shank diameter", "", "mm", 0.2, 200.0, 0.05, _NECK,
+        "Diameter of the cylindrical shank the neck runs into.",
     )  # fmt: skip
-    shank_length: float = _num(
+    shank_length: float = num(
         45.0, "Shank length", "", "mm", 0.5, 400.0, 0.5, _NECK,
         "Axial length of the cylindrical shank.",
     )  # fmt: skip
     # --- cutting-edge B-spline conversion (thesis ch. 2.5) ---------------------------------
-    spline_method: str = _choice(
+    spline_method: str = choice(
         "lsq", "Fit method", ("lsq", "taylor", "interpolate"), _SPLINE,
         "lsq: least-squares B-spline with optimised knots (fewest control points). "
         "taylor: the thesis's piecewise Taylor series (ch. 2.5). interpolate: the "
         "conventional interpolation of sampled edge points.",
     )  # fmt: skip
-    spline_tolerance: float = _num(
+    spline_tolerance: float = num(
         0.01, "Fit tolerance", "ε", "mm", 1e-5, 2.0, 0.001, _SPLINE,
         "Largest allowed distance between the B-spline and the exact cutting edge.",
     )  # fmt: skip
-    taylor_order: int = _num(
+    taylor_order: int = num(
         5, "Taylor order", "k", "", 2, 9, 1, _SPLINE,
         "Order of the Taylor series of the thesis's conversion method.", integer=True,
     )  # fmt: skip
 
-    _presets: ClassVar[dict[str, dict[str, Any]]] = {}
+    # --- the flute profile's sizes in mm (derived from the fields above) -------------------
+    core_radius = _Size()
+    rake_length = _Size()
+    clearance_length = _Size()
+    land_length = _Size()
+    p1_distance = _Size()
+    p2_radius = _Size()
+    p3_radius = _Size()
+    p4_distance = _Size()
+    p5_distance = _Size()
+    p6_distance = _Size()
 
     # --------------------------------------------------------------------------------------
     def __post_init__(self):
+        ball = self.end_type == "ball"
         for f in dataclasses.fields(self):
+            if ball and f.name == "corner_radius":
+                continue  # derived from D below
             info = f.metadata["info"]
             _check_field(f.name, getattr(self, f.name), info)
             value = getattr(self, f.name)
@@ -271,12 +217,19 @@ class ToolDesign:
                 object.__setattr__(self, f.name, int(value))
             elif info.numeric and value is not None and type(value) not in (int, float):
                 object.__setattr__(self, f.name, float(value))  # e.g. numpy scalars
+        if ball:
+            object.__setattr__(self, "corner_radius", self.ball_radius)
         _check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
-        # module itself works on designs.
+        # module itself works on designs. Its messages speak of the sizes in mm; the fields
+        # they name are the inputs that set those sizes.
         from .flute import check_profile
 
-        check_profile(self)
+        try:
+            check_profile(self)
+        except DesignError as exc:
+            fields = dict.fromkeys(SIZES.get(n, (n,))[0] for n in exc.fields)
+            raise DesignError(str(exc), tuple(fields)) from None
 
     # --- derived sizes (thesis ch. 2.2) ----------------------------------------------------
     @property
@@ -291,8 +244,25 @@ class ToolDesign:
 
     @property
     def reference_radius(self) -> float:
-        """R_K = Rs + R·cos α (mm), the nominal tool radius at the torus/cone tangency."""
-        return self.fillet_center_radius + self.corner_radius * math.cos(self.taper_rad)
+        """R_K = D / 2 (mm), the nominal tool radius at the torus/cone tangency."""
+        return self.diameter / 2.0
+
+    @property
+    def ball_radius(self) -> float:
+        """R_K / cos α (mm): the corner radius that reaches the axis (a ball end's)."""
+        return self.reference_radius / math.cos(self.taper_rad)
+
+    @property
+    def fillet_center_radius(self) -> float:
+        """Rs = R_K − R·cos α (mm), the corner centre's distance from the axis; 0 for a ball."""
+        if self.is_ball:
+            return 0.0
+        return self.reference_radius - self.corner_radius * math.cos(self.taper_rad)
+
+    @property
+    def shank_radius(self) -> float:
+        """Radius of the shank, half its diameter (mm)."""
+        return self.shank_diameter / 2.0
 
     @property
     def tangency_offset(self) -> float:
@@ -308,16 +278,6 @@ class ToolDesign:
     def top_radius(self) -> float:
         """R_L = R_K + L·tan α (mm), the envelope radius at the end of the flutes (eq. 2.2)."""
         return self.reference_radius + self.flute_length * math.tan(self.taper_rad)
-
-    @property
-    def diameter(self) -> float:
-        """Nominal diameter D = 2·R_K (mm)."""
-        return 2.0 * self.reference_radius
-
-    @property
-    def core_ratio(self) -> float:
-        """Core diameter over tool diameter at the reference section, r0 / R_K."""
-        return self.core_radius / self.reference_radius
 
     @property
     def flute_depth(self) -> float:
@@ -342,15 +302,41 @@ class ToolDesign:
     @property
     def is_ball(self) -> bool:
         """Whether the tip is a ball (Rs = 0)."""
-        return self.fillet_center_radius == 0.0
+        return self.end_type == "ball"
 
     # --- copies, metadata ------------------------------------------------------------------
     def with_changes(self, **changes: Any) -> ToolDesign:
         """Return a validated copy with some fields changed; raises `DesignError`."""
         unknown = sorted(set(changes) - set(self.field_names()))
         if unknown:
-            raise DesignError(f"unknown design field(s): {', '.join(unknown)}", unknown)
+            hints = [f"{n} is a derived size now: set {DERIVED_FROM[n]}, or pass fields_for("
+                     f"{n}=...)" for n in unknown if n in DERIVED_FROM]  # fmt: skip
+            raise DesignError(
+                f"unknown design field(s): {', '.join(unknown)}"
+                + ("; " + "; ".join(hints) if hints else ""),
+                unknown,
+            )
         return dataclasses.replace(self, **changes)
+
+    def fields_for(self, **sizes: Any) -> dict[str, Any]:
+        """Field values that give this design the sizes in mm named the thesis's way.
+
+        E.g. ``d.fields_for(core_radius=4.2)`` is ``{"core_ratio": 4.2 / d.reference_radius}``;
+        ``fillet_center_radius`` (Rs) with this or a given corner radius and taper angle sets
+        the diameter and end type. See `migrations.fields_from_sizes`.
+        """
+        current = {name: getattr(self, name) for name in ("diameter", "corner_radius")}
+        return fields_from_sizes(sizes, {**current, "taper_angle": self.taper_angle})
+
+    @classmethod
+    def from_sizes(cls, **sizes: Any) -> ToolDesign:
+        """The default design with fields and thesis-style sizes in mm changed (`fields_for`).
+
+        E.g. ``ToolDesign.from_sizes(fillet_center_radius=7, corner_radius=3, taper_angle=4,
+        core_radius=4.2)`` is the thesis's Table 2.1 envelope with a 4.2 mm core.
+        """
+        default = cls()
+        return default.with_changes(**default.fields_for(**sizes))
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
@@ -428,12 +414,7 @@ class ToolDesign:
             raise DesignError(f"not a valid JSON design file: {exc}") from None
         if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
             raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
-        if doc.get("version") != SCHEMA_VERSION:
-            raise DesignError(
-                f"design file version {doc.get('version')!r} is not supported "
-                f"(this program reads version {SCHEMA_VERSION})"
-            )
-        return cls.from_dict(doc.get("design"))
+        return cls.from_dict(upgrade(doc).get("design"))
 
     def to_json(self, path: str | os.PathLike) -> Path:
         """Write the design to ``path`` atomically."""
@@ -484,37 +465,45 @@ def _check_field(name: str, value: Any, info: FieldInfo) -> None:
 
 
 def _check_combination(d: ToolDesign) -> None:
-    """Cross-field rules of the envelope and the edge law (thesis ch. 2.2)."""
-    if d.fillet_center_radius == 0.0 and d.corner_radius == 0.0:
+    """Cross-field rules of the end type, the envelope and the edge law (thesis ch. 2.2)."""
+    r, limit = d.corner_radius, d.ball_radius
+    if d.end_type == "flat" and r != 0.0:
         raise DesignError(
-            "fillet_center_radius (Rs) and corner_radius (R) are both 0: the tool has no "
-            "radius; make either positive",
-            ("fillet_center_radius", "corner_radius"),
+            f"corner_radius (R) = {r:g} mm: a flat end has no corner radius; set it to 0 or "
+            "choose end_type 'corner-radius'",
+            ("corner_radius", "end_type"),
         )
-    if d.corner_radius > d.flute_length:
+    if d.end_type == "corner-radius" and r == 0.0:
         raise DesignError(
-            f"corner_radius (R) = {d.corner_radius:g} mm is larger than flute_length (L) = "
+            "corner_radius (R) is 0: a corner-radius end needs a corner radius above 0; "
+            "choose end_type 'flat' for a sharp corner",
+            ("corner_radius", "end_type"),
+        )
+    if d.end_type == "corner-radius" and r >= limit:
+        raise DesignError(
+            f"corner_radius (R) = {r:g} mm reaches the tool axis: with diameter D = "
+            f"{d.diameter:g} mm it must stay below D / (2·cos α) = {limit:.4g} mm; make it "
+            "smaller or the diameter larger, or choose end_type 'ball'",
+            ("corner_radius", "diameter", "end_type"),
+        )
+    if r > d.flute_length:
+        size = "diameter" if d.is_ball else "corner_radius"
+        raise DesignError(
+            f"corner_radius (R) = {r:g} mm is larger than flute_length (L) = "
             f"{d.flute_length:g} mm; make the corner radius at most the flute length",
-            ("corner_radius", "flute_length"),
+            (size, "flute_length"),
         )
     if d.is_ball and d.edge_law == "constant-helix" and d.helix_angle > 0.0:
         raise DesignError(
-            "edge_law: with a ball end (fillet_center_radius Rs = 0) the constant-helix lag "
-            "angle is infinite at the tip; choose edge_law 'constant-lead' or make "
-            "fillet_center_radius positive",
-            ("edge_law", "fillet_center_radius"),
-        )
-    if d.core_radius >= d.reference_radius:
-        raise DesignError(
-            f"core_radius (r0) = {d.core_radius:g} mm must be smaller than the tool radius "
-            f"R_K = {d.reference_radius:g} mm",
-            ("core_radius",),
+            "edge_law: with a ball end the constant-helix lag angle is infinite at the tip; "
+            "choose edge_law 'constant-lead' or another end_type",
+            ("edge_law", "end_type"),
         )
     if d.neck_runout_length < d.flute_depth:
         raise DesignError(
             f"neck_runout_length = {d.neck_runout_length:g} mm is shorter than the flute depth "
             f"at the end of the flutes ({d.flute_depth:.3f} mm): a grinding wheel cannot lift "
             "out of the flute along its arc that quickly; make the run-out at least that long "
-            "or the core radius larger",
-            ("neck_runout_length", "core_radius"),
+            "or the core larger",
+            ("neck_runout_length", "core_ratio"),
         )

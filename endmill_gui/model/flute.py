@@ -457,7 +457,8 @@ def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
     """Field values that move control point ``name`` (``"P1"``..``"P6"``) toward ``xy``.
 
     ``xy`` is a tool-frame position (mm) in tooth 0's gap; constrained points are projected
-    onto their line (distance clipped at 0), free points take its polar coordinates.
+    onto their line (distance clipped at 0), free points take its polar coordinates; the
+    fields are the inputs that set those sizes (`ToolDesign.fields_for`).
     """
     prof = profile(d)
     xy = np.asarray(xy, dtype=float)
@@ -465,9 +466,9 @@ def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
     line = prof.constraint(name)
     if line is None:
         thesis = xy * np.array([1.0, prof.mirror])
-        return {
+        return d.fields_for(**{
             f"p{k}_radius": float(np.linalg.norm(thesis)),
             f"p{k}_angle": math.degrees(math.atan2(thesis[1], thesis[0])),
-        }
+        })  # fmt: skip
     origin, direction = line
-    return {f"p{k}_distance": max(0.0, float((xy - origin) @ direction))}
+    return d.fields_for(**{f"p{k}_distance": max(0.0, float((xy - origin) @ direction))})

@@ -1,7 +1,8 @@
 """Named designs: the thesis's worked examples and the common tool shapes.
 
-The thesis (Du, 2011) gives its flute profiles at the tip radius Rs; here every profile is given
-at the reference radius R_K = Rs + R·cos α, so the thesis's lengths are scaled by R_K / Rs.
+The thesis (Du, 2011) gives its envelopes by the tip radius Rs and its flute profiles at Rs;
+here the diameter is D = 2·R_K = 2·(Rs + R·cos α) and the profile is given at R_K as multiples
+of D, so a thesis length l at Rs is l / (2·Rs) here.
 """
 
 from __future__ import annotations
@@ -10,120 +11,117 @@ import math
 from typing import Any
 
 
-def _profile(rk: float, **overrides: Any) -> dict[str, Any]:
-    """The default flute profile scaled to reference radius ``rk`` (mm)."""
-    s = rk / 6.0  # the default design has R_K = 6 mm
-    base = {
-        "core_radius": 3.6 * s,
-        "rake_length": 1.0 * s,
-        "clearance_length": 1.2 * s,
-        "land_length": 0.5 * s,
-    }
-    base.update(overrides)
-    return base
+def _diameter(rs: float, r: float, alpha_deg: float) -> float:
+    """D = 2·(Rs + R·cos α) (mm) of a thesis envelope."""
+    return 2.0 * (rs + r * math.cos(math.radians(alpha_deg)))
 
 
-def _rk(rs: float, r: float, alpha_deg: float) -> float:
-    return rs + r * math.cos(math.radians(alpha_deg))
+_TAPERED_BALL_D = _diameter(0.0, 2.0, 3.0)
+_TB = _TAPERED_BALL_D / 12.0  # the default profile (l_AB 1.0, l_ED 1.2, l_EF 0.5 mm at D 12)
 
-
-_T42_SCALE = _rk(5.0, 3.0, 3.0) / 5.0  # Table 4.2 profile is given at Rs = 5 mm
 
 PRESETS: dict[str, dict[str, Any]] = {
     "default": {},
     # Table 2.1: fillet tapered end mill used for the B-spline conversion study (Table 2.3).
     "thesis-table-2.1": {
-        "fillet_center_radius": 7.0,
+        "diameter": _diameter(7.0, 3.0, 4.0),
         "corner_radius": 3.0,
         "flute_length": 40.0,
         "taper_angle": 4.0,
         "helix_angle": 40.0,
-        "shank_radius": 13.0,
-        **_profile(_rk(7.0, 3.0, 4.0)),
+        "shank_diameter": 26.0,
     },
-    # Table 4.2: symmetric 4-flute fillet tapered end mill, inertia along z.
+    # Table 4.2: symmetric 4-flute fillet tapered end mill, inertia along z; its profile is
+    # given at Rs = 5 mm (r0 = 1.8, l_AB = 0.8, l_EF = 0.6, l_ED = 1.0 mm).
     "thesis-table-4.2": {
-        "fillet_center_radius": 5.0,
+        "diameter": _diameter(5.0, 3.0, 3.0),
         "corner_radius": 3.0,
         "flute_length": 40.0,
         "taper_angle": 3.0,
         "helix_angle": 30.0,
         "flutes": 4,
-        "core_radius": 1.8 * _T42_SCALE,
+        "core_ratio": 1.8 / 5.0,
         "core_contact_angle": 8.0,
         "rake_angle": 8.0,
         "relief_angle": 12.0,
         "clearance_angle": 30.0,
-        "rake_length": 0.8 * _T42_SCALE,
-        "land_length": 0.6 * _T42_SCALE,
-        "clearance_length": 1.0 * _T42_SCALE,
-        "shank_radius": 10.5,  # R_L = 10.09 mm: the shank is not narrower than the flutes
+        "rake_length_ratio": 0.8 / 10.0,
+        "land_length_ratio": 0.6 / 10.0,
+        "clearance_length_ratio": 1.0 / 10.0,
+        "shank_diameter": 21.0,  # R_L = 10.09 mm: the shank is not narrower than the flutes
         "neck_runout_length": 10.0,  # at least the 6.45 mm flute depth
     },
     # Table 4.3: flat 4-flute end mill of radius 10 mm, gash, flank and neck sections.
     "thesis-table-4.3": {
-        "fillet_center_radius": 10.0,
+        "end_type": "flat",
+        "diameter": 20.0,
         "corner_radius": 0.0,
         "flute_length": 30.0,
         "helix_angle": 30.0,
         "flutes": 4,
-        "core_radius": 7.0,
+        "core_ratio": 0.7,
         "core_contact_angle": 10.0,
         "rake_angle": 12.0,
         "relief_angle": 12.0,
         "clearance_angle": 30.0,
-        "rake_length": 1.5,
-        "clearance_length": 2.0,
-        "land_length": 1.0,
+        "rake_length_ratio": 1.5 / 20.0,
+        "clearance_length_ratio": 2.0 / 20.0,
+        "land_length_ratio": 1.0 / 20.0,
         "neck_runout_length": 10.0,
-        "shank_radius": 10.0,
+        "shank_diameter": 20.0,
         "shank_length": 40.0,
     },
     "flat": {
-        "fillet_center_radius": 5.0,
+        "end_type": "flat",
+        "diameter": 10.0,
         "corner_radius": 0.0,
         "flute_length": 22.0,
         "helix_angle": 38.0,
         "flutes": 3,
-        "shank_radius": 5.0,
+        "core_contact_angle": 15.0,
+        "shank_diameter": 10.0,
         "shank_length": 40.0,
         "neck_runout_length": 5.0,
-        **_profile(5.0, core_contact_angle=15.0),
     },
     "ball": {
-        "fillet_center_radius": 0.0,
-        "corner_radius": 5.0,
+        "end_type": "ball",
+        "diameter": 10.0,
         "flute_length": 20.0,
         "helix_angle": 30.0,
         "flutes": 2,
         "edge_law": "constant-lead",
-        "shank_radius": 5.0,
+        "core_ratio": 0.5,
+        "shank_diameter": 10.0,
         "shank_length": 40.0,
         "neck_runout_length": 5.0,
-        **_profile(5.0, core_radius=2.5),
     },
     "bull-nose": {
-        "fillet_center_radius": 4.0,
+        "diameter": 10.0,
         "corner_radius": 1.0,
         "flute_length": 20.0,
         "helix_angle": 35.0,
         "flutes": 4,
-        "shank_radius": 5.0,
+        "shank_diameter": 10.0,
         "shank_length": 40.0,
         "neck_runout_length": 5.0,
-        **_profile(5.0),
     },
     "tapered-ball": {
-        "fillet_center_radius": 0.0,
-        "corner_radius": 2.0,
+        "end_type": "ball",
+        "diameter": _TAPERED_BALL_D,
         "flute_length": 30.0,
         "taper_angle": 3.0,
         "helix_angle": 30.0,
         "flutes": 3,
         "edge_law": "constant-lead",
-        "shank_radius": 4.0,
+        "core_ratio": 1.1 / (2.0 * math.cos(math.radians(3.0))),
+        "core_contact_angle": 15.0,
+        # the default ratios, spelled as the mm lengths they were: 0.1 exactly would put the
+        # clearance's point count (a ceiling of l_ED / (R_K / 100) = 20) one ulp over, at 21
+        "rake_length_ratio": 1.0 * _TB / _TAPERED_BALL_D,
+        "clearance_length_ratio": 1.2 * _TB / _TAPERED_BALL_D,
+        "land_length_ratio": 0.5 * _TB / _TAPERED_BALL_D,
+        "shank_diameter": 8.0,
         "shank_length": 40.0,
         "neck_runout_length": 4.0,
-        **_profile(_rk(0.0, 2.0, 3.0), core_radius=1.1, core_contact_angle=15.0),
     },
 }

@@ -20,7 +20,7 @@ def random_designs(count: int = 20, seed: int = 5) -> list[ToolDesign]:
         )
         rk = rs + r
         try:
-            d = ToolDesign(
+            d = ToolDesign.from_sizes(
                 fillet_center_radius=rs,
                 corner_radius=r,
                 flute_length=float(rng.uniform(max(r, 2.0), 40.0)),

@@ -8,7 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from endmill_gui.model import DesignError, ToolDesign, edge_spline, edges, envelope
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    edge_spline,
+    edges,
+    envelope,
+    flute,
+    section,
+)
 from endmill_gui.model.files import atomic_write
 
 
@@ -27,9 +35,12 @@ def raises_on(field, **changes):
         ("flute_length", math.nan),
         ("corner_radius", -0.5),
         ("corner_radius", math.nan),
-        ("fillet_center_radius", -1.0),
-        ("rake_length", -0.1),
-        ("clearance_length", math.inf),
+        ("diameter", -1.0),
+        ("diameter", 0.1),
+        ("end_type", "conical"),
+        ("core_ratio", 1.0),
+        ("rake_length_ratio", -0.1),
+        ("clearance_length_ratio", math.inf),
         ("shank_length", math.nan),
         ("taper_angle", -1.0),
         ("taper_angle", 45.0),
@@ -50,7 +61,7 @@ def raises_on(field, **changes):
         ("spline_tolerance", 0.0),
         ("taylor_order", 1),
         ("w3", 0.0),
-        ("p2_radius", "far"),
+        ("p2_radius_ratio", "far"),
         ("flutes", 10**400),  # a JSON integer too large for a float
         ("flute_length", -(10**400)),
         ("flutes", float("inf")),
@@ -78,29 +89,88 @@ def test_numpy_scalars_become_python_numbers():
 
 
 def test_corner_radius_larger_than_flute_length():
-    raises_on("corner_radius", corner_radius=5.0, fillet_center_radius=5.5, flute_length=4.0)
-
-
-def test_core_radius_not_below_tool_radius():
-    err = raises_on("core_radius", core_radius=6.0)
-    assert "R_K" in str(err)
-    raises_on("core_radius", core_radius=7.5)
+    raises_on("corner_radius", corner_radius=5.0, flute_length=4.0)
+    raises_on("diameter", end_type="ball", edge_law="constant-lead", flute_length=4.0)
 
 
 def test_ball_with_constant_helix_is_refused_with_advice():
-    err = raises_on("edge_law", fillet_center_radius=0.0, corner_radius=6.0)
+    err = raises_on("edge_law", end_type="ball", core_ratio=0.5)
+    assert "end_type" in err.fields
     assert "constant-lead" in str(err)
-    ToolDesign().with_changes(fillet_center_radius=0.0, corner_radius=6.0, edge_law="constant-lead")
+    ToolDesign().with_changes(end_type="ball", core_ratio=0.5, edge_law="constant-lead")
 
 
-def test_no_radius_at_all():
-    raises_on("fillet_center_radius", fillet_center_radius=0.0, corner_radius=0.0)
+@pytest.mark.parametrize("taper", [0.0, 3.0, 20.0])
+def test_the_corner_radius_must_suit_the_end_type(taper):
+    d = ToolDesign(taper_angle=taper, neck_runout_length=12.0)
+    limit = 6.0 / math.cos(math.radians(taper))  # R_K / cos α: the corner reaches the axis
+    raises_on("corner_radius", end_type="flat")
+    raises_on("corner_radius", corner_radius=0.0)
+    err = raises_on("corner_radius", taper_angle=taper, corner_radius=limit, flute_length=40.0)
+    assert f"{limit:.4g}" in str(err)
+    near = d.with_changes(corner_radius=limit * (1 - 1e-6), flute_length=40.0)
+    assert near.fillet_center_radius == pytest.approx(6e-6, rel=1e-6)
+    assert d.with_changes(end_type="flat", corner_radius=0.0).fillet_center_radius == 6.0
 
 
-def test_unknown_field():
+def test_changing_the_corner_radius_keeps_the_diameter():
+    for r in (0.5, 1.0, 3.0, 5.5):
+        d = ToolDesign().with_changes(corner_radius=r)
+        assert d.diameter == 12.0
+        assert float(envelope.radius(d, 0.0)) == pytest.approx(6.0, rel=1e-15)
+        assert d.fillet_center_radius == pytest.approx(6.0 - r, rel=1e-15)
+
+
+def test_a_ball_end_s_radius_follows_the_diameter():
+    ball = ToolDesign.preset("tapered-ball")
+    for diameter in (2.0, 4.0, 6.0):
+        d = ball.with_changes(diameter=diameter)
+        alpha = math.radians(d.taper_angle)
+        assert d.corner_radius == pytest.approx(diameter / 2 / math.cos(alpha), rel=1e-15)
+        assert d.fillet_center_radius == 0.0
+        assert float(envelope.radius(d, d.tip_z)) == 0.0
+        assert float(envelope.radius(d, -d.tangency_offset)) == pytest.approx(diameter / 2)
+
+
+def test_the_profile_scales_with_the_diameter():
+    d = ToolDesign()
+    for diameter in (3.0, 12.0, 40.0):
+        big = d.with_changes(diameter=diameter, corner_radius=0.5 * diameter / 12,
+                             neck_runout_length=diameter)  # fmt: skip
+        s = diameter / 12
+        small, large = flute.profile(d), flute.profile(big)
+        for name in (*small.points, *small.control):  # A-F and P1-P6 scale exactly with D
+            point = small.points.get(name, small.control.get(name))
+            scaled = large.points.get(name, large.control.get(name))
+            np.testing.assert_allclose(scaled, point * s, rtol=1e-13, atol=1e-13 * diameter)
+        area = section.properties(flute.reference_polygon(d)).area
+        assert section.properties(flute.reference_polygon(big)).area == pytest.approx(
+            area * s**2, rel=2e-4  # the polygons sample the NURBS to 1 µm, not to scale
+        )
+        assert big.core_radius == pytest.approx(0.3 * diameter, rel=1e-15)
+        assert big.rake_length == pytest.approx(diameter / 12, rel=1e-15)
+
+
+def test_thesis_sizes_give_the_fields():
+    # Table 2.1: Rs = 7, R = 3, alpha = 4 deg -> D = 2 (7 + 3 cos 4 deg) = 19.9853843
+    d = ToolDesign.from_sizes(fillet_center_radius=7.0, corner_radius=3.0, taper_angle=4.0,
+                              core_radius=6.0, rake_length=1.5)  # fmt: skip
+    assert d.diameter == pytest.approx(19.9853843, abs=1e-7)
+    assert d.core_ratio == pytest.approx(6.0 / 9.99269215, rel=1e-8)
+    assert d.rake_length_ratio == pytest.approx(1.5 / 19.9853843, rel=1e-8)
+    assert (d.fillet_center_radius, d.core_radius, d.rake_length) == pytest.approx((7, 6, 1.5))
+    assert ToolDesign.from_sizes(fillet_center_radius=0.0, corner_radius=4.0, edge_law=
+                                 "constant-lead", core_ratio=0.5).end_type == "ball"  # fmt: skip
+    assert ToolDesign().fields_for(shank_radius=4.0) == {"shank_diameter": 8.0}
+
+
+def test_unknown_field_and_old_size_names():
     with pytest.raises(DesignError) as info:
-        ToolDesign().with_changes(diameter=12.0)
-    assert info.value.fields == ("diameter",)
+        ToolDesign().with_changes(colour="red")
+    assert info.value.fields == ("colour",)
+    with pytest.raises(DesignError, match="set core_ratio") as info:
+        ToolDesign().with_changes(core_radius=3.0)
+    assert info.value.fields == ("core_radius",)
 
 
 def test_default_is_a_four_flute_12_mm_corner_radius_end_mill():
@@ -117,7 +187,7 @@ def test_presets_load_and_round_trip(name, tmp_path):
     assert ToolDesign.from_dict(json.loads(json.dumps(d.to_dict()))) == d
     path = d.to_json(tmp_path / f"{name}.json")
     assert ToolDesign.from_json(path) == d
-    assert json.loads(path.read_text())["version"] == 1
+    assert json.loads(path.read_text())["version"] == 3
 
 
 def test_required_presets_exist():
@@ -132,7 +202,9 @@ def test_required_presets_exist():
         "tapered-ball",
     } <= names
     t21 = ToolDesign.preset("thesis-table-2.1")
-    assert (t21.fillet_center_radius, t21.corner_radius, t21.flute_length) == (7, 3, 40)
+    assert (t21.fillet_center_radius, t21.corner_radius, t21.flute_length) == pytest.approx(
+        (7, 3, 40), rel=1e-15
+    )
     assert (t21.taper_angle, t21.helix_angle) == (4, 40)
     with pytest.raises(DesignError):
         ToolDesign.preset("no-such-tool")
@@ -238,13 +310,6 @@ def random_value(rng, name):
     ][kind - 5 if kind < 9 else rng.integers(4, 7)]
 
 
-def scaled_profile(rk):
-    s = rk / 6.0
-    return dict(
-        core_radius=3.6 * s, rake_length=1.0 * s, clearance_length=1.2 * s, land_length=0.5 * s
-    )
-
-
 def random_design_fields(rng):
     """Half the time a random envelope with a profile scaled to it, else 1-3 random fields."""
     if rng.random() < 0.5:
@@ -261,9 +326,7 @@ def random_design_fields(rng):
             edge_law=str(rng.choice(["constant-helix", "constant-lead"])),
             taylor_order=int(rng.integers(2, 10)),
         )
-        rk = rs + r * math.cos(math.radians(fields["taper_angle"]))
-        fields.update(scaled_profile(max(rk, 1e-3)))
-        return fields
+        return ToolDesign().fields_for(**fields)  # the profile's ratios scale with D
     names = ToolDesign.field_names()
     picked = rng.choice(len(names), size=rng.integers(1, 4), replace=False)
     return {names[i]: random_value(rng, names[i]) for i in picked}

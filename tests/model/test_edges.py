@@ -36,7 +36,7 @@ CASES = {
 def design(case):
     spec = dict(CASES[case])
     base = ToolDesign.preset(spec.pop("preset", "default"))
-    return base.with_changes(**spec)
+    return base.with_changes(**base.fields_for(**spec))
 
 
 def reference_lag(d, z):

@@ -8,6 +8,7 @@ import pytest
 from shapely.geometry import LineString, MultiLineString, Point, Polygon
 
 from endmill_gui.model import DesignError, ToolDesign, flute, section
+from endmill_gui.model.fields import SIZES
 
 CTRL = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle", "p4_distance",
         "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5", "w6")  # fmt: skip
@@ -77,7 +78,7 @@ RULES = [
     ({"relief_angle": 0.0}, "E lies outside", {"relief_angle", "land_length"}),
     ({"clearance_angle": 0.0, "clearance_length": 3.0}, "D lies outside",
      {"clearance_angle", "clearance_length"}),
-    ({"rake_length": 13.0}, "B lies outside", {"rake_angle", "rake_length"}),
+    ({"rake_length": 12.0}, "B lies outside", {"rake_angle", "rake_length"}),
     ({"core_radius": 5.2}, "reaches point B", {"core_radius", "rake_length"}),
     ({"core_radius": 4.5, "rake_length": 1.1, "clearance_length": 2.77, "land_length": 1.6,
       "clearance_angle": 71.0, "relief_angle": 33.0, "flutes": 6, "core_contact_angle": 33.6},
@@ -93,13 +94,14 @@ RULES = [
 @pytest.mark.parametrize(("changes", "message", "fields"), RULES)
 def test_validity_rules_name_the_fields(changes, message, fields):
     with pytest.raises(DesignError, match=message) as info:
-        ToolDesign(**changes)
-    assert fields <= set(info.value.fields)
+        ToolDesign.from_sizes(**changes)
+    assert {SIZES.get(f, (f,))[0] for f in fields} <= set(info.value.fields)
 
 
 def unchecked(**changes):
     """A ToolDesign built without its validation, to look at what the checks refuse."""
     d = object.__new__(ToolDesign)
+    changes = ToolDesign().fields_for(**changes)
     for f in dataclasses.fields(ToolDesign):
         object.__setattr__(d, f.name, changes.get(f.name, f.default))
     return d
@@ -130,7 +132,7 @@ def random_design(rng):
         "neck_runout_length": rng.uniform(0.5, 20),
         "shank_radius": rk * rng.uniform(0.8, 1.3),
     }
-    kw["corner_radius"] = rk - kw["fillet_center_radius"]
+    kw["corner_radius"] = rk - kw["fillet_center_radius"]  # the thesis's sizes, R_K = Rs + R
     if kw["taper_angle"]:
         kw["corner_radius"] = min(kw["corner_radius"], 2.0)
     for k in range(1, 7):
@@ -153,7 +155,7 @@ def test_random_sweep_never_gives_a_self_intersecting_section():
     for _ in range(300):
         kw = random_design(rng)
         try:
-            d = ToolDesign(**kw)
+            d = ToolDesign.from_sizes(**kw)
         except DesignError as exc:
             refused.append(exc)
             invalid += 1
@@ -209,7 +211,7 @@ def test_automatic_control_points_are_tangent():
 
 @pytest.mark.parametrize(
     ("field", "lo", "hi"),
-    [("core_contact_angle", 0.0, 60.0), ("rake_angle", -20.0, 30.0), ("core_radius", 1.0, 5.5)],
+    [("core_contact_angle", 0.0, 60.0), ("rake_angle", -20.0, 30.0), ("core_ratio", 1 / 6, 5.5 / 6)],
 )
 def test_automatic_control_points_move_continuously(field, lo, hi):
     # A slider step must never make the automatic flute jump: every automatic control point
@@ -217,7 +219,7 @@ def test_automatic_control_points_move_continuously(field, lo, hi):
     # neighbouring valid designs.
     d = ToolDesign()
     step = (hi - lo) / 400
-    scale = d.reference_radius * math.pi / 180 if field.endswith("angle") else 1.0
+    scale = d.reference_radius * (math.pi / 180 if field.endswith("angle") else 1.0)
     previous = None
     for value in np.arange(lo, hi, step):
         try:

@@ -13,7 +13,7 @@ DESIGNS = {
     "left 2 flutes": ToolDesign(flutes=2, hand="left"),
     "tapered": ToolDesign.preset("thesis-table-4.2"),
     # the neck narrows the preset's R_L = 10.09 mm to its 10 mm shank; a wider shank rises
-    "tapered, wide shank": ToolDesign.preset("thesis-table-4.2").with_changes(shank_radius=10.5),
+    "tapered, wide shank": ToolDesign.preset("thesis-table-4.2").with_changes(shank_diameter=21.0),
     "ball": ToolDesign.preset("ball"),
 }
 
@@ -100,9 +100,9 @@ def test_versus_flutes_is_table_4_1_like():
 
 
 def test_versus_reports_invalid_values():
-    points = inertia.versus(ToolDesign(), "core_radius", [3.0, 5.5, 3.6])
+    points = inertia.versus(ToolDesign(), "core_ratio", [0.5, 5.5 / 6, 0.6])
     assert [p.valid for p in points] == [True, False, True]
-    assert "core_radius" in points[1].fields
+    assert "core_ratio" in points[1].fields
     assert "reaches point B" in points[1].error
     assert points[1].properties is None
     assert points[0].properties.ix > points[2].properties.ix * 0  # a number, not NaN

@@ -1,0 +1,111 @@
+"""Design-file schema versions: one function per version brings a document one version up.
+
+Version 1 gave the envelope the thesis's way (Rs = ``fillet_center_radius``, R, α) and the flute
+profile in mm. Version 2 adds an optional top-level ``"operation"`` object (cutting
+conditions); its design fields are version 1's. Version 3 makes the cutting diameter D and the
+end type inputs and gives the profile's radial sizes as multiples of D (`fields.SIZES`).
+`fields_from_sizes` is the conversion, also offered as `ToolDesign.fields_for`.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from .errors import DesignError
+from .fields import SIZES
+
+SCHEMA_VERSION = 3
+_THESIS_ENVELOPE = ("fillet_center_radius", "corner_radius", "taper_angle")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _divided(value: Any, scale: float) -> Any:
+    """``value / scale`` for a number and a positive scale; anything else unchanged, so that
+    the field check reports it."""
+    if not _is_number(value) or not scale > 0.0:
+        return value
+    try:
+        return value / scale
+    except OverflowError:  # a JSON integer too large for a float
+        return value
+
+
+def fields_from_sizes(sizes: Mapping[str, Any], current: Mapping[str, Any]) -> dict[str, Any]:
+    """Input fields from sizes given the thesis's way, in mm (the version-1 fields).
+
+    Parameters
+    ----------
+    sizes : mapping
+        Field values; those named like the version-1 sizes are converted:
+        ``fillet_center_radius`` (Rs, with ``corner_radius`` and ``taper_angle``) gives the
+        diameter D = 2·(Rs + R·cos α) and the end type; ``core_radius``, ``rake_length``, ...
+        (`fields.SIZES`) give their ratios at that D; ``shank_radius`` gives
+        ``shank_diameter``. Other fields pass through.
+    current : mapping
+        ``diameter``, ``corner_radius`` and ``taper_angle`` of the design the sizes apply to,
+        used where ``sizes`` lacks them (empty for a whole version-1 design).
+
+    Returns
+    -------
+    dict
+        Field values for `ToolDesign` (version 3).
+    """
+    derived = set(SIZES) | {"fillet_center_radius", "shank_radius"}
+    out = {name: value for name, value in sizes.items() if name not in derived}
+    rk = current.get("diameter", math.nan) / 2.0
+    if "fillet_center_radius" in sizes:
+        rs, r, alpha = (sizes.get(n, current.get(n)) for n in _THESIS_ENVELOPE)
+        bad = [v for v in (rs, r, alpha) if not (_is_number(v) and math.isfinite(v))]
+        if bad:  # the diameter check names what is wrong
+            out["diameter"] = bad[0]
+        else:
+            rk = rs + r * math.cos(math.radians(alpha))
+            out["diameter"] = 2.0 * rk
+            out["end_type"] = "flat" if r == 0 else "ball" if rs == 0 else "corner-radius"
+    for size, (field, basis) in SIZES.items():
+        if size in sizes:
+            out[field] = _divided(sizes[size], rk if basis == "R_K" else 2.0 * rk)
+    if "shank_radius" in sizes:
+        out["shank_diameter"] = _divided(sizes["shank_radius"], 0.5)
+    return out
+
+
+def _v1_to_v2(doc: dict) -> dict:
+    """Version 2 only adds the optional ``operation`` object."""
+    return {**doc, "version": 2}
+
+
+def _v2_to_v3(doc: dict) -> dict:
+    """D, end type and the profile relative to D from the thesis's envelope and mm sizes."""
+    design = doc.get("design")
+    if isinstance(design, dict):
+        needed = (*_THESIS_ENVELOPE, *SIZES, "shank_radius")
+        missing = [name for name in needed if name not in design]
+        if missing:
+            raise DesignError(f"design file lacks field(s): {', '.join(missing)}", ())
+        design = fields_from_sizes(design, {})
+    return {**doc, "version": 3, "design": design}
+
+
+MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2, 2: _v2_to_v3}
+"""Version k -> the function that turns a version-k document into a version k+1 one."""
+
+
+def upgrade(doc: dict) -> dict:
+    """The document ``doc`` (any supported version) as a current-version document."""
+    version = doc.get("version")
+    if type(version) is not int or not 1 <= version <= SCHEMA_VERSION:
+        raise DesignError(
+            f"design file version {version!r} is not supported (this program reads versions "
+            f"1 to {SCHEMA_VERSION})"
+        )
+    while version < SCHEMA_VERSION:
+        doc = MIGRATIONS[version](doc)
+        version += 1
+    return doc

@@ -135,7 +135,9 @@ class DesignController(QObject):
             self.draftCleared.emit()
         if new != self._design:
             names = tuple(sorted(draft))
-            text = "Change " + ", ".join(names)
+            text = ", ".join(
+                ToolDesign.field_info(n).label for n in ToolDesign.field_names() if n in draft
+            )
             self.undo_stack.push(_EditCommand(self, self._design, new, text, names, self._drag))
         return True
 

@@ -17,25 +17,7 @@ from PySide6.QtWidgets import (
 )
 
 from .. import __version__
-from ..model import ToolDesign
-
-REFERENCE_COLUMNS = ("Group", "Field", "Label", "Symbol", "Unit", "Range", "Default", "Meaning")
-
-
-def reference_rows() -> list[tuple[str, ...]]:
-    """One row per design field: group, name, label, symbol, unit, range, default, meaning."""
-    default = ToolDesign()
-    rows = []
-    for name in ToolDesign.field_names():
-        info = ToolDesign.field_info(name)
-        valid = (
-            " | ".join(info.choices) if info.choices else f"{info.minimum:g} .. {info.maximum:g}"
-        )
-        value = getattr(default, name)
-        shown = "auto" if value is None else str(value)
-        unit = "°" if info.unit == "deg" else info.unit
-        rows.append((info.group, name, info.label, info.symbol, unit, valid, shown, info.tooltip))
-    return rows
+from ..model.fields import PARAMETER_COLUMNS, parameter_rows
 
 
 class ParameterReference(QDialog):
@@ -45,16 +27,16 @@ class ParameterReference(QDialog):
         super().__init__(parent)
         self.setWindowTitle("Parameter reference")
         self.resize(1100, 700)
-        rows = reference_rows()
-        table = QTableWidget(len(rows), len(REFERENCE_COLUMNS))
-        table.setHorizontalHeaderLabels(list(REFERENCE_COLUMNS))
+        rows = parameter_rows()
+        table = QTableWidget(len(rows), len(PARAMETER_COLUMNS))
+        table.setHorizontalHeaderLabels(list(PARAMETER_COLUMNS))
         table.verticalHeader().setVisible(False)
         for r, row in enumerate(rows):
             for col, text in enumerate(row):
                 table.setItem(r, col, QTableWidgetItem(text))
         table.resizeColumnsToContents()
         table.horizontalHeader().setSectionResizeMode(
-            len(REFERENCE_COLUMNS) - 1, QHeaderView.ResizeMode.Stretch
+            len(PARAMETER_COLUMNS) - 1, QHeaderView.ResizeMode.Stretch
         )
         table.setWordWrap(True)
         table.resizeRowsToContents()

@@ -2,16 +2,21 @@
 
 Each numeric field is a labelled slider with a spin box (unit as suffix, thesis symbol in the
 label, meaning and valid range in the tooltip); choice fields are combo boxes; automatic
-fields (``None`` allowed) have an "auto" check box and show the resolved value. Derived sizes
-are shown read-only at the top. The panel holds no state: it sends edits to the
-`DesignController` and mirrors ``controller.value(name)`` inside ``signals_blocked``.
+fields (``None`` allowed) have an "auto" check box and show the resolved value. A field given
+as a multiple of the diameter D shows its size in mm in the label. The slider spans what the
+current design allows (`ranges.field_range`; the flute profile's limits are refined a moment
+after an edit, one field per idle tick); the spin box takes any value of the field's own range
+and the banner explains a refusal. Choosing an end type adjusts what has to follow
+(`end_type.with_end_type`) and says so under the envelope. Derived sizes are shown read-only at
+the top. The panel holds no state: it sends edits to the `DesignController` and mirrors
+``controller.value(name)`` inside ``signals_blocked``.
 """
 
 from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -28,28 +33,63 @@ from PySide6.QtWidgets import (
 from superqt import QCollapsible, QDoubleSlider
 from superqt.utils import signals_blocked
 
-from ..model import DesignError, FieldInfo, ToolDesign, flute
-from ..model.design import GROUPS
+from ..model import DesignError, FieldInfo, ToolDesign, flute, sizes
+from ..model.end_type import with_end_type
+from ..model.fields import GROUPS, SIZE_OF, SIZES
+from ..model.ranges import REFINED, field_range
 from .controller import DesignController
 
-_UNIT_SUFFIX = {"mm": " mm", "deg": " °", "": ""}
+_UNIT_SUFFIX = {"mm": " mm", "deg": " °", "D": " ×D", "": ""}
+REFINE_DELAY_MS = 250
 _ERROR_STYLE = "border: 2px solid #d32f2f; border-radius: 3px;"
 _COLLAPSED = ("Flute control points & weights", "Spline conversion")
 
 
-def field_label(name: str, info: FieldInfo) -> str:
-    """Label text of a field: its name, thesis symbol and unit, e.g. ``Helix angle θ [°]``."""
+def field_label(name: str, info: FieldInfo, d: ToolDesign | None = None) -> str:
+    """Label text of a field: its name, thesis symbol and unit, e.g. ``Helix angle θ [°]``.
+
+    A multiple of D also shows its size in mm for design ``d``: ``Rake face length l_AB [×D]
+    = 1.000 mm``.
+    """
     symbol = f" {info.symbol}" if info.symbol else ""
     unit = f" [{_UNIT_SUFFIX[info.unit].strip()}]" if info.unit else ""
-    return f"{info.label}{symbol}{unit}"
+    size = getattr(d, SIZE_OF[name]) if d is not None and name in SIZE_OF else None
+    millimetres = f" = {size:.3f} mm" if size is not None else ""
+    return f"{info.label}{symbol}{unit}{millimetres}"
 
 
-def field_tooltip(name: str, info: FieldInfo) -> str:
-    """Tooltip of a field: meaning, field name and valid range."""
+def _number(value: float, info: FieldInfo) -> str:
+    return f"{value:.{info.decimals}f}".rstrip("0").rstrip(".") if info.decimals else f"{value:g}"
+
+
+def field_tooltip(
+    name: str,
+    info: FieldInfo,
+    d: ToolDesign | None = None,
+    valid_range: tuple[float, float] | None = None,
+) -> str:
+    """Tooltip of a field: meaning, field name and the range valid for design ``d``.
+
+    Without a design, the field's own range; with one, ``valid_range`` (default
+    `ranges.field_range`: what the slider spans) and, for a multiple of D, that range in mm.
+    """
     if info.choices:
         valid = "one of " + ", ".join(info.choices)
     else:
-        valid = f"{info.minimum:g} .. {info.maximum:g} {info.unit}".rstrip()
+        if d is None:
+            lo, hi = info.minimum, info.maximum
+        else:
+            lo, hi = valid_range if valid_range is not None else field_range(d, name)
+        unit = _UNIT_SUFFIX[info.unit]
+        valid = f"{_number(lo, info)} .. {_number(hi, info)}{unit}"
+        if d is not None and name in SIZE_OF:
+            mm = d.diameter if SIZES[SIZE_OF[name]][1] == "D" else d.reference_radius
+            valid += f" ({lo * mm:.3f} .. {hi * mm:.3f} mm)"
+        if d is not None:
+            valid += (
+                f" for this design; a spin box takes {info.minimum:g} .. {info.maximum:g}"
+                f"{unit} and says why a value is refused"
+            )
     return f"<b>{info.label}</b> (<code>{name}</code>)<br>{info.tooltip}<br><i>Valid: {valid}</i>"
 
 
@@ -75,8 +115,8 @@ class FieldEditor(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setHorizontalSpacing(6)
         self.label = QLabel(field_label(name, info))
-        tip = field_tooltip(name, info)
-        self.setToolTip(tip)
+        self._tip = field_tooltip(name, info)
+        self.setToolTip(self._tip)
         layout.addWidget(self.label, 0, 0, 1, 3)
         self.auto: QCheckBox | None = None
         self.slider = self.spin = self.combo = None
@@ -140,6 +180,27 @@ class FieldEditor(QWidget):
         self.edited.emit(self.name, None if automatic else self._number(self.spin.value()))
 
     # --- display -------------------------------------------------------------------------
+    def show_design(self, d: ToolDesign, slider_range: tuple[float, float] | None) -> None:
+        """Label (size in mm), tooltip (valid range) and slider range for design ``d``.
+
+        The slider keeps its range while it is held; ``slider_range`` is ignored by a choice.
+        """
+        self.label.setText(field_label(self.name, self.info, d))
+        self._tip = field_tooltip(self.name, self.info, d, slider_range)
+        if self.slider is not None and slider_range is not None and not self.slider.isSliderDown():
+            lo, hi = slider_range
+            if self.info.integer:
+                lo, hi = int(lo), int(hi)
+            with signals_blocked(self.slider):
+                self.slider.setRange(lo, hi)
+                self.slider.setValue(self.spin.value())
+
+    def set_editable(self, editable: bool) -> None:
+        """Enable or disable the slider and spin box (a value that follows from others)."""
+        for widget in (self.slider, self.spin):
+            if widget is not None:
+                widget.setEnabled(editable)
+
     def show_value(self, value, resolved: float | None = None) -> None:
         """Show ``value`` without emitting; ``resolved`` is the automatic value for ``None``."""
         if self.combo is not None:
@@ -164,7 +225,7 @@ class FieldEditor(QWidget):
         target = self.combo if self.combo is not None else self.spin
         target.setStyleSheet(_ERROR_STYLE if message else "")
         self.label.setStyleSheet("color: #d32f2f; font-weight: bold;" if message else "")
-        tip = field_tooltip(self.name, self.info)
+        tip = self._tip
         self.setToolTip(
             f"{tip}<br><span style='color:#d32f2f'>{message}</span>" if message else tip
         )
@@ -172,12 +233,13 @@ class FieldEditor(QWidget):
 
 _DERIVED = (
     ("R_K", "Reference radius R_K", "mm", lambda d: d.reference_radius),
-    ("D", "Diameter D", "mm", lambda d: d.diameter),
+    ("Rs", "Fillet centre radius Rs", "mm", lambda d: d.fillet_center_radius),
     ("Ls", "Tangency offset Ls", "mm", lambda d: d.tangency_offset),
     ("R_L", "Radius at flute end R_L", "mm", lambda d: d.top_radius),
-    ("core", "Core ratio r0/R_K", "", lambda d: d.core_ratio),
+    *((key, f"{text} (at D)" if key != "wheel_radius" else text, unit, f)
+      for key, text, unit, f in sizes.DERIVED_SIZES),
     ("length", "Overall length", "mm", lambda d: d.shank_end - d.tip_z),
-)
+)  # fmt: skip
 
 
 class ParameterPanel(QScrollArea):
@@ -209,6 +271,9 @@ class ParameterPanel(QScrollArea):
         derived.expand(animate=False)
         column.addWidget(derived)
 
+        self.end_note = QLabel()  # what choosing an end type changed
+        self.end_note.setWordWrap(True)
+        self.end_note.setStyleSheet("color: #1565c0;")
         for group in GROUPS:
             box = QCollapsible(group.replace("&", "&&"))
             for name in ToolDesign.fields_in_group(group):
@@ -218,6 +283,8 @@ class ParameterPanel(QScrollArea):
                 editor.dragEnded.connect(controller.end_drag)
                 box.addWidget(editor)
                 self.editors[name] = editor
+                if name == "end_type":
+                    box.addWidget(self.end_note)
             if group in _COLLAPSED:
                 box.collapse(animate=False)
             else:
@@ -228,13 +295,50 @@ class ParameterPanel(QScrollArea):
         self.setWidget(body)
         self.setMinimumWidth(330)
 
+        self._refine_timer = QTimer(self, singleShot=True, interval=REFINE_DELAY_MS)
+        self._refine_timer.timeout.connect(self._refine_next)
+        self._to_refine: list[str] = []
         controller.designChanged.connect(self.refresh)
         controller.draftCleared.connect(self.refresh)
         controller.designRejected.connect(self.show_error)
+        controller.dragFinished.connect(self._schedule_refinement)
         self.refresh()
 
     def _edited(self, name: str, value) -> None:
+        if name == "end_type":
+            self.choose_end_type(value)
+            return
+        self.end_note.clear()
         self.controller.set_field(name, value)
+
+    def choose_end_type(self, end_type: str) -> bool:
+        """Turn the design into ``end_type`` in one step and say what changed (`with_end_type`)."""
+        try:
+            new, said = with_end_type(self.controller.design, end_type)
+        except DesignError:
+            self.end_note.clear()
+            return self.controller.set_field("end_type", end_type)  # reports the error
+        changes = {
+            n: getattr(new, n)
+            for n in new.field_names()
+            if getattr(new, n) != getattr(self.controller.design, n)
+        }
+        accepted = self.controller.set_fields(changes)
+        self.end_note.setText("; ".join(said[1:]) if accepted and len(said) > 1 else "")
+        return accepted
+
+    def _schedule_refinement(self) -> None:
+        """Refine the profile fields' slider ranges once the edits pause (`ranges.REFINED`)."""
+        self._to_refine = list(REFINED)
+        self._refine_timer.start()
+
+    def _refine_next(self) -> None:
+        if self.controller.dragging or not self._to_refine:
+            return
+        d, name = self.controller.design, self._to_refine.pop(0)
+        self.editors[name].show_design(d, field_range(d, name, refine=True))
+        if self._to_refine:
+            self._refine_timer.start(0)
 
     def refresh(self, *_args) -> None:
         """Mirror the controller's current values and clear the error outlines."""
@@ -245,7 +349,11 @@ class ParameterPanel(QScrollArea):
             value = self.controller.value(name)
             resolved = automatic_value(d, name) if editor.info.auto and value is None else None
             editor.show_value(value, resolved)
+            editor.show_design(d, None if editor.info.choices else field_range(d, name))
             editor.set_error(str(error) if name in bad else None)
+        self.editors["corner_radius"].set_editable(d.end_type == "corner-radius")
+        if not self.controller.dragging:
+            self._schedule_refinement()
         for key, _, unit, quantity in _DERIVED:
             text = f"{quantity(d):.4g}" + (f" {unit}" if unit else "")
             self.derived[key].setText(text)

@@ -20,9 +20,9 @@ from typing import Any
 
 from .errors import DesignError
 from .fields import (
+    DERIVED_FROM,
     END_TYPES,
     GROUPS,
-    DERIVED_FROM,
     SIZES,
     FieldInfo,
     choice,
@@ -411,7 +411,10 @@ class ToolDesign:
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise DesignError(f"not a valid JSON design file: {exc}") from None
+            raise DesignError(
+                f"the file is not a readable design file: its text breaks off or is mistyped "
+                f"at line {exc.lineno}, column {exc.colno} ({exc.msg})"
+            ) from None
         if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
             raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
         return cls.from_dict(upgrade(doc).get("design"))
@@ -505,5 +508,5 @@ def _check_combination(d: ToolDesign) -> None:
             f"at the end of the flutes ({d.flute_depth:.3f} mm): a grinding wheel cannot lift "
             "out of the flute along its arc that quickly; make the run-out at least that long "
             "or the core larger",
-            ("neck_runout_length", "core_ratio"),
+            ("neck_runout_length", "core_ratio", "diameter", "flute_length"),
         )

@@ -155,12 +155,17 @@ PARAMETER_COLUMNS = ("Group", "Field", "Label", "Symbol", "Unit", "Range", "Defa
 UNIT_TEXT = {"mm": "mm", "deg": "°", "D": "× D", "": ""}
 
 
-def parameter_rows(design_class, default) -> list[tuple[str, ...]]:
-    """One row of `PARAMETER_COLUMNS` per field of ``design_class``, defaults from ``default``."""
+def parameter_rows() -> list[tuple[str, ...]]:
+    """One row of `PARAMETER_COLUMNS` per `ToolDesign` field, with the default design's value."""
+    from .design import ToolDesign  # the design module builds its fields from this one
+
+    default = ToolDesign()
     rows = []
-    for name in design_class.field_names():
-        info = design_class.field_info(name)
-        valid = " | ".join(info.choices) if info.choices else f"{info.minimum:g} .. {info.maximum:g}"
+    for name in ToolDesign.field_names():
+        info = ToolDesign.field_info(name)
+        valid = (
+            " | ".join(info.choices) if info.choices else f"{info.minimum:g} .. {info.maximum:g}"
+        )
         value = getattr(default, name)
         shown = "auto" if value is None else f"{value:.4g}" if info.numeric else str(value)
         rows.append(
@@ -170,11 +175,17 @@ def parameter_rows(design_class, default) -> list[tuple[str, ...]]:
     return rows
 
 
-def parameter_table_markdown(design_class, default) -> str:
-    """The parameter table as GitHub Markdown (the README's, between its markers)."""
-    lines = ["| " + " | ".join(PARAMETER_COLUMNS) + " |", "|" + "---|" * len(PARAMETER_COLUMNS)]
-    for row in parameter_rows(design_class, default):
-        cells = [c.replace("|", "\\|") for c in row]
-        cells[1] = f"`{cells[1]}`"
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+def parameter_table_markdown() -> str:
+    """The parameter tables, one per group, as GitHub Markdown (the README's, between markers)."""
+    lines = []
+    for group in GROUPS:
+        lines += [f"**{group}**", "", "| field | symbol | unit | range | default | meaning |"]
+        lines.append("|---|---|---|---|---|---|")
+        for row in parameter_rows():
+            if row[0] == group:
+                _, name, _, symbol, unit, valid, default, meaning = (
+                    c.replace("|", "\\|") for c in row
+                )
+                lines.append(f"| `{name}` | {symbol} | {unit} | {valid} | {default} | {meaning} |")
+        lines.append("")
+    return "\n".join(lines)

@@ -26,8 +26,7 @@ def _is_number(value: Any) -> bool:
 
 
 def _divided(value: Any, scale: float) -> Any:
-    """``value / scale`` for a number and a positive scale; anything else unchanged, so that
-    the field check reports it."""
+    """``value / scale`` for a number and a positive scale; else ``value`` for the check."""
     if not _is_number(value) or not scale > 0.0:
         return value
     try:
@@ -61,13 +60,14 @@ def fields_from_sizes(sizes: Mapping[str, Any], current: Mapping[str, Any]) -> d
     rk = current.get("diameter", math.nan) / 2.0
     if "fillet_center_radius" in sizes:
         rs, r, alpha = (sizes.get(n, current.get(n)) for n in _THESIS_ENVELOPE)
-        bad = [v for v in (rs, r, alpha) if not (_is_number(v) and math.isfinite(v))]
-        if bad:  # the diameter check names what is wrong
-            out["diameter"] = bad[0]
-        else:
-            rk = rs + r * math.cos(math.radians(alpha))
-            out["diameter"] = 2.0 * rk
-            out["end_type"] = "flat" if r == 0 else "ball" if rs == 0 else "corner-radius"
+        for name, value in zip(_THESIS_ENVELOPE, (rs, r, alpha), strict=True):
+            if not (_is_number(value) and math.isfinite(value)):
+                raise DesignError(
+                    f"{name} must be a finite number, got {value!r}", ("diameter", "corner_radius")
+                )
+        rk = rs + r * math.cos(math.radians(alpha))
+        out["diameter"] = 2.0 * rk
+        out["end_type"] = "flat" if r == 0 else "ball" if rs == 0 else "corner-radius"
     for size, (field, basis) in SIZES.items():
         if size in sizes:
             out[field] = _divided(sizes[size], rk if basis == "R_K" else 2.0 * rk)

@@ -156,9 +156,9 @@ def test_plot_csv_columns_and_rows(window, tmp_path):
 
 def test_versus_invalid_values_hatched_with_their_message(window, qtbot, settle):
     w = window
-    w.versus.combo.setCurrentIndex(w.versus.combo.findData("core_radius"))
-    qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == "core_radius")
-    w.controller.set_field("core_radius", 4.5)
+    w.versus.combo.setCurrentIndex(w.versus.combo.findData("core_ratio"))
+    qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == "core_ratio")
+    w.controller.set_field("core_ratio", 0.75)
     settle(w)
     sweep = w.versus.data
     bad = [v for v, e in zip(sweep["values"], sweep["errors"], strict=True) if e]

@@ -85,9 +85,9 @@ def test_helix_slider_changes_end_of_flute_lag(window, qtbot, settle):
     assert expected - before > 0.3  # tan 45 - tan 35 = 0.30 over L / R_K = 4.3
 
 
-def test_core_radius_slider_changes_ix_along_z(window, qtbot, settle):
+def test_core_ratio_slider_changes_ix_along_z(window, qtbot, settle):
     ix0 = window.along_z.curves["ix"].getData()[1].copy()
-    f = _slide(settle, window, "core_radius", 4.2)
+    f = _slide(settle, window, "core_ratio", 0.7)
     assert f.design.core_radius == pytest.approx(4.2)
     z, ix = window.along_z.curves["ix"].getData()
     fluted = z < f.design.flute_end
@@ -103,9 +103,9 @@ def test_core_radius_slider_changes_ix_along_z(window, qtbot, settle):
 
 def test_curves_along_z_follow_on_release(window, qtbot, settle):
     ix0 = window.along_z.curves["ix"].getData()[1].copy()
-    slider = window.panel.editors["core_radius"].slider
+    slider = window.panel.editors["core_ratio"].slider
     slider.setSliderDown(True)
-    slider.setValue(4.2)
+    slider.setValue(0.7)
     qtbot.waitUntil(lambda: window.frame.design.core_radius == pytest.approx(4.2), timeout=10000)
     # a preview frame: the plot (and its CSV) keep the last full frame's curves
     assert window.frame.quality == "preview"
@@ -179,22 +179,22 @@ def test_constrained_control_point_stays_on_its_line(window, qtbot, settle):
 def test_invalid_combination_keeps_last_mesh_and_valid_value_clears(window, qtbot, settle):
     w = window
     bounds, n_points = w.viewport.body.bounds, w.viewport.body.n_points
-    editor = w.panel.editors["core_radius"]
-    editor.spin.setValue(5.9)  # reaches point B / D: invalid
+    editor = w.panel.editors["core_ratio"]
+    editor.spin.setValue(0.9)  # r0 = 5.4 mm reaches point B: invalid, though in the spin range
     assert w.banner.isVisible()
-    assert "core_radius" in w.banner.text()
+    assert "core_radius" in w.banner.text()  # the message speaks of the size in mm
     assert "border" in editor.spin.styleSheet()
-    assert editor.spin.value() == pytest.approx(5.9)  # the bad value stays editable
-    assert w.controller.design.core_radius == 3.6
+    assert editor.spin.value() == pytest.approx(0.9)  # the bad value stays editable
+    assert w.controller.design.core_radius == pytest.approx(3.6)
     qtbot.wait(50)
     assert not w.rebuilder.busy
     assert w.viewport.body.bounds == bounds
     assert w.viewport.body.n_points == n_points
-    editor.spin.setValue(3.8)
+    editor.spin.setValue(0.63)
     assert not w.banner.isVisible()
     assert editor.spin.styleSheet() == ""
     f = settle(w)
-    assert f.design.core_radius == pytest.approx(3.8)
+    assert f.design.core_radius == pytest.approx(3.78)
 
 
 def test_viewport_screenshot_size_and_scale(window, tmp_path):
@@ -224,7 +224,7 @@ def test_save_new_open_restores_every_field(window, qtbot, tmp_path, settle):
         {
             "helix_angle": 41.0,
             "flutes": 3,
-            "p2_radius": 4.0,
+            "p2_radius_ratio": 1 / 3,
             "p2_angle": 40.0,
             "hand": "left",
             "spline_method": "taylor",
@@ -249,7 +249,7 @@ def test_damaged_file_leaves_design_unchanged(window, tmp_path):
     bad.write_text('{"schema": "endmill-studio/design", "version": 1, "design": {"flutes": ')
     assert not w.open_path(bad)
     assert w.controller.design == before
-    assert "not a valid JSON" in w.last_report.text()
+    assert "not a readable design file" in w.last_report.text()
     w.last_report.close()
 
 
@@ -276,12 +276,12 @@ def test_undo_redo_three_edits(window, qtbot, settle):
 
 
 def test_auto_field_shows_resolved_value(window):
-    editor = window.panel.editors["p1_distance"]
+    editor = window.panel.editors["p1_distance_ratio"]
     assert editor.auto.isChecked()
     assert not editor.spin.isEnabled()
     assert editor.spin.value() > 0
     editor.auto.setChecked(False)
-    assert window.controller.design.p1_distance == pytest.approx(editor.spin.value())
+    assert window.controller.design.p1_distance_ratio == pytest.approx(editor.spin.value())
 
 
 def test_section_marker_moves_section(window, qtbot):

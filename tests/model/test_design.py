@@ -145,7 +145,8 @@ def test_the_profile_scales_with_the_diameter():
             np.testing.assert_allclose(scaled, point * s, rtol=1e-13, atol=1e-13 * diameter)
         area = section.properties(flute.reference_polygon(d)).area
         assert section.properties(flute.reference_polygon(big)).area == pytest.approx(
-            area * s**2, rel=2e-4  # the polygons sample the NURBS to 1 µm, not to scale
+            area * s**2,
+            rel=2e-4,  # the polygons sample the NURBS to 1 µm, not to scale
         )
         assert big.core_radius == pytest.approx(0.3 * diameter, rel=1e-15)
         assert big.rake_length == pytest.approx(diameter / 12, rel=1e-15)

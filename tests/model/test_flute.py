@@ -211,7 +211,11 @@ def test_automatic_control_points_are_tangent():
 
 @pytest.mark.parametrize(
     ("field", "lo", "hi"),
-    [("core_contact_angle", 0.0, 60.0), ("rake_angle", -20.0, 30.0), ("core_ratio", 1 / 6, 5.5 / 6)],
+    [
+        ("core_contact_angle", 0.0, 60.0),
+        ("rake_angle", -20.0, 30.0),
+        ("core_ratio", 1 / 6, 5.5 / 6),
+    ],
 )
 def test_automatic_control_points_move_continuously(field, lo, hi):
     # A slider step must never make the automatic flute jump: every automatic control point

@@ -10,6 +10,8 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor, QFont
 
+from ...model.fields import UNIT_TEXT
+
 BACKGROUND = "#ffffff"
 FOREGROUND = "#303030"
 COLORS = {
@@ -51,8 +53,8 @@ def hatch_brush(name: str = "invalid") -> QBrush:
 
 
 def unit_text(unit: str) -> str:
-    """Axis-label unit of a field unit: ``deg`` -> ``°``."""
-    return "°" if unit == "deg" else unit
+    """Axis-label unit of a field unit: ``deg`` -> ``°``, ``D`` -> ``× D``."""
+    return UNIT_TEXT[unit]
 
 
 class PlotFrame(pg.GraphicsLayoutWidget):

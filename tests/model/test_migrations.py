@@ -1,0 +1,83 @@
+"""Design files of every version open to the geometry the build that saved them computed."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from endmill_gui.model import DesignError, ToolDesign, edges, flute, section, solid
+from endmill_gui.model.migrations import MIGRATIONS, SCHEMA_VERSION
+
+V1 = Path(__file__).parents[1] / "data" / "v1"
+GEOMETRY = json.loads((V1 / "geometry.json").read_text())
+
+
+@pytest.mark.parametrize("name", sorted(GEOMETRY))
+def test_version_1_files_open_to_the_same_geometry(name):
+    saved = GEOMETRY[name]
+    d = ToolDesign.from_json(V1 / f"{name}.json")
+    np.testing.assert_allclose(
+        flute.reference_polygon(d), np.array(saved["reference_polygon"]), rtol=0, atol=1e-9
+    )
+    areas = [section.properties(section.polygon_at(d, z)).area for z in saved["section_z"]]
+    np.testing.assert_allclose(areas, saved["section_area"], rtol=1e-9)
+    z = np.linspace(d.tip_z + 1e-3, d.flute_end, 5)
+    np.testing.assert_allclose(edges.lag_angle(d, z), saved["lag_angle"], rtol=1e-9, atol=1e-12)
+    body = solid.body_mesh(d, "preview")
+    assert len(body.points) == saved["body_points"]
+    assert body.volume == pytest.approx(saved["body_volume"], rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ToolDesign.preset_names())
+def test_presets_have_the_geometry_of_version_1(name):
+    np.testing.assert_allclose(
+        flute.reference_polygon(ToolDesign.preset(name)),
+        np.array(GEOMETRY[name]["reference_polygon"]),
+        rtol=0,
+        atol=1e-9,
+    )
+
+
+def test_version_1_sizes_become_the_new_fields():
+    old = json.loads((V1 / "left-hand-control-points.json").read_text())["design"]
+    d = ToolDesign.from_json(V1 / "left-hand-control-points.json")
+    # default envelope: Rs 5.5 + R 0.5 -> D 12; every size in mm is the file's
+    assert (d.diameter, d.end_type, d.shank_diameter) == (12.0, "corner-radius", 11.0)
+    assert d.core_ratio == pytest.approx(3.6 / 6.0, rel=1e-15)
+    assert d.p3_radius_ratio == pytest.approx(4.0 / 12.0, rel=1e-15)
+    for size in ("core_radius", "rake_length", "p1_distance", "p2_radius", "p6_distance"):
+        assert getattr(d, size) == pytest.approx(old[size], rel=1e-15)
+    assert ToolDesign.from_json(V1 / "ball.json").end_type == "ball"
+    assert ToolDesign.from_json(V1 / "thesis-table-4.3.json").end_type == "flat"
+
+
+def test_version_2_files_are_read_and_the_current_version_is_written(tmp_path):
+    doc = json.loads((V1 / "bull-nose.json").read_text())
+    doc.update(version=2, operation={"material": "Ti-6Al-4V"})
+    path = tmp_path / "v2.json"
+    path.write_text(json.dumps(doc))
+    d = ToolDesign.from_json(path)
+    assert d == ToolDesign.from_json(V1 / "bull-nose.json")
+    assert json.loads(d.to_json_text())["version"] == SCHEMA_VERSION == 3
+    assert sorted(MIGRATIONS) == list(range(1, SCHEMA_VERSION))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda doc: doc["design"].pop("fillet_center_radius"), "lacks field.*fillet_center"),
+        (lambda doc: doc["design"].__setitem__("core_radius", "thick"), "core_ratio"),
+        (lambda doc: doc["design"].__setitem__("fillet_center_radius", None), "must be a finite"),
+        (lambda doc: doc["design"].__setitem__("rake_length", 10**400), "rake_length_ratio"),
+        (lambda doc: doc.__setitem__("version", 0), "version 0 is not supported"),
+        (lambda doc: doc.__setitem__("version", "1"), "version '1' is not supported"),
+    ],
+)
+def test_damaged_version_1_files_name_what_is_wrong(tmp_path, change, message):
+    doc = json.loads((V1 / "default.json").read_text())
+    change(doc)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(DesignError, match=message):
+        ToolDesign.from_json(path)

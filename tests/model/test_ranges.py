@@ -1,0 +1,94 @@
+"""Slider ranges relative to the tool: each closed-form limit is where validity really ends."""
+
+import math
+
+import numpy as np
+import pytest
+
+from endmill_gui.model import DesignError, ToolDesign
+from endmill_gui.model.ranges import REFINED, RULES, field_range
+
+DESIGNS = {name: ToolDesign.preset(name) for name in ToolDesign.preset_names()}
+DESIGNS["tapered default"] = ToolDesign(taper_angle=3.0, neck_runout_length=8.0)
+DESIGNS["negative rake"] = ToolDesign(rake_angle=-10.0)
+
+
+def refusal(d, name, value):
+    """The error's fields, or None when ``value`` gives a valid design."""
+    try:
+        d.with_changes(**{name: value})
+    except DesignError as exc:
+        return exc.fields
+    return None
+
+
+def limits(design, name):
+    info = ToolDesign.field_info(name)
+    lo, hi, lo_open, hi_open = RULES[name](design)
+    if design.is_ball and name == "corner_radius":
+        return  # follows D: its range is the one value (see the grid test)
+    for limit, is_open, outward in ((lo, lo_open, -1.0), (hi, hi_open, 1.0)):
+        if math.isfinite(limit) and info.minimum < limit < info.maximum:
+            yield limit, is_open, outward
+
+
+@pytest.mark.parametrize("name", sorted(RULES))
+@pytest.mark.parametrize("case", sorted(DESIGNS))
+def test_beyond_each_limit_the_design_is_refused_naming_the_field(case, name):
+    d = DESIGNS[case]
+    for limit, is_open, outward in limits(d, name):
+        beyond = limit if is_open else limit + outward * 1e-7 * max(abs(limit), 1.0)
+        fields = refusal(d, name, beyond)
+        assert fields is not None, limit
+        assert name in fields, (limit, fields)
+
+
+@pytest.mark.parametrize("name", sorted(set(RULES) - set(REFINED)))
+@pytest.mark.parametrize("case", sorted(DESIGNS))
+def test_up_to_each_envelope_limit_the_design_is_valid(case, name):
+    # for the envelope and neck fields the closed forms are the whole story
+    d = DESIGNS[case]
+    for limit, is_open, outward in limits(d, name):
+        margin = 1e-7 if is_open else 1e-12  # a closed limit holds to rounding
+        inside = limit - outward * margin * max(abs(limit), 1.0)
+        assert refusal(d, name, inside) is None, (limit, is_open)
+
+
+def test_closed_forms_of_the_default():
+    d = ToolDesign()  # D 12, R 0.5, L 26, core 0.6, run-out 6, rake 8 deg, relief 10 deg
+    assert RULES["corner_radius"](d)[:2] == (0.0, 6.0)
+    assert RULES["diameter"](d)[:2] == pytest.approx((1.0, 2 * 6.0 / 0.4))  # l / (1 - c)
+    assert RULES["core_ratio"](d)[0] == pytest.approx(0.0)  # 1 - 6 / 6: run-out = R_K
+    assert RULES["neck_runout_length"](d)[0] == pytest.approx(2.4)  # R_K (1 - c)
+    assert RULES["land_length_ratio"](d)[1] == pytest.approx(math.sin(math.radians(10)))
+    # |OB| = r0 = 3.6 on AB from A = (6, 0) at 8 deg: l = 6 cos 8 - sqrt(3.6² - (6 sin 8)²)
+    l_core = 6 * math.cos(math.radians(8)) - math.sqrt(
+        3.6**2 - (6 * math.sin(math.radians(8))) ** 2
+    )
+    assert RULES["rake_length_ratio"](d)[1] == pytest.approx(l_core / 12, rel=1e-12)
+
+
+def test_slider_range_is_on_the_step_grid_inside_open_limits():
+    d = ToolDesign()
+    assert field_range(d, "corner_radius") == pytest.approx((0.05, 5.95))
+    assert field_range(ToolDesign.preset("flat"), "corner_radius") == (0.0, 0.0)
+    ball = ToolDesign.preset("ball")
+    assert field_range(ball, "corner_radius") == (5.0, 5.0)
+    assert field_range(d, "helix_angle") == (0.0, 60.0)  # no rule: the metadata range
+    lo, hi = field_range(d, "diameter")
+    assert (lo, hi) == pytest.approx((1.05, 30.0))
+
+
+@pytest.mark.parametrize("case", ["default", "ball", "thesis-table-4.3", "negative rake"])
+def test_refined_profile_ranges_end_at_the_last_valid_step(case):
+    d = DESIGNS[case]
+    for name in REFINED:
+        lo, hi = field_range(d, name, refine=True)
+        assert refusal(d, name, lo) is None
+        assert refusal(d, name, hi) is None
+        closed_hi = field_range(d, name)[1]
+        assert hi <= closed_hi
+        if hi < closed_hi:  # the NURBS check cut in: the next grid steps are refused
+            step = ToolDesign.field_info(name).step
+            beyond = np.arange(hi + step, min(closed_hi, hi + 3 * step) + 1e-12, step)
+            assert all(refusal(d, name, v) is not None for v in beyond), (name, hi)

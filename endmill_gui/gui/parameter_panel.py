@@ -35,7 +35,7 @@ from superqt.utils import signals_blocked
 
 from ..model import DesignError, FieldInfo, ToolDesign, flute, sizes
 from ..model.end_type import with_end_type
-from ..model.fields import GROUPS, SIZE_OF, SIZES
+from ..model.fields import GROUPS
 from ..model.ranges import REFINED, field_range
 from .controller import DesignController
 
@@ -48,13 +48,16 @@ _COLLAPSED = ("Flute control points & weights", "Spline conversion")
 def field_label(name: str, info: FieldInfo, d: ToolDesign | None = None) -> str:
     """Label text of a field: its name, thesis symbol and unit, e.g. ``Helix angle θ [°]``.
 
-    A multiple of D also shows its size in mm for design ``d``: ``Rake face length l_AB [×D]
-    = 1.000 mm``.
+    A multiple of D also shows its size in mm for design ``d`` (value × D; automatic fields
+    their resolved value): ``Rake face length l_AB [×D] = 1.000 mm``.
     """
     symbol = f" {info.symbol}" if info.symbol else ""
     unit = f" [{_UNIT_SUFFIX[info.unit].strip()}]" if info.unit else ""
-    size = getattr(d, SIZE_OF[name]) if d is not None and name in SIZE_OF else None
-    millimetres = f" = {size:.3f} mm" if size is not None else ""
+    millimetres = ""
+    if d is not None and info.unit == "D":
+        value = getattr(d, name)
+        value = automatic_value(d, name) if value is None else value
+        millimetres = f" = {value * d.diameter:.3f} mm"
     return f"{info.label}{symbol}{unit}{millimetres}"
 
 
@@ -82,9 +85,8 @@ def field_tooltip(
             lo, hi = valid_range if valid_range is not None else field_range(d, name)
         unit = _UNIT_SUFFIX[info.unit]
         valid = f"{_number(lo, info)} .. {_number(hi, info)}{unit}"
-        if d is not None and name in SIZE_OF:
-            mm = d.diameter if SIZES[SIZE_OF[name]][1] == "D" else d.reference_radius
-            valid += f" ({lo * mm:.3f} .. {hi * mm:.3f} mm)"
+        if d is not None and info.unit == "D":
+            valid += f" ({lo * d.diameter:.3f} .. {hi * d.diameter:.3f} mm)"
         if d is not None:
             valid += (
                 f" for this design; a spin box takes {info.minimum:g} .. {info.maximum:g}"
@@ -115,7 +117,7 @@ class FieldEditor(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setHorizontalSpacing(6)
         self.label = QLabel(field_label(name, info))
-        self._tip = field_tooltip(name, info)
+        self._tip, self._message = field_tooltip(name, info), None
         self.setToolTip(self._tip)
         layout.addWidget(self.label, 0, 0, 1, 3)
         self.auto: QCheckBox | None = None
@@ -187,6 +189,7 @@ class FieldEditor(QWidget):
         """
         self.label.setText(field_label(self.name, self.info, d))
         self._tip = field_tooltip(self.name, self.info, d, slider_range)
+        self._show_tooltip()
         if self.slider is not None and slider_range is not None and not self.slider.isSliderDown():
             lo, hi = slider_range
             if self.info.integer:
@@ -225,7 +228,11 @@ class FieldEditor(QWidget):
         target = self.combo if self.combo is not None else self.spin
         target.setStyleSheet(_ERROR_STYLE if message else "")
         self.label.setStyleSheet("color: #d32f2f; font-weight: bold;" if message else "")
-        tip = self._tip
+        self._message = message
+        self._show_tooltip()
+
+    def _show_tooltip(self) -> None:
+        tip, message = self._tip, self._message
         self.setToolTip(
             f"{tip}<br><span style='color:#d32f2f'>{message}</span>" if message else tip
         )
@@ -349,7 +356,9 @@ class ParameterPanel(QScrollArea):
             value = self.controller.value(name)
             resolved = automatic_value(d, name) if editor.info.auto and value is None else None
             editor.show_value(value, resolved)
-            editor.show_design(d, None if editor.info.choices else field_range(d, name))
+            # the profile fields keep their range until `_refine_next` has the new one
+            fixed = editor.info.choices or name in REFINED
+            editor.show_design(d, None if fixed else field_range(d, name))
             editor.set_error(str(error) if name in bad else None)
         self.editors["corner_radius"].set_editable(d.end_type == "corner-radius")
         if not self.controller.dragging:

@@ -1,11 +1,14 @@
-"""File and Help menus: recent files, the unsaved-changes prompt, Reset field/all, shortcuts."""
+"""File and Help menus (recent files, unsaved changes, Reset, shortcuts); the parameter panel."""
 
+import numpy as np
 import pytest
-from PySide6.QtWidgets import QFileDialog, QMessageBox
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtWidgets import QFileDialog, QMessageBox, QStyle, QStyleOptionSlider
 
 from endmill_gui.gui import dialogs
 from endmill_gui.gui.main_window import MainWindow
-from endmill_gui.model import ToolDesign
+from endmill_gui.model import ToolDesign, flute, sizes
+from endmill_gui.model.ranges import field_range
 
 pytestmark = pytest.mark.gui
 
@@ -127,3 +130,112 @@ def test_reset_field_and_reset_all(window, qtbot):
     assert c.design == ToolDesign()
     c.undo_stack.undo()
     assert c.design.flutes == 6
+
+
+# --- the parameter panel: end type, ranges, sizes in mm, undo texts ----------------------------
+def _choose(qtbot, combo, text):
+    """Pick ``text`` in a combo box with the arrow keys, as a user would."""
+    combo.setFocus()
+    while combo.currentText() != text:
+        before = combo.currentIndex()
+        key = Qt.Key.Key_Down if combo.findText(text) > before else Qt.Key.Key_Up
+        qtbot.keyClick(combo, key)
+        assert combo.currentIndex() != before, "the combo box did not move"
+
+
+def test_choosing_ball_gives_a_valid_ball_at_once_and_says_what_changed(window, qtbot):
+    w = window
+    _choose(qtbot, w.panel.editors["end_type"].combo, "ball")
+    d = w.controller.design
+    assert (d.end_type, d.edge_law, d.diameter) == ("ball", "constant-lead", 12.0)
+    assert d.corner_radius == pytest.approx(6.0)
+    assert not w.banner.isVisible()
+    note = w.panel.end_note.text()
+    assert "Corner radius: 0.5 mm → 6 mm" in note
+    assert "Edge law: constant-helix → constant-lead" in note
+    corner = w.panel.editors["corner_radius"]
+    assert not corner.slider.isEnabled()
+    assert not corner.spin.isEnabled()
+    assert corner.spin.value() == pytest.approx(6.0)
+    assert w.actions.undo.text() == "&Undo End type, Corner radius, Edge law"
+    w.actions.undo.trigger()  # one step back to the corner-radius tool
+    assert w.controller.design == ToolDesign()
+    assert corner.slider.isEnabled()
+    _choose(qtbot, w.panel.editors["end_type"].combo, "flat")
+    assert w.controller.design.corner_radius == 0.0
+    assert "Corner radius: 0.5 mm → 0 mm" in w.panel.end_note.text()
+
+
+def test_undo_text_names_the_field_as_the_panel_does(window, qtbot):
+    w = window
+    spin = w.panel.editors["core_ratio"].spin
+    spin.setFocus()
+    qtbot.keyClick(spin, Qt.Key.Key_Up)  # one step: 0.600 -> 0.605
+    assert w.controller.design.core_ratio == pytest.approx(0.605)
+    assert w.actions.undo.text() == "&Undo Core diameter"
+
+
+def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
+    w = window
+    editor = w.panel.editors["core_ratio"]
+    d = w.controller.design
+    hi = field_range(d, "core_ratio", refine=True)[1]  # 0.81 for the default
+    qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=5000)
+    assert f"0.05 .. {hi:g} ×D" in editor.toolTip()
+    assert f"({0.05 * 12:.3f} .. {hi * 12:.3f} mm)" in editor.toolTip()  # core diameter
+    slider = editor.slider  # drag the handle past the slider's right end: still a valid tool
+    option = QStyleOptionSlider()
+    slider.initStyleOption(option)
+    handle = slider.style().subControlRect(
+        QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, slider
+    )
+    start, y = handle.center().x(), handle.center().y()
+    qtbot.mousePress(slider, Qt.MouseButton.LeftButton, pos=handle.center())
+    assert slider.isSliderDown()
+    for x in np.linspace(start, slider.width() + 40, 8):
+        qtbot.mouseMove(slider, QPoint(int(x), y))
+    qtbot.mouseRelease(slider, Qt.MouseButton.LeftButton, pos=QPoint(slider.width() + 40, y))
+    assert w.controller.design.core_ratio == pytest.approx(hi)
+    assert w.controller.error is None
+    assert not w.banner.isVisible()
+    # the spin box still takes a value beyond the slider and the banner says why it is refused
+    editor.spin.setValue(0.9)
+    assert w.banner.isVisible()
+    assert w.controller.design.core_ratio == pytest.approx(hi)
+
+
+def test_corner_radius_slider_stops_below_the_axis_and_follows_the_diameter(window, qtbot):
+    w = window
+    corner = w.panel.editors["corner_radius"]
+    assert corner.slider.maximum() == pytest.approx(5.95)  # R < D / 2 = 6 mm
+    diameter = w.panel.editors["diameter"].spin
+    diameter.setValue(20.0)
+    assert w.controller.design.diameter == 20.0
+    assert w.controller.design.corner_radius == 0.5  # D no longer follows R, nor R D
+    assert corner.slider.maximum() == pytest.approx(9.95)
+    assert "Valid: 0.05 .. 9.95 mm" in corner.toolTip()
+
+
+def test_ratio_fields_show_their_size_in_mm(window):
+    w = window
+    rake = w.panel.editors["rake_length_ratio"]
+    assert rake.label.text() == "Rake face length l_AB [×D] = 1.000 mm"
+    w.panel.editors["diameter"].spin.setValue(24.0)
+    assert rake.label.text() == "Rake face length l_AB [×D] = 2.000 mm"
+    core = w.panel.editors["core_ratio"]
+    assert core.label.text() == "Core diameter 2r0/D [×D] = 14.400 mm"  # 0.6 · 24 mm
+    p1 = w.panel.editors["p1_distance_ratio"]  # automatic: its resolved value × D
+    prof = flute.profile(w.controller.design)  # |D P1| on the line ED, in mm
+    distance = np.linalg.norm(prof.control["P1"] - prof.points["D"])
+    assert p1.label.text() == f"P1 distance P1 [×D] = {distance:.3f} mm"
+
+
+def test_derived_sizes_show_the_model_s_numbers(window):
+    w = window
+    d = w.controller.design
+    shown = {key: label.text() for key, label in w.panel.derived.items()}
+    assert shown["core_diameter"] == "7.2 mm"
+    assert shown["flute_depth"] == "2.4 mm"
+    assert shown["wheel_radius"] == "8.7 mm"  # (6² + 2.4²) / (2 · 2.4)
+    assert shown["chip_space"] == f"{sizes.chip_space_area(d):.4g} mm²"
+    assert shown["Rs"] == "5.5 mm"

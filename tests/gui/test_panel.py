@@ -183,6 +183,8 @@ def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
     qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=5000)
     assert f"0.05 .. {hi:g} ×D" in editor.toolTip()
     assert f"({0.05 * 12:.3f} .. {hi * 12:.3f} mm)" in editor.toolTip()  # core diameter
+    w.panel.editors["helix_angle"].spin.setValue(36.0)  # another edit: the range does not jump
+    assert editor.slider.maximum() == pytest.approx(hi)  # to the closed form 0.835 meanwhile
     slider = editor.slider  # drag the handle past the slider's right end: still a valid tool
     option = QStyleOptionSlider()
     slider.initStyleOption(option)

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from endmill_gui.model import DesignError, ToolDesign
 from endmill_gui.model.ranges import REFINED, RULES, field_range
@@ -92,3 +94,34 @@ def test_refined_profile_ranges_end_at_the_last_valid_step(case):
             step = ToolDesign.field_info(name).step
             beyond = np.arange(hi + step, min(closed_hi, hi + 3 * step) + 1e-12, step)
             assert all(refusal(d, name, v) is not None for v in beyond), (name, hi)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    end_type=st.sampled_from(["flat", "corner-radius", "ball"]),
+    diameter=st.floats(1.0, 40.0),
+    corner=st.floats(0.01, 0.99),
+    taper=st.sampled_from([0.0, 2.0, 10.0]),
+    flute_length=st.floats(10.0, 80.0),
+    runout=st.floats(5.0, 30.0),
+    core=st.floats(0.4, 0.75),
+    where=st.floats(0.0, 1.0),
+)
+def test_every_diameter_and_corner_radius_in_range_is_valid(
+    end_type, diameter, corner, taper, flute_length, runout, core, where
+):
+    # the profile scales with D, so the envelope's closed-form limits are the whole story
+    fields = dict(end_type=end_type, diameter=diameter, taper_angle=taper, core_ratio=core,
+                  flute_length=flute_length, neck_runout_length=runout,
+                  edge_law="constant-lead" if end_type == "ball" else "constant-helix")  # fmt: skip
+    r_max = diameter / 2 / math.cos(math.radians(taper))
+    fields["corner_radius"] = {"flat": 0.0, "ball": 0.0}.get(end_type, corner * r_max)
+    try:
+        d = ToolDesign(**fields)
+    except DesignError:
+        return
+    for name in ("diameter", "corner_radius", "flute_length", "neck_runout_length"):
+        lo, hi = field_range(d, name)
+        hi = min(hi, 3 * getattr(d, name) + 1.0)  # an unbounded run-out or flute length
+        for value in (lo, lo + where * (hi - lo), hi):
+            assert refusal(d, name, value) is None, (name, value, lo, hi)

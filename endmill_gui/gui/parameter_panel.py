@@ -35,11 +35,11 @@ from superqt.utils import signals_blocked
 
 from ..model import DesignError, FieldInfo, ToolDesign, flute, sizes
 from ..model.end_type import with_end_type
-from ..model.fields import GROUPS
+from ..model.fields import GROUPS, UNIT_TEXT
 from ..model.ranges import REFINED, field_range
 from .controller import DesignController
 
-_UNIT_SUFFIX = {"mm": " mm", "deg": " °", "D": " ×D", "": ""}
+_UNIT_SUFFIX = {unit: f" {text}" if text else "" for unit, text in UNIT_TEXT.items()}
 REFINE_DELAY_MS = 250
 _ERROR_STYLE = "border: 2px solid #d32f2f; border-radius: 3px;"
 _COLLAPSED = ("Flute control points & weights", "Spline conversion")
@@ -49,7 +49,7 @@ def field_label(name: str, info: FieldInfo, d: ToolDesign | None = None) -> str:
     """Label text of a field: its name, thesis symbol and unit, e.g. ``Helix angle θ [°]``.
 
     A multiple of D also shows its size in mm for design ``d`` (value × D; automatic fields
-    their resolved value): ``Rake face length l_AB [×D] = 1.000 mm``.
+    their resolved value): ``Rake face length l_AB [× D] = 1.000 mm``.
     """
     symbol = f" {info.symbol}" if info.symbol else ""
     unit = f" [{_UNIT_SUFFIX[info.unit].strip()}]" if info.unit else ""

@@ -181,7 +181,7 @@ def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
     d = w.controller.design
     hi = field_range(d, "core_ratio", refine=True)[1]  # 0.81 for the default
     qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=5000)
-    assert f"0.05 .. {hi:g} ×D" in editor.toolTip()
+    assert f"0.05 .. {hi:g} × D" in editor.toolTip()
     assert f"({0.05 * 12:.3f} .. {hi * 12:.3f} mm)" in editor.toolTip()  # core diameter
     w.panel.editors["helix_angle"].spin.setValue(36.0)  # another edit: the range does not jump
     assert editor.slider.maximum() == pytest.approx(hi)  # to the closed form 0.835 meanwhile
@@ -221,15 +221,15 @@ def test_corner_radius_slider_stops_below_the_axis_and_follows_the_diameter(wind
 def test_ratio_fields_show_their_size_in_mm(window):
     w = window
     rake = w.panel.editors["rake_length_ratio"]
-    assert rake.label.text() == "Rake face length l_AB [×D] = 1.000 mm"
+    assert rake.label.text() == "Rake face length l_AB [× D] = 1.000 mm"
     w.panel.editors["diameter"].spin.setValue(24.0)
-    assert rake.label.text() == "Rake face length l_AB [×D] = 2.000 mm"
+    assert rake.label.text() == "Rake face length l_AB [× D] = 2.000 mm"
     core = w.panel.editors["core_ratio"]
-    assert core.label.text() == "Core diameter 2r0/D [×D] = 14.400 mm"  # 0.6 · 24 mm
+    assert core.label.text() == "Core diameter 2r0/D [× D] = 14.400 mm"  # 0.6 · 24 mm
     p1 = w.panel.editors["p1_distance_ratio"]  # automatic: its resolved value × D
     prof = flute.profile(w.controller.design)  # |D P1| on the line ED, in mm
     distance = np.linalg.norm(prof.control["P1"] - prof.points["D"])
-    assert p1.label.text() == f"P1 distance P1 [×D] = {distance:.3f} mm"
+    assert p1.label.text() == f"P1 distance P1 [× D] = {distance:.3f} mm"
 
 
 def test_derived_sizes_show_the_model_s_numbers(window):

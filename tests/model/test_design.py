@@ -255,6 +255,16 @@ def test_damaged_json_files(tmp_path, text):
         ToolDesign.from_json(path)
 
 
+def test_a_damaged_file_is_described_in_words(tmp_path):
+    path = tmp_path / "cut.json"
+    path.write_text('{"schema": "endmill-studio/design",\n "version": 3, "design": {')
+    with pytest.raises(DesignError) as info:
+        ToolDesign.from_json(path)
+    message = str(info.value)
+    assert message.startswith("the file is not a readable design file: its text breaks off")
+    assert "at line 2, column 27" in message  # just past the 26 characters of line 2
+
+
 def test_json_unknown_field_and_missing_file(tmp_path):
     path = write_doc(tmp_path, lambda doc: doc["design"].__setitem__("colour", "red"))
     with pytest.raises(DesignError) as info:

@@ -87,7 +87,9 @@ def field_tooltip(
         valid = f"{_number(lo, info)} .. {_number(hi, info)}{unit}"
         if d is not None and info.unit == "D":
             valid += f" ({lo * d.diameter:.3f} .. {hi * d.diameter:.3f} mm)"
-        if d is not None:
+        if d is not None and lo == hi:
+            valid = f"only {_number(lo, info)}{unit}: it follows from the other fields"
+        elif d is not None:
             valid += (
                 f" for this design; a spin box takes {info.minimum:g} .. {info.maximum:g}"
                 f"{unit} and says why a value is refused"

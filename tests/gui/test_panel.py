@@ -157,6 +157,7 @@ def test_choosing_ball_gives_a_valid_ball_at_once_and_says_what_changed(window, 
     assert not corner.slider.isEnabled()
     assert not corner.spin.isEnabled()
     assert corner.spin.value() == pytest.approx(6.0)
+    assert "Valid: only 6 mm: it follows from the other fields" in corner.toolTip()
     assert w.actions.undo.text() == "&Undo End type, Corner radius, Edge law"
     w.actions.undo.trigger()  # one step back to the corner-radius tool
     assert w.controller.design == ToolDesign()

@@ -307,6 +307,7 @@ class ParameterPanel(QScrollArea):
         self._refine_timer = QTimer(self, singleShot=True, interval=REFINE_DELAY_MS)
         self._refine_timer.timeout.connect(self._refine_next)
         self._to_refine: list[str] = []
+        self._noted: ToolDesign | None = None  # the design `end_note` describes
         controller.designChanged.connect(self.refresh)
         controller.draftCleared.connect(self.refresh)
         controller.designRejected.connect(self.show_error)
@@ -317,7 +318,6 @@ class ParameterPanel(QScrollArea):
         if name == "end_type":
             self.choose_end_type(value)
             return
-        self.end_note.clear()
         self.controller.set_field(name, value)
 
     def choose_end_type(self, end_type: str) -> bool:
@@ -325,7 +325,6 @@ class ParameterPanel(QScrollArea):
         try:
             new, said = with_end_type(self.controller.design, end_type)
         except DesignError:
-            self.end_note.clear()
             return self.controller.set_field("end_type", end_type)  # reports the error
         changes = {
             n: getattr(new, n)
@@ -333,7 +332,9 @@ class ParameterPanel(QScrollArea):
             if getattr(new, n) != getattr(self.controller.design, n)
         }
         accepted = self.controller.set_fields(changes)
-        self.end_note.setText("; ".join(said[1:]) if accepted and len(said) > 1 else "")
+        if accepted:  # the note stays while the design it describes is current
+            self._noted = self.controller.design
+            self.end_note.setText("; ".join(said[1:]))
         return accepted
 
     def _schedule_refinement(self) -> None:
@@ -363,6 +364,8 @@ class ParameterPanel(QScrollArea):
             editor.show_design(d, None if fixed else field_range(d, name))
             editor.set_error(str(error) if name in bad else None)
         self.editors["corner_radius"].set_editable(d.end_type == "corner-radius")
+        if d is not self._noted:
+            self.end_note.clear()
         if not self.controller.dragging:
             self._schedule_refinement()
         for key, _, unit, quantity in _DERIVED:

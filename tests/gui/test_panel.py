@@ -162,6 +162,7 @@ def test_choosing_ball_gives_a_valid_ball_at_once_and_says_what_changed(window, 
     w.actions.undo.trigger()  # one step back to the corner-radius tool
     assert w.controller.design == ToolDesign()
     assert corner.slider.isEnabled()
+    assert w.panel.end_note.text() == ""  # it spoke of the ball, which is gone
     _choose(qtbot, w.panel.editors["end_type"].combo, "flat")
     assert w.controller.design.corner_radius == 0.0
     assert "Corner radius: 0.5 mm → 0 mm" in w.panel.end_note.text()

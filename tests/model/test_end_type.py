@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from endmill_gui.model import DesignError, ToolDesign, envelope, flute
 from endmill_gui.model.end_type import with_end_type
@@ -70,3 +72,26 @@ def test_unknown_end_type_is_refused_naming_the_field():
     with pytest.raises(DesignError) as info:
         with_end_type(ToolDesign(), "conical")
     assert info.value.fields == ("end_type",)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    diameter=st.floats(0.5, 60.0),
+    corner=st.floats(0.02, 0.98),
+    taper=st.floats(0.0, 25.0),
+    length=st.floats(0.1, 3.0),  # flute length / D: a ball's R = D / 2 may be longer
+    helix=st.floats(0.0, 60.0),
+)
+def test_any_valid_tool_becomes_any_end_type(diameter, corner, taper, length, helix):
+    r_max = diameter / 2 / math.cos(math.radians(taper))
+    try:
+        d = ToolDesign(diameter=diameter, corner_radius=corner * r_max, taper_angle=taper,
+                       flute_length=max(0.5, length * diameter), helix_angle=helix,
+                       neck_runout_length=diameter)  # fmt: skip
+    except DesignError:
+        return
+    for end_type in END_TYPES:
+        new, said = with_end_type(d, end_type)  # never refuses a valid tool
+        assert (new.end_type, new.diameter, new.taper_angle) == (end_type, diameter, taper)
+        assert new.flute_length >= new.corner_radius
+        assert len(said) == sum(getattr(new, n) != getattr(d, n) for n in d.field_names())

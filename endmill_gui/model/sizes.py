@@ -11,8 +11,8 @@ from . import flute, section
 from .design import ToolDesign
 
 
-def flute_depth(d: ToolDesign) -> float:
-    """Flute depth R_K − r0 (mm) at the reference radius: from the envelope to the core."""
+def reference_flute_depth(d: ToolDesign) -> float:
+    """Flute depth R_K − r0 (mm) at the reference radius (`ToolDesign.flute_depth` is at L)."""
     return d.reference_radius - d.core_radius
 
 
@@ -33,7 +33,7 @@ def chip_space_area(d: ToolDesign) -> float:
 
 
 DERIVED_SIZES = (
-    ("flute_depth", "Flute depth", "mm", flute_depth),
+    ("flute_depth", "Flute depth", "mm", reference_flute_depth),
     ("core_diameter", "Core (web) diameter", "mm", core_diameter),
     ("wheel_radius", "Run-out wheel radius", "mm", wheel_radius),
     ("chip_space", "Chip space per flute", "mm²", chip_space_area),

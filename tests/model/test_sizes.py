@@ -15,13 +15,13 @@ DESIGNS = [ToolDesign.preset(n) for n in ToolDesign.preset_names()]
 def test_depth_and_core_from_the_reference_polygon(d):
     radius = np.hypot(*flute.reference_polygon(d, tol=1e-5).T)
     assert sizes.core_diameter(d) == pytest.approx(2 * radius.min(), abs=2e-5)
-    assert sizes.flute_depth(d) == pytest.approx(radius.max() - radius.min(), abs=1e-5)
+    assert sizes.reference_flute_depth(d) == pytest.approx(radius.max() - radius.min(), abs=1e-5)
 
 
 def test_default_sizes_in_closed_form():
     d = ToolDesign()  # D 12, core 0.6 D, run-out 6, untapered
     assert sizes.core_diameter(d) == pytest.approx(7.2, rel=1e-15)
-    assert sizes.flute_depth(d) == pytest.approx(2.4, rel=1e-15)
+    assert sizes.reference_flute_depth(d) == pytest.approx(2.4, rel=1e-15)
     # the wheel's arc through the run-out's end (l, 0) and tangent to the flute floor at depth d0:
     # l² + (Rw - d0)² = Rw²  ->  Rw = (36 + 5.76) / 4.8 = 8.7
     assert sizes.wheel_radius(d) == pytest.approx(8.7, rel=1e-15)

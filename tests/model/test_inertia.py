@@ -13,7 +13,7 @@ DESIGNS = {
     "left 2 flutes": ToolDesign(flutes=2, hand="left"),
     "tapered": ToolDesign.preset("thesis-table-4.2"),
     # the neck narrows the preset's R_L = 10.09 mm to its 10 mm shank; a wider shank rises
-    "tapered, wide shank": ToolDesign.preset("thesis-table-4.2").with_changes(shank_radius=10.5),
+    "tapered, wide shank": ToolDesign.preset("thesis-table-4.2").with_changes(shank_diameter=21.0),
     "ball": ToolDesign.preset("ball"),
 }
 
@@ -113,9 +113,9 @@ def test_versus_flutes_is_table_4_1_like():
 
 
 def test_versus_reports_invalid_values():
-    points = inertia.versus(ToolDesign(), "core_radius", [3.0, 5.5, 3.6])
+    points = inertia.versus(ToolDesign(), "core_ratio", [0.5, 5.5 / 6, 0.6])
     assert [p.valid for p in points] == [True, False, True]
-    assert "core_radius" in points[1].fields
+    assert "core_ratio" in points[1].fields
     assert "reaches point B" in points[1].error
     assert points[1].properties is None
     assert points[0].properties.ix > points[2].properties.ix * 0  # a number, not NaN
@@ -182,7 +182,7 @@ def test_summary():
     s = inertia.summary(d)
     assert s.i2_min == pytest.approx(s.reference.i2, rel=1e-6) or s.i2_min < s.reference.i2
     assert d.tip_z <= s.z_weakest <= d.neck_end
-    assert s.i2_min < s.i2_max <= s.shank
+    assert s.i2_min < s.i2_max <= s.shank * (1 + 1e-12)  # the neck meets the shank to rounding
 
 
 @pytest.mark.parametrize(("nt", "nl"), [(0, 10), (10, 0), (2.5, 10), (10, "many")])
@@ -200,11 +200,11 @@ def test_summary_refuses_bad_level_counts(n_levels):
 @pytest.mark.parametrize(
     "d",
     [
-        ToolDesign(shank_radius=4.0),  # the neck narrows: weakest at its end
+        ToolDesign(shank_diameter=8.0),  # the neck narrows: weakest at its end
         ToolDesign.preset("thesis-table-4.2"),  # tapered: weakest at the tip
-        ToolDesign(flutes=2, corner_radius=2.0, fillet_center_radius=4.0),
+        ToolDesign.from_sizes(flutes=2, corner_radius=2.0, fillet_center_radius=4.0),
         ToolDesign.preset("ball"),
-        ToolDesign(flutes=2, shank_radius=4.4),  # i2 weakest at the tip, i1 at the shank
+        ToolDesign(flutes=2, shank_diameter=8.8),  # i2 weakest at the tip, i1 at the shank
     ],
     ids=["narrow-neck", "tapered", "2-flute-bull", "ball", "2-flute-narrow-shank"],
 )

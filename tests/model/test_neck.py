@@ -19,13 +19,13 @@ def neck_heights(d: ToolDesign, count: int = 400) -> np.ndarray:
 def test_the_reported_hook_design_is_refused_naming_the_control_points():
     # issue 10: the old neck looped at 30.61 mm for this design, which validation accepted
     with pytest.raises(DesignError, match="pocket") as err:
-        ToolDesign().with_changes(p5_distance=7.5)
-    assert "p5_distance" in err.value.fields
+        ToolDesign.from_sizes(p5_distance=7.5)
+    assert "p5_distance_ratio" in err.value.fields
 
 
 @pytest.mark.parametrize("p5", [None, 2.0, 3.5, 4.0])
 def test_accepted_hooks_give_simple_neck_sections(p5):
-    d = ToolDesign().with_changes(p5_distance=p5)
+    d = ToolDesign.from_sizes(p5_distance=p5)
     for ring in section.rings(d, neck_heights(d)):
         assert LinearRing(ring).is_simple
 
@@ -34,7 +34,7 @@ def test_accepted_hooks_give_simple_neck_sections(p5):
 def test_the_check_refuses_exactly_the_designs_whose_neck_crosses_itself(monkeypatch, p5):
     check = neck.check
     monkeypatch.setattr(neck, "check", lambda d, tol=flute.PROFILE_TOLERANCE: None)
-    d = ToolDesign().with_changes(p5_distance=p5)
+    d = ToolDesign.from_sizes(p5_distance=p5)
     crossing = any(not LinearRing(r).is_simple for r in section.rings(d, neck_heights(d, 2000)))
     try:
         check(d)

@@ -97,7 +97,7 @@ def test_table_4_3_shank_circle():
 
 def table_4_1_design(ra: float, n: int) -> ToolDesign:
     (r0, lab, lde, lef), _ = TABLE_4_1[ra]
-    return ToolDesign(
+    return ToolDesign.from_sizes(
         fillet_center_radius=float(ra), corner_radius=0.0, flutes=n, core_radius=r0,
         core_contact_angle=8.0, rake_angle=6.0, relief_angle=10.0, clearance_angle=30.0,
         rake_length=lab, clearance_length=lde, land_length=lef, shank_radius=float(ra),

@@ -31,6 +31,7 @@ from superqt.utils import signals_blocked
 from ..model import DesignError, FieldInfo, ToolDesign, flute
 from ..model.design import GROUPS
 from .controller import DesignController
+from .wheel_guard import guard_wheel
 
 _UNIT_SUFFIX = {"mm": " mm", "deg": " °", "": ""}
 _ERROR_STYLE = "border: 2px solid #d32f2f; border-radius: 3px;"
@@ -227,6 +228,7 @@ class ParameterPanel(QScrollArea):
         column.addStretch(1)
         self.setWidget(body)
         self.setMinimumWidth(330)
+        self.wheel_guard = guard_wheel(body)  # the wheel scrolls the panel, never an editor
 
         controller.designChanged.connect(self.refresh)
         controller.draftCleared.connect(self.refresh)

@@ -143,9 +143,45 @@ class DesignController(QObject):
         """Edit one field (see `set_fields`)."""
         return self.set_fields({name: value})
 
+    def reset_target(self, name: str) -> str:
+        """Where `reset_field` takes ``name``: ``"last valid value"`` or ``"default"``.
+
+        A field with an invalid draft value goes back to the last valid design's value; any
+        other field to the documented default.
+        """
+        return "last valid value" if name in self._draft else "default"
+
     def reset_field(self, name: str) -> bool:
-        """Set one field back to its documented default."""
-        return self.set_field(name, getattr(ToolDesign(), name))
+        """Set one field back to its last valid value or to its default (`reset_target`)."""
+        if name not in self._draft:
+            return self.set_field(name, getattr(ToolDesign(), name))
+        rest = {k: v for k, v in self._draft.items() if k != name}
+        self._discard_draft()
+        return self.set_fields(rest) if rest else True
+
+    def discard_draft(self) -> bool:
+        """Drop the invalid draft edits (Esc): the last valid design stays; ``False`` if none."""
+        had = bool(self._draft) or self._error is not None
+        self._discard_draft()
+        return had
+
+    def undo(self) -> None:
+        """Edit > Undo: discard an invalid draft if there is one, else undo the last step.
+
+        The step before a draft is not undone with it: the draft never became a step.
+        """
+        if not self.discard_draft():
+            self.undo_stack.undo()
+
+    def can_undo(self) -> bool:
+        """Whether `undo` would change anything."""
+        return bool(self._draft) or self.undo_stack.canUndo()
+
+    def undo_text(self) -> str:
+        """What `undo` would do, in words for the Edit menu."""
+        if self._draft:
+            return "Discard the invalid edit (back to the last valid design)"
+        return self.undo_stack.undoText()
 
     def reset_all(self) -> None:
         """Make the default design current (one undo step)."""

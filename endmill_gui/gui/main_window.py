@@ -304,6 +304,7 @@ class MainWindow(QMainWindow):
         self.save_layout()
         self.rebuilder.frameReady.disconnect(self._apply_frame)
         self.controller.undo_stack.cleanChanged.disconnect()
+        self.actions.edit.detach()
         self.rebuilder.shutdown()
         self.viewport.close()
         for plot in (self.section_view, self.along_z, self.versus):

@@ -6,9 +6,9 @@ import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QMenu
+from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
 from ..model import ToolDesign
 from . import dialogs, export, files
@@ -31,6 +31,7 @@ class WindowActions:
     viewport_shot: QAction
     parallel: QAction
     envelope: QAction
+    edit: EditState
 
     def refresh_recent(self) -> None:
         """Rebuild the Open Recent menu from QSettings."""
@@ -74,16 +75,17 @@ def build_menus(w: MainWindow) -> WindowActions:
     _action(m, "&Quit", w.close, std.Quit)
 
     m = bar.addMenu("&Edit")
-    undo = c.undo_stack.createUndoAction(w, "&Undo")
-    undo.setShortcut(QKeySequence(std.Undo))
+    undo = _action(m, "&Undo", c.undo, std.Undo, "Undo the last step, or discard an invalid edit")
     redo = c.undo_stack.createRedoAction(w, "&Redo")
     redo.setShortcuts([QKeySequence(std.Redo), QKeySequence("Ctrl+Y")])
-    m.addAction(undo)
     m.addAction(redo)
+    discard = _action(m, "&Discard invalid edit", c.discard_draft, "Esc",
+                      "Back to the last valid design")  # fmt: skip
     m.addSeparator()
-    _action(m, "Reset &field", lambda: _reset_focused(w), "Ctrl+Shift+R",
-            "Reset the field whose editor has the focus to its default")  # fmt: skip
+    reset = _action(m, "Reset &field", lambda: _reset_focused(w), "Ctrl+Shift+R")
     _action(m, "Reset &all fields", c.reset_all, None, "Back to the default design")
+
+    edit = EditState(w, undo, discard, reset)
 
     m = bar.addMenu("&Presets")
     for name in ToolDesign.preset_names():
@@ -127,7 +129,7 @@ def build_menus(w: MainWindow) -> WindowActions:
     _action(m, "&Keyboard shortcuts", lambda: dialogs.ShortcutList(bar, w).show(), "Ctrl+/")
     _action(m, "&About", lambda: dialogs.about(w))
 
-    actions = WindowActions(w, recent, undo, redo, shot, parallel, envelope)
+    actions = WindowActions(w, recent, undo, redo, shot, parallel, envelope, edit)
     actions.refresh_recent()
     if QSettings().value("window/state") is None:  # first start: size the docks once shown
         QTimer.singleShot(0, w, lambda: default_layout(w))
@@ -173,10 +175,75 @@ def default_layout(w: MainWindow) -> None:
     )
 
 
-def _reset_focused(w: MainWindow) -> None:
+def _focused_field(w: MainWindow) -> str | None:
+    """The field whose editor has the keyboard focus, ``None`` if none has."""
     focus = w.focusWidget()
     for name, editor in w.panel.editors.items():
         if focus is not None and editor.isAncestorOf(focus):
-            w.controller.reset_field(name)
-            return
-    w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
+            return name
+    return None
+
+
+def _reset_focused(w: MainWindow) -> None:
+    name = _focused_field(w)
+    if name is None:
+        w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
+        return
+    target = w.controller.reset_target(name)
+    w.controller.reset_field(name)
+    w.statusBar().showMessage(f"{ToolDesign.field_info(name).label} reset to its {target}", 5000)
+
+
+class EditState(QObject):
+    """Keeps the Edit menu's Undo, Discard and Reset field saying what they will do.
+
+    It is also an application event filter, so that the window's Undo and Esc win over any
+    widget's own use of the keys: a spin box's line edit claims Ctrl+Z (its text undo) and a
+    combo box Esc; while the focus is anywhere in the window, floating docks included, the
+    actions' shortcuts fire instead.
+    """
+
+    def __init__(self, w: MainWindow, undo: QAction, discard: QAction, reset: QAction):
+        super().__init__(w)
+        self._window, self._undo, self._discard, self._reset = w, undo, discard, reset
+        c = w.controller
+        for signal in (c.undo_stack.indexChanged, c.designRejected, c.draftCleared):
+            signal.connect(self.refresh)
+        for menu in reset.associatedObjects():
+            menu.aboutToShow.connect(self.refresh)
+        self.refresh()
+        QApplication.instance().installEventFilter(self)  # Qt drops it with this object
+
+    def detach(self) -> None:
+        """Stop following the undo stack (the window closes; the stack may go first)."""
+        self._window.controller.undo_stack.indexChanged.disconnect(self.refresh)
+
+    def refresh(self, *_args) -> None:
+        """Texts and enabled states of the actions for the current draft and focus."""
+        c = self._window.controller
+        self._undo.setText(f"&Undo {c.undo_text()}".rstrip())
+        self._undo.setEnabled(c.can_undo())
+        self._discard.setEnabled(bool(c.draft))
+        name = _focused_field(self._window)
+        target = c.reset_target(name) if name is not None else "default"
+        self._reset.setText(f"Reset &field to its {target}")
+        self._reset.setStatusTip(f"Set the field whose editor has the focus to its {target}")
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:  # noqa: N802 -- Qt's name
+        """Refuse a ShortcutOverride for Undo's and Discard's keys, so their shortcuts fire."""
+        if event.type() != QEvent.Type.ShortcutOverride or not isinstance(watched, QWidget):
+            return False
+        pressed = QKeySequence(event.keyCombination())
+        if not any(
+            a.isEnabled() and pressed.matches(k) == QKeySequence.SequenceMatch.ExactMatch
+            for a in (self._undo, self._discard)
+            for k in a.shortcuts()
+        ):
+            return False
+        widget = watched
+        while widget is not None and widget is not self._window:
+            widget = widget.parentWidget()
+        if widget is None:
+            return False
+        event.ignore()
+        return True

@@ -56,7 +56,8 @@ def test_shortcuts_are_unique_and_listed(window):
     assert len(keys) == len(set(keys)), "two actions share a shortcut"
     listed = {(m.split(" › ")[0], text) for m, text, _ in rows}
     for needed in [("Export", "Viewport screenshot"), ("File", "Save"), ("Edit", "Undo"),
-                   ("Edit", "Reset field"), ("Help", "Parameter reference")]:  # fmt: skip
+                   ("Edit", "Reset field to its default"), ("Edit", "Discard invalid edit"),
+                   ("Help", "Parameter reference")]:  # fmt: skip
         assert needed in listed
     box = dialogs.ShortcutList(window.menuBar(), window)
     assert box.table.rowCount() == len(rows)
@@ -119,7 +120,7 @@ def test_reset_field_and_reset_all(window, qtbot):
     spin.setFocus()
     qtbot.waitUntil(lambda: w.focusWidget() is not None)
     w.panel.editors["helix_angle"].spin.lineEdit().setFocus()
-    _action(w, "Edit", "Reset field").trigger()
+    _action(w, "Edit", "Reset field to its default").trigger()
     assert c.design.helix_angle == ToolDesign().helix_angle
     assert c.design.flutes == 6
     assert spin.value() == pytest.approx(ToolDesign().helix_angle)

@@ -94,6 +94,19 @@ class DesignController(QObject):
         return self._error
 
     @property
+    def error_fields(self) -> tuple[str, ...]:
+        """The fields to mark as the cause of the error: those it names that the user edited.
+
+        An error names every field that could fix it (a flute running into the core names
+        P1-P6, the weights, r0 and α0); marking them all would blame fields nobody touched.
+        When the user's draft edits are among them, only those are marked, else all it names.
+        """
+        if self._error is None:
+            return ()
+        touched = tuple(n for n in self._error.fields if n in self._draft)
+        return touched or tuple(self._error.fields)
+
+    @property
     def dragging(self) -> bool:
         """Whether a slider or handle drag is in progress (preview quality)."""
         return self._drag is not None

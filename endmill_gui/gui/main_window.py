@@ -102,6 +102,7 @@ class MainWindow(QMainWindow):
         self.along_z.zMoved.connect(lambda z: self.set_section_z(z, "preview"))
         self.along_z.zReleased.connect(lambda z: self.set_section_z(z, "full"))
         self.versus.fieldChosen.connect(lambda _name: self.request("full"))
+        self.section_view.dragRefused.connect(lambda msg: self.statusBar().showMessage(msg, 15000))
 
         from .menus import build_menus
 

@@ -242,7 +242,7 @@ class ParameterPanel(QScrollArea):
         """Mirror the controller's current values and clear the error outlines."""
         d = self.controller.design
         error = self.controller.error
-        bad = set(error.fields) if error is not None else set()
+        bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
             value = self.controller.value(name)
             resolved = automatic_value(d, name) if editor.info.auto and value is None else None
@@ -253,7 +253,7 @@ class ParameterPanel(QScrollArea):
             self.derived[key].setText(text)
 
     def show_error(self, error: DesignError) -> None:
-        """Outline the offending fields of ``error`` in red."""
-        bad = set(error.fields)
+        """Outline the fields that caused ``error`` in red (`DesignController.error_fields`)."""
+        bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
             editor.set_error(str(error) if name in bad else None)

@@ -242,20 +242,23 @@ def with_studies(frame: Frame, sweep: SweepSpec) -> Frame:
     )
 
 
+def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
+    """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
+    scale, turn = placement
+    c, s = math.cos(turn), math.sin(turn)
+    return scale * np.array([[c, -s], [s, c]])
+
+
 def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
     """Points A-F and P1-P6 of tooth 0's gap carried to a section: name -> (2,) ndarray."""
-    scale, turn = placement
+    rot = placement_matrix(placement)
     prof = flute.profile(d)
-    c, s = math.cos(turn), math.sin(turn)
-    rot = scale * np.array([[c, -s], [s, c]])
     return {k: rot @ v for k, v in {**prof.points, **prof.control}.items()}
 
 
 def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
     """Inverse of `reference_profile_at` for one point: section coordinates -> reference."""
-    scale, turn = placement
-    c, s = math.cos(-turn), math.sin(-turn)
-    return np.array([[c, -s], [s, c]]) @ np.asarray(xy, dtype=float) / scale
+    return np.linalg.solve(placement_matrix(placement), np.asarray(xy, dtype=float))
 
 
 class _Worker(QObject):

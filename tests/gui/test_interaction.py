@@ -1,8 +1,9 @@
 """The panel and the views driven as a designer does: wheel, keys, drags."""
 
+import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QWheelEvent
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication
 
 pytestmark = pytest.mark.gui
@@ -126,3 +127,94 @@ def test_reset_field_says_and_goes_to_the_last_valid_value(window, qtbot, settle
     assert reset.text().endswith("default")
     reset.trigger()
     assert c.design.core_radius == pytest.approx(3.6)
+
+
+def _section_point(w, xy):
+    """Widget pixel of section coordinates ``xy`` (mm) in the section plot."""
+    plot = w.section_view.plot
+    scene = plot.getPlotItem().getViewBox().mapViewToScene(QPointF(*xy))
+    return plot.mapFromScene(scene)
+
+
+def _drag(qtbot, widget, start, end, steps=8):
+    """Press at ``start``, move in ``steps`` to ``end`` with the button held, release."""
+    left = Qt.MouseButton.LeftButton
+    qtbot.mousePress(widget, left, pos=start)
+    for k in range(1, steps + 1):
+        p = start + (end - start) * (k / steps)
+        event = QMouseEvent(
+            QEvent.Type.MouseMove, QPointF(p), QPointF(widget.mapToGlobal(p)),
+            Qt.MouseButton.NoButton, left, Qt.KeyboardModifier.NoModifier,
+        )  # fmt: skip
+        QApplication.sendEvent(widget, event)
+        qtbot.wait(10)
+    qtbot.mouseRelease(widget, left, pos=end)
+
+
+def test_section_draws_core_circle_and_constraint_lines(window):
+    from endmill_gui.gui.rebuild import placement_matrix
+    from endmill_gui.model import flute
+
+    w = window
+    view, frame = w.section_view, w.frame
+    d = frame.design
+    x, y = view.core.getData()
+    assert np.allclose(np.hypot(x, y), frame.placement[0] * d.core_radius)
+    x, y = view.constraints.getData()
+    segments = np.column_stack([x, y]).reshape(-1, 2, 2)
+    assert len(segments) == 4
+    rot = placement_matrix(frame.placement)
+    for (a, b), name in zip(segments, ("P1", "P4", "P5", "P6"), strict=True):
+        p = rot @ flute.profile(d).control[name]  # computed from the model, not the plot
+        t = np.dot(p - a, b - a) / np.dot(b - a, b - a)
+        assert 0 <= t <= 1, f"{name} beyond its drawn line"
+        assert np.linalg.norm(a + t * (b - a) - p) < 1e-9, f"{name} off its drawn line"
+
+
+def test_invalid_drag_snaps_the_handle_back_and_marks_only_the_dragged_point(window, qtbot, settle):
+    from endmill_gui.gui.rebuild import reference_profile_at
+
+    w = window
+    view, c = w.section_view, w.controller
+    before = c.design
+    handle = view.handles["P2"]
+    start = _section_point(w, (handle.pos().x(), handle.pos().y()))
+    inside = _section_point(w, (0.4, -0.7))  # deep in the core: invalid
+    rejected = []
+    c.designRejected.connect(rejected.append)
+    red = []
+    c.designRejected.connect(lambda _e: red.append(handle.pen.color().name()))
+    viewport = view.plot.viewport()
+    _drag(qtbot, viewport, start, inside)
+    assert rejected, "the drag never made the design invalid"
+    assert red[-1] == "#d32f2f"
+    assert set(rejected[-1].fields) > {"p2_radius", "core_radius"}
+    assert c.draft == {}
+    settle(w)
+    # the last valid design is the last valid step of the drag; the handle shows it
+    valid = reference_profile_at(c.design, w.frame.placement)["P2"]
+    assert np.allclose([handle.pos().x(), handle.pos().y()], valid)
+    assert np.linalg.norm(valid - np.array([0.4, -0.7])) > 1.0
+    assert handle.pen.color().name() != "#d32f2f"
+    assert "P2 went back" in w.statusBar().currentMessage()
+    assert c.undo_stack.count() <= 1
+    if c.undo_stack.count():
+        c.undo_stack.undo()
+    assert c.design == before
+
+
+def test_error_outline_marks_the_edited_fields_it_names(window, qtbot):
+    w = window
+    c = w.controller
+    from endmill_gui.gui.rebuild import to_reference
+    from endmill_gui.model import flute
+
+    fields = flute.control_point_fields(
+        c.design, "P2", to_reference(w.frame.placement, (0.4, -0.7))
+    )
+    c.set_fields(fields)
+    assert "core_radius" in c.error.fields
+    assert set(c.error_fields) == set(fields)
+    assert "border" in w.panel.editors["p2_radius"].spin.styleSheet()
+    assert w.panel.editors["core_radius"].spin.styleSheet() == ""
+    assert w.panel.editors["core_contact_angle"].spin.styleSheet() == ""

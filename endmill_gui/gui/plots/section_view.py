@@ -1,10 +1,14 @@
 """Section view: the section at the chosen z with its flute's control points.
 
-Shown: the outline, points A-F of one gap, the flute NURBS control polygon with draggable
-P1-P6, the principal axes, and area / i1 / i2 in the legend.
+Shown: the outline, the core circle r0, points A-F of one gap, the flute NURBS control
+polygon with draggable P1-P6, the constraint lines, the principal axes, and area / i1 / i2 in
+the legend.
 
 P1, P4, P5, P6 slide along their constraint lines (`flute.FluteProfile.constraint`), P2 and P3
 move freely; a drag edits the design through `flute.control_point_fields`, like a slider.
+While a drag makes the design invalid the handle turns red (the curve shows the last valid
+design); a drag released there snaps the handle back to the last valid design
+(`dragRefused` says why), so the handle, the curve and the plots always agree.
 """
 
 from __future__ import annotations
@@ -13,13 +17,13 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF
+from PySide6.QtCore import QPointF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
 from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
 
 from ...model import flute
 from ..controller import DesignController
-from ..rebuild import Frame, reference_profile_at, to_reference
+from ..rebuild import Frame, placement_matrix, reference_profile_at, to_reference
 from . import style
 
 POINT_NAMES = ("A", "B", "C", "D", "E", "F")
@@ -40,7 +44,12 @@ def _circle(radius: float, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
 
 
 class SectionView(QWidget):
-    """The section plot; `show_frame` updates every item in place."""
+    """The section plot; `show_frame` updates every item in place.
+
+    ``dragRefused(str)``: a handle was released where the design is invalid and went back.
+    """
+
+    dragRefused = Signal(str)
 
     def __init__(self, controller: DesignController, parent: QWidget | None = None):
         super().__init__(parent)
@@ -61,10 +70,13 @@ class SectionView(QWidget):
         self.major = item.plot(pen=style.pen("i1", 1.5))
         self.minor = item.plot(pen=style.pen("i2", 1.5))
         self.control_polygon = item.plot(pen=style.pen("control", 1, dashed=True))
+        self.core = item.plot(pen=style.pen("core", 1.5, style=Qt.PenStyle.DotLine))
+        self.constraints = item.plot(pen=style.pen("control", 1, style=Qt.PenStyle.DotLine))
         for curve, name in (
             (self.outline, "section"), (self.envelope, "envelope r(z)"),
             (self.major, "major axis, i1"), (self.minor, "minor axis, i2"),
-            (self.control_polygon, "control polygon"),
+            (self.control_polygon, "control polygon"), (self.core, "core r0"),
+            (self.constraints, "P1, P4-P6 slide lines"),
         ):  # fmt: skip
             self.plot.add_legend(curve, name)
         self.points = pg.ScatterPlotItem(size=7, brush=pg.mkBrush(style.COLORS["points"]))
@@ -96,8 +108,10 @@ class SectionView(QWidget):
             self.handles[name] = handle
         item.getViewBox().sigRangeChanged.connect(lambda *_a: self.place_labels())
         self._frame: Frame | None = None
-        self._dragging = False
+        self._dragging: str | None = None  # name of the handle being dragged
         self._radius: float | None = None
+        controller.draftCleared.connect(self._draft_cleared)
+        controller.designRejected.connect(self._rejected)
 
     # --- drawing -------------------------------------------------------------------------
     def show_frame(self, frame: Frame) -> None:
@@ -132,7 +146,7 @@ class SectionView(QWidget):
     def _show_profile(self, frame: Frame) -> None:
         visible = frame.placement is not None
         labelled = visible and frame.quality == "full"  # placing labels is slow: not per step
-        for thing in (self.points, self.control_polygon):
+        for thing in (self.points, self.control_polygon, self.core, self.constraints):
             thing.setVisible(visible)
         for label in self.point_labels.values():
             label.setVisible(labelled)
@@ -145,13 +159,22 @@ class SectionView(QWidget):
         self.points.setData(pts[:, 0], pts[:, 1])
         polygon = np.array([at[n] for n in _POLYGON_ORDER])
         self.control_polygon.setData(polygon[:, 0], polygon[:, 1])
+        scale = frame.placement[0]
+        self.core.setData(*_circle(scale * frame.design.core_radius))
+        lines = constraint_lines(frame.design, frame.placement)
+        self.constraints.setData(lines[:, 0], lines[:, 1], connect="pairs")
+        self._place_handles(at)
+        self._anchors = {name: np.asarray(at[name], dtype=float) for name in self.point_labels}
+        if labelled:
+            self.place_labels()
+
+    def _place_handles(self, at: dict) -> None:
+        """Put every handle on its control point ``at[name]`` (section coordinates)."""
         for name, handle in self.handles.items():
             handle.blockSignals(True)
             handle.setPos(*at[name])
             handle.blockSignals(False)
-        self._anchors = {name: np.asarray(at[name], dtype=float) for name in self.point_labels}
-        if labelled:
-            self.place_labels()
+            handle.setPen(style.pen("control", 1.5))
 
     def place_labels(self) -> None:
         """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.
@@ -195,22 +218,57 @@ class SectionView(QWidget):
         frame = self._frame
         if frame is None or frame.placement is None:
             return
-        if not self._dragging:
-            self._dragging = True
+        if self._dragging is None:
+            self._dragging = name
             self.controller.begin_drag()
         pos = handle.pos()
         xy = to_reference(frame.placement, (pos.x(), pos.y()))
         self.controller.set_fields(flute.control_point_fields(self.controller.design, name, xy))
 
     def _handle_released(self, *_args) -> None:
-        if self._dragging:
-            self._dragging = False
-            self.controller.end_drag()
+        if self._dragging is None:
+            return
+        name, self._dragging = self._dragging, None
+        error = self.controller.error
+        if error is not None:  # back to the last valid design: handle, curve, plots agree
+            self.controller.discard_draft()
+            self.dragRefused.emit(f"{name} went back to its last valid place: {error}")
+        self.controller.end_drag()
+
+    def _rejected(self, _error) -> None:
+        """The dragged handle turns red while the design it makes is invalid."""
+        if self._dragging is not None:
+            self.handles[self._dragging].setPen(style.pen("invalid_handle", 2.5))
+
+    def _draft_cleared(self) -> None:
+        """The draft became valid or was discarded: handles back on the current design."""
+        frame = self._frame
+        if frame is None or frame.placement is None:
+            return
+        if self._dragging is not None:
+            self.handles[self._dragging].setPen(style.pen("control", 1.5))
+            return  # the handle under the mouse stays there; the next frame follows it
+        self._place_handles(reference_profile_at(self.controller.design, frame.placement))
 
     def move_handle(self, name: str, xy) -> None:
         """Drag control point ``name`` to section coordinates ``xy`` (mm) as one undo step."""
-        handle = self.handles[name]
-        self.controller.begin_drag()
-        self._dragging = True
-        handle.setPos(*xy)
+        self.handles[name].setPos(*xy)
         self._handle_released()
+
+
+def constraint_lines(d, placement: tuple[float, float]) -> np.ndarray:
+    """Segments (2k, 2) of the lines P1, P4, P5, P6 slide on, carried to the section (mm).
+
+    Each runs from its origin (`flute.FluteProfile.constraint`) one reference radius along its
+    direction, far enough to cover every valid position of the point.
+    """
+    rot = placement_matrix(placement)
+    prof = flute.profile(d)
+    ends = []
+    for name in CONTROL_NAMES:
+        line = prof.constraint(name)
+        if line is None:
+            continue
+        origin, direction = line
+        ends += [rot @ origin, rot @ (origin + d.reference_radius * direction)]
+    return np.array(ends)

@@ -25,6 +25,8 @@ COLORS = {
     "current": "#000000",
     "invalid": "#9E9E9E",
     "envelope": "#9E9E9E",
+    "core": "#56B4E9",
+    "invalid_handle": "#d32f2f",
 }
 TITLE_SIZE = "11pt"
 LABEL_SIZE = "10pt"

@@ -17,6 +17,7 @@ from .viewport import CAMERA_PRESETS
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
+REFRAME_KEY = "view/reframe_on_size_change"
 _CAMERA_KEYS = {"iso": "0", "front": "1", "side": "3", "top": "7", "tip": "9"}
 
 
@@ -101,6 +102,12 @@ def build_menus(w: MainWindow) -> WindowActions:
         _action(cam, preset.capitalize(), lambda p=preset: w.viewport.camera(p),
                 f"Ctrl+{_CAMERA_KEYS[preset]}")  # fmt: skip
     _action(cam, "&Reset", lambda: w.viewport.camera("iso"), "R")
+    reframe = cam.addAction("Re-&frame on size changes")
+    reframe.setCheckable(True)
+    reframe.setStatusTip("Frame the tool again when its size changes a lot (same direction)")
+    reframe.toggled.connect(lambda on: _set_reframe(w, on))
+    reframe.setChecked(QSettings().value(REFRAME_KEY, True, type=bool))
+    _set_reframe(w, reframe.isChecked())
     parallel = m.addAction("&Parallel projection")
     parallel.setCheckable(True)
     parallel.setShortcut(QKeySequence("Ctrl+P"))
@@ -173,6 +180,12 @@ def default_layout(w: MainWindow) -> None:
         [int(0.52 * height), int(0.48 * height)],
         Qt.Orientation.Vertical,
     )
+
+
+def _set_reframe(w: MainWindow, on: bool) -> None:
+    """View > Camera > Re-frame on size changes: the viewport's `auto_frame`, persisted."""
+    w.viewport.auto_frame = on
+    QSettings().setValue(REFRAME_KEY, on)
 
 
 def _focused_field(w: MainWindow) -> str | None:

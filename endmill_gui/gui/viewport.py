@@ -4,14 +4,16 @@ The same scene draws the off-screen screenshots (``endmill screenshot``), so the
 exported pictures look alike: palette, lighting, camera presets, framing. A frame's scene data
 (display body with normals, edges, envelope, section outline) are built on the worker thread
 (`rebuild.compute_frame`); here they are only swapped into the existing actors (shallow copies)
-and rendered, so the camera stays where the user put it while parameters change.
+and rendered, so the camera stays where the user put it while parameters change, unless the
+tool's size changes by more than `REFRAME_RATIO` since it was last framed: then the camera
+frames it again from the same direction (`auto_frame`, View ▸ Re-frame on size changes).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pyvista as pv
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QTimer, Signal
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
 
@@ -19,6 +21,13 @@ from ..render import scene
 from .rebuild import Frame
 
 CAMERA_PRESETS = scene.VIEWS
+REFRAME_RATIO = 1.3  # size change (either way) since the last framing that re-frames
+
+
+def tool_size(body: pv.PolyData) -> float:
+    """Diagonal of the body's bounding box (mm): what the camera framing depends on."""
+    x0, x1, y0, y1, z0, z1 = body.bounds
+    return float(np.linalg.norm([x1 - x0, y1 - y0, z1 - z0]))
 
 
 class Viewport(QWidget):
@@ -39,6 +48,10 @@ class Viewport(QWidget):
         self.scene = scene.ToolScene(self.plotter, axes=True)
         self.scene.set_visible("section", True)
         self.frame: Frame | None = None
+        self.auto_frame = True
+        self._framed_size: float | None = None
+        self._framed_camera: tuple | None = None  # the camera as the last framing left it
+        self._framed_view = "iso"  # the preset of the last framing (what it frames)
 
     @property
     def body(self) -> pv.PolyData:
@@ -63,8 +76,40 @@ class Viewport(QWidget):
     def show_frame(self, frame: Frame) -> None:
         """Swap ``frame``'s scene data into the actors and render (camera kept)."""
         self.frame = frame
-        self.scene.show(frame.scene)
+        self.scene.show(frame.scene, render=False)
+        size = tool_size(frame.scene.body)
+        if self._framed_size is None:
+            self._framed()
+        elif self.auto_frame and not (
+            1 / REFRAME_RATIO <= size / self._framed_size <= REFRAME_RATIO
+        ):
+            self.scene.refit(self._framed_view)
+            self._framed()
+        self.plotter.render()
         self.frameShown.emit(frame)
+
+    def _camera_state(self) -> tuple:
+        camera = self.plotter.camera
+        return (camera.position, camera.focal_point, camera.up, camera.parallel_scale)
+
+    def _framed(self) -> None:
+        """Remember the tool size and the camera of a framing just done."""
+        self._framed_size = tool_size(self.frame.scene.body)
+        self._framed_camera = self._camera_state()
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 -- Qt's name
+        """A new frame shape re-frames the tool, unless the user has moved the camera since."""
+        super().resizeEvent(event)
+        QTimer.singleShot(0, self, self._refit_untouched)
+
+    def _refit_untouched(self) -> None:
+        if self.frame is None or not self.auto_frame:
+            return
+        if self._camera_state() != self._framed_camera:
+            return  # the user turned, zoomed or panned: keep their view
+        self.scene.refit(self._framed_view)
+        self._framed()
+        self.plotter.render()
 
     def set_visible(self, name: str, visible: bool) -> None:
         """Show or hide ``"edges"``, ``"section"`` or ``"envelope"``."""
@@ -74,6 +119,9 @@ class Viewport(QWidget):
     def camera(self, preset: str) -> None:
         """Camera preset (`scene.VIEWS`): ``iso``, ``front``, ``side``, ``top``, ``tip``."""
         self.scene.view(preset)
+        self._framed_view = preset
+        if self.frame is not None:
+            self._framed()
         self.plotter.render()
 
     def set_parallel(self, parallel: bool) -> None:

@@ -297,10 +297,11 @@ class ToolScene:
         """Show design ``d``: `scene_data` then `show` (camera kept, reset the first time)."""
         self.show(scene_data(d, quality, self.section_z))
 
-    def show(self, data: SceneData) -> None:
+    def show(self, data: SceneData, render: bool = True) -> None:
         """Swap ``data`` into the actors in place (shallow copies) and render.
 
-        The camera is kept; the first time it is set to the ``iso`` preset.
+        The camera is kept; the first time it is set to the ``iso`` preset. ``render=False``
+        leaves the rendering to the caller (who may move the camera first).
         """
         first = self.design is None
         self.design = data.design
@@ -311,7 +312,8 @@ class ToolScene:
         if first:
             self._add()
             self.view("iso")
-        self.plotter.render()
+        if render:
+            self.plotter.render()
 
     def set_section(self, z: float | None) -> None:
         """Outline the section at height ``z`` (mm); ``None`` hides it."""
@@ -340,6 +342,18 @@ class ToolScene:
             d = self.design
             points = points[points[:, 2] <= min(d.tip_z + d.diameter, d.flute_end)]
         return points[:: max(1, len(points) // _FIT_POINTS)]
+
+    def refit(self, name: str = "iso") -> None:
+        """Frame what view ``name`` frames again, from the camera's current direction."""
+        camera = self.plotter.camera
+        direction = np.subtract(camera.position, camera.focal_point)
+        direction /= np.linalg.norm(direction)
+        up = np.asarray(camera.up, dtype=float)
+        up -= direction * (up @ direction)
+        width, height = self.plotter.window_size
+        points = self.frame_points(name)
+        if len(points):
+            fit_camera(camera, points, direction, up / np.linalg.norm(up), width / height)
 
     def view(self, name: str) -> None:
         """Set a camera preset (see the module notes) that frames the tool tightly.

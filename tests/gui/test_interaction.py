@@ -218,3 +218,49 @@ def test_error_outline_marks_the_edited_fields_it_names(window, qtbot):
     assert "border" in w.panel.editors["p2_radius"].spin.styleSheet()
     assert w.panel.editors["core_radius"].spin.styleSheet() == ""
     assert w.panel.editors["core_contact_angle"].spin.styleSheet() == ""
+
+
+def _on_screen(w) -> float:
+    """Fraction of the body's points that the viewport's camera puts inside the frame."""
+    renderer = w.viewport.plotter.renderer
+    width, height = renderer.GetSize()
+    points = np.asarray(w.viewport.body.points)[::97]
+    inside = 0
+    for p in points:
+        renderer.SetWorldPoint(*p, 1.0)
+        renderer.WorldToDisplay()
+        x, y, _ = renderer.GetDisplayPoint()
+        inside += 0 <= x <= width and 0 <= y <= height
+    return inside / len(points)
+
+
+def _slide_to(w, settle, name, value):
+    slider = w.panel.editors[name].slider
+    slider.setSliderDown(True)
+    for v in np.linspace(slider.value(), value, 6)[1:]:
+        slider.setValue(v)
+    slider.setSliderDown(False)
+    return settle(w)
+
+
+@pytest.mark.parametrize("reframe", [True, False])
+def test_camera_reframes_a_much_longer_tool_unless_switched_off(window, settle, reframe):
+    from PySide6.QtCore import QSettings
+
+    from endmill_gui.gui.menus import REFRAME_KEY
+
+    w = window
+    menu = next(a.menu() for a in w.menuBar().actions() if a.text() == "&View")
+    camera = next(a.menu() for a in menu.actions() if a.menu() and "Camera" in a.text())
+    toggle = next(a for a in camera.actions() if a.text().startswith("Re-&frame"))
+    assert toggle.isChecked()
+    toggle.setChecked(reframe)
+    assert QSettings().value(REFRAME_KEY, type=bool) is reframe
+    assert _on_screen(w) == 1.0
+    position = w.viewport.plotter.camera.position
+    _slide_to(w, settle, "flute_length", 150.0)
+    if reframe:
+        assert _on_screen(w) == 1.0
+    else:
+        assert w.viewport.plotter.camera.position == position
+        assert _on_screen(w) < 0.9  # the evidence: the long tool runs off the viewport

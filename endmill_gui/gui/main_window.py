@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..model import DesignError, ToolDesign
-from . import dialogs, export, files
+from . import dialogs, docks, export, files
 from .controller import DesignController
 from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
@@ -71,17 +71,7 @@ class MainWindow(QMainWindow):
         self.along_z = AlongZPlot()
         self.versus = VersusPlot()
         self.spline = SplinePanel()
-        self.docks: dict[str, QDockWidget] = {}
-        area = Qt.DockWidgetArea
-        self._dock("parameters", "Parameters", self.panel, area.LeftDockWidgetArea)
-        self._dock("section", "Section", self.section_view, area.RightDockWidgetArea)
-        self._dock("along_z", "Inertia along z", self.along_z, area.RightDockWidgetArea)
-        self._dock("versus", "Inertia versus a parameter", self.versus, area.BottomDockWidgetArea)
-        self._dock("spline", "Edge spline", self.spline, area.BottomDockWidgetArea)
-        self.splitDockWidget(self.docks["section"], self.docks["along_z"], Qt.Orientation.Vertical)
-        self.splitDockWidget(self.docks["versus"], self.docks["spline"], Qt.Orientation.Horizontal)
-        self.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
-        self.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
+        self.docks: dict[str, QDockWidget] = docks.create_docks(self)
 
         # --- status bar -----------------------------------------------------------------
         self.rebuild_label = QLabel("")
@@ -112,14 +102,6 @@ class MainWindow(QMainWindow):
         self.request("full")
 
     # --- layout -------------------------------------------------------------------------
-    def _dock(self, key: str, title: str, widget: QWidget, area) -> QDockWidget:
-        dock = QDockWidget(title, self)
-        dock.setObjectName(f"dock_{key}")
-        dock.setWidget(widget)
-        self.addDockWidget(area, dock)
-        self.docks[key] = dock
-        return dock
-
     def _restore_layout(self) -> None:
         settings = QSettings()
         geometry = settings.value("window/geometry")

@@ -6,12 +6,12 @@ import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QEvent, QObject, QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
 from ..model import ToolDesign
-from . import dialogs, export, files
+from . import dialogs, docks, export, files
 from .viewport import CAMERA_PRESETS
 
 if TYPE_CHECKING:
@@ -144,42 +144,8 @@ def build_menus(w: MainWindow) -> WindowActions:
 
 
 def default_layout(w: MainWindow) -> None:
-    """Dock layout a designer starts from: every dock shown, the viewport the largest.
-
-    Parameters on the left; section over inertia along z on the right; the versus plot and
-    the edge-spline table below the viewport. Sizes follow the window size.
-    """
-    area = Qt.DockWidgetArea
-    places = {
-        "parameters": area.LeftDockWidgetArea,
-        "section": area.RightDockWidgetArea,
-        "along_z": area.RightDockWidgetArea,
-        "versus": area.BottomDockWidgetArea,
-        "spline": area.BottomDockWidgetArea,
-    }
-    docks = w.docks
-    for key, place in places.items():
-        docks[key].setFloating(False)
-        w.addDockWidget(place, docks[key])
-        docks[key].show()
-    w.splitDockWidget(docks["section"], docks["along_z"], Qt.Orientation.Vertical)
-    w.splitDockWidget(docks["versus"], docks["spline"], Qt.Orientation.Horizontal)
-    w.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
-    w.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
-    width, height = max(w.width(), 1200), max(w.height(), 800)
-    side, right = (340 if width >= 1500 else 320), int(0.3 * width)
-    middle = width - side - right
-    horizontal = Qt.Orientation.Horizontal
-    w.resizeDocks([docks["parameters"], docks["section"]], [side, right], horizontal)
-    w.resizeDocks(
-        [docks["versus"], docks["spline"]], [middle // 2, middle - middle // 2], horizontal
-    )
-    w.resizeDocks([docks["versus"]], [int(0.36 * height)], Qt.Orientation.Vertical)
-    w.resizeDocks(
-        [docks["section"], docks["along_z"]],
-        [int(0.52 * height), int(0.48 * height)],
-        Qt.Orientation.Vertical,
-    )
+    """View > Reset layout: every dock back in its place (`docks.DOCKS`), sized for the window."""
+    docks.apply_default_layout(w, w.docks)
 
 
 def _set_reframe(w: MainWindow, on: bool) -> None:

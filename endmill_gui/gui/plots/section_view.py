@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtCore import QPointF, Qt, QTimer, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
 from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
 
@@ -28,6 +28,10 @@ from . import style
 
 POINT_NAMES = ("A", "B", "C", "D", "E", "F")
 CONTROL_NAMES = ("P1", "P2", "P3", "P4", "P5", "P6")
+# label positions tried around a point: (gap in pixels, angle in eighths of π from "away")
+_RING = tuple(
+    (gap, k) for gap in (5, 16, 30) for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
+)
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
 
 
@@ -57,7 +61,7 @@ class SectionView(QWidget):
         self._anchors: dict[str, np.ndarray] = {}
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        self.plot = style.PlotFrame("Section at z", "x [mm]", "y [mm]", legend_columns=2)
+        self.plot = style.PlotFrame("Section at z", "x [mm]", "y [mm]", legend_columns=4)
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
         item.setAspectLocked(True)
@@ -76,7 +80,7 @@ class SectionView(QWidget):
             (self.outline, "section"), (self.envelope, "envelope r(z)"),
             (self.major, "major axis, i1"), (self.minor, "minor axis, i2"),
             (self.control_polygon, "control polygon"), (self.core, "core r0"),
-            (self.constraints, "P1, P4-P6 slide lines"),
+            (self.constraints, "slide lines"),
         ):  # fmt: skip
             self.plot.add_legend(curve, name)
         self.points = pg.ScatterPlotItem(size=7, brush=pg.mkBrush(style.COLORS["points"]))
@@ -106,7 +110,9 @@ class SectionView(QWidget):
             handle.sigPositionChangeFinished.connect(self._handle_released)
             item.addItem(handle)
             self.handles[name] = handle
-        item.getViewBox().sigRangeChanged.connect(lambda *_a: self.place_labels())
+        # after a zoom or resize, once the view's transform is final
+        self._relabel = QTimer(self, singleShot=True, interval=0, timeout=self.place_labels)
+        item.getViewBox().sigRangeChanged.connect(lambda *_a: self._relabel.start())
         self._frame: Frame | None = None
         self._dragging: str | None = None  # name of the handle being dragged
         self._radius: float | None = None
@@ -133,9 +139,9 @@ class SectionView(QWidget):
         item = self.plot.getPlotItem()
         item.setTitle(f"Section at z = {frame.z:.2f} mm", size=style.TITLE_SIZE)
         legend = self.plot.legend
-        legend.getLabel(self.outline).setText(f"section, A = {props.area:.2f} mm²")
-        legend.getLabel(self.major).setText(f"major axis i1 = {props.i1:.1f} mm⁴")
-        legend.getLabel(self.minor).setText(f"minor axis i2 = {props.i2:.1f} mm⁴")
+        legend.getLabel(self.outline).setText(f"A = {props.area:.2f} mm²")
+        legend.getLabel(self.major).setText(f"i1 = {props.i1:.1f} mm⁴")
+        legend.getLabel(self.minor).setText(f"i2 = {props.i2:.1f} mm⁴")
         self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):
@@ -179,8 +185,10 @@ class SectionView(QWidget):
     def place_labels(self) -> None:
         """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.
 
-        Greedy, in screen pixels: for every point the first of eight positions around it
-        (starting away from the gap's centre) that covers no marker and no placed label.
+        Greedy, in screen pixels: for every point the first of sixteen positions on a near
+        ring around it, then on a far one (`_RING`, starting away from the gap's centre), that
+        covers no marker and no placed label and stays inside the plot; failing that the one
+        that covers and sticks out least.
         """
         if not self._anchors:
             return
@@ -193,17 +201,21 @@ class SectionView(QWidget):
         screen = {n: np.array([a[0] / px, -a[1] / py]) for n, a in self._anchors.items()}
         centre = np.mean(list(screen.values()), axis=0)
         taken = [(*(p - 6), *(p + 6)) for p in screen.values()]
+        r = view.viewRect()
+        inside = (r.left() / px, -r.bottom() / py, r.right() / px, -r.top() / py)
         for name in names:
             p = screen[name]
-            w, h = 9 * len(name) + 4, 15
+            size = self.point_labels[name].boundingRect()  # pixels: the text ignores zoom
+            w, h = size.width(), size.height()
             # 2. candidate centres on a ring, the first pointing away from the centre
             away = math.atan2(*(p - centre)[::-1]) if np.any(p != centre) else 0.0
             best, best_overlap = None, math.inf
-            for k in (0, 1, -1, 2, -2, 3, -3, 4):
-                angle = away + k * math.pi / 4
-                c = p + np.array([(w / 2 + 7) * math.cos(angle), (h / 2 + 7) * math.sin(angle)])
+            for gap, k in _RING:
+                angle = away + k * math.pi / 8
+                c = p + np.array([(w / 2 + gap) * math.cos(angle), (h / 2 + gap) * math.sin(angle)])
                 box = (c[0] - w / 2, c[1] - h / 2, c[0] + w / 2, c[1] + h / 2)
                 overlap = sum(_overlap(box, other) for other in taken)
+                overlap += w * h - _overlap(box, inside)  # the part outside the plot
                 if overlap < best_overlap:
                     best, best_overlap = (c, box), overlap
                 if overlap == 0:

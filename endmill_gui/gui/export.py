@@ -272,7 +272,9 @@ def _done(w: MainWindow, path) -> None:
 def _run(w: MainWindow, title: str, write, path) -> None:
     """Call ``write(path)``; a failure is reported, never raised into Qt."""
     try:
-        _done(w, write(path))
+        with w.busy.blocking(f"{title}…"):
+            written = write(path)
+        _done(w, written)
     except (OSError, ValueError) as exc:  # DesignError is a ValueError
         w.report(f"{title} failed", str(exc))
 

@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (
 
 from ..model import DesignError, ToolDesign
 from . import dialogs, docks, export, files
+from .busy import BusyIndicator
 from .controller import DesignController
 from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
@@ -75,6 +76,8 @@ class MainWindow(QMainWindow):
 
         # --- status bar -----------------------------------------------------------------
         self.rebuild_label = QLabel("")
+        self.busy = BusyIndicator()
+        self.statusBar().addPermanentWidget(self.busy)
         self.statusBar().addPermanentWidget(self.rebuild_label)
 
         # --- wiring ---------------------------------------------------------------------
@@ -86,9 +89,7 @@ class MainWindow(QMainWindow):
         c.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
         self.rebuilder.frameReady.connect(self._apply_frame)
         self._framePainted.connect(self._apply_plots, Qt.ConnectionType.QueuedConnection)
-        self.rebuilder.rebuildFailed.connect(
-            lambda msg: self.statusBar().showMessage(f"Rebuild failed: {msg}", 10000)
-        )
+        self.rebuilder.rebuildFailed.connect(self._rebuild_failed)
         self.along_z.zMoved.connect(lambda z: self.set_section_z(z, "preview"))
         self.along_z.zReleased.connect(lambda z: self.set_section_z(z, "full"))
         self.versus.fieldChosen.connect(lambda _name: self.request("full"))
@@ -130,7 +131,13 @@ class MainWindow(QMainWindow):
         if quality is None:
             quality = "preview" if self.controller.dragging else "full"
         d = self.controller.design
+        self.busy.start("Rebuilding…")
         self.rebuilder.request(d, quality, self.section_z, default_sweep(d, self.versus.field))
+
+    def _rebuild_failed(self, message: str) -> None:
+        if not self.rebuilder.busy:
+            self.busy.stop()
+        self.statusBar().showMessage(f"Rebuild failed: {message}", 10000)
 
     def _design_changed(self, d: ToolDesign) -> None:
         self.banner.hide()
@@ -176,10 +183,15 @@ class MainWindow(QMainWindow):
             f"{frame.quality} rebuild {1000 * frame.seconds:.0f} ms · "
             f"{len(frame.body.points)} points · {len(frame.body.triangles)} triangles"
         )
+        if not self.rebuilder.busy:
+            self.busy.stop()
         self.frameApplied.emit(frame)
 
     def _rejected(self, error: DesignError) -> None:
-        self.banner.setText(f"⚠ Invalid design — {error}. The last valid design stays shown.")
+        self.banner.setText(
+            f"⚠ This change does not give a valid tool: {error}. The window keeps showing the"
+            " last valid design; Esc or Ctrl+Z goes back to it."
+        )
         self.banner.show()
 
     # --- files --------------------------------------------------------------------------

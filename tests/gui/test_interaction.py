@@ -264,3 +264,31 @@ def test_camera_reframes_a_much_longer_tool_unless_switched_off(window, settle, 
     else:
         assert w.viewport.plotter.camera.position == position
         assert _on_screen(w) < 0.9  # the evidence: the long tool runs off the viewport
+
+
+def test_busy_indicator_for_a_slow_rebuild_only(window, qtbot, settle, monkeypatch):
+    import time
+
+    from endmill_gui.gui import rebuild
+
+    w = window
+    w.controller.set_field("helix_angle", 36.0)
+    settle(w)
+    assert not w.busy.isVisible()
+    fast = rebuild.compute_frame
+    monkeypatch.setattr(rebuild, "compute_frame", lambda *a: time.sleep(0.6) or fast(*a))
+    w.controller.set_field("helix_angle", 37.0)
+    qtbot.waitUntil(w.busy.isVisible, timeout=2000)
+    assert "Rebuild" in w.busy.label.text()
+    settle(w)
+    assert not w.busy.isVisible()
+
+
+def test_banner_in_words_says_how_to_go_back(window):
+    w = window
+    w.controller.set_field("core_radius", 5.9)
+    text = w.banner.text()
+    assert w.banner.isVisible()
+    assert "last valid design" in text
+    assert "Esc" in text
+    assert "Invalid design —" not in text

@@ -41,7 +41,7 @@ def test_export_from_a_design_file(tmp_path):
     assert out["stl"].stat().st_size > 1000
     assert json.loads(out["json"].read_text())["teeth"][2]["tooth"] == 2
     rows = list(csv.reader(out["csv"].open()))
-    assert rows[0][0] == "z"
+    assert rows[0][0] == "z_mm"
     assert len(rows) == 401
     flutes = [int(float(r[0])) for r in list(csv.reader(versus.open()))[1:]]
     assert flutes == list(range(2, 9))

@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
     QSpinBox,
 )
 
+from ..model.exports import RULE, column
 from ..model.files import atomic_write_bytes, atomic_write_text
 from . import files
 
@@ -169,21 +170,22 @@ def save_edges(w: MainWindow, path) -> Path:
 def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
     """Header and rows of the data a plot shows (mm and mm⁴).
 
-    ``section``: the section outline ``x_mm, y_mm``; ``along_z``: ``z_mm`` and Ix, Iy, i1, i2
-    and the 80 % rule in mm⁴; ``versus``: the swept value, i1, i2 (empty where invalid), the
-    80 % rule and the `DesignError` message of invalid values.
+    Columns are named by `model.exports.column`, as in the CLI's tables. ``section``: the
+    outline ``x_mm, y_mm``; ``along_z``: ``z_mm``, the area (mm²), Ix, Iy, i1, i2 and the 80 %
+    rule (mm⁴); ``versus``: the swept value, i1, i2 (empty where invalid), the 80 % rule and
+    the `DesignError` message of invalid values.
     """
     frame = w.frame
     if frame is None:
         raise ValueError("no frame has been computed yet")
     if key == "section":
-        return ["x_mm", "y_mm"], frame.section.tolist()
+        return [column("x"), column("y")], frame.section.tolist()
     if key == "along_z":
         curves = w.along_z.data
         if curves is None:
             raise ValueError("the plot along z has no data yet")
-        names = ("z", "ix", "iy", "i1", "i2", "approx")
-        header = ["z_mm"] + [f"{n}_mm4" for n in names[1:]]
+        names = ("z", "area", "ix", "iy", "i1", "i2", "approx")
+        header = [column(n) for n in names[:-1]] + [column(RULE)]
         return header, np.column_stack([curves[n] for n in names]).tolist()
     if key == "versus":
         view = w.versus
@@ -197,7 +199,8 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
                 sweep["values"], sweep["i1"], sweep["i2"], rule, sweep["errors"], strict=True
             )
         ]
-        return [sweep["field"], "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"], rows
+        header = [column(n) for n in (sweep["field"], "i1", "i2", RULE)]
+        return [*header, "error"], rows
     raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
 
 
@@ -240,7 +243,10 @@ def svg_bytes(frame) -> bytes:
     """An SVG drawing of a `PlotFrame` (plot and legend) at its size on screen.
 
     Qt's own SVG painter draws the scene, so every item (hatched bars, markers, labels)
-    comes out as it looks; pyqtgraph's SVG exporter chokes on some of Qt 6's paths.
+    comes out as it looks; pyqtgraph's SVG exporter chokes on some of Qt 6's paths. The
+    generator gets the screen's resolution: the axes are recorded as a `QPicture` at that
+    resolution, and at the generator's default (72 dpi) they would be replayed scaled by
+    72/96 = 0.75, off the data.
     """
     data = QByteArray()
     buffer = QBuffer(data)
@@ -248,6 +254,7 @@ def svg_bytes(frame) -> bytes:
     rect = frame.ci.sceneBoundingRect()
     generator = QSvgGenerator()
     generator.setOutputDevice(buffer)
+    generator.setResolution(frame.logicalDpiX())
     generator.setSize(rect.size().toSize())
     generator.setViewBox(QRectF(0, 0, rect.width(), rect.height()))
     generator.setTitle(frame.getPlotItem().titleLabel.text)

@@ -74,7 +74,7 @@ class Frame:
         (scale S, turn ψ in rad) that carry the reference profile to the section at ``z``;
         ``None`` above the fluted part, where control points do not apply.
     along_z : dict of str to ndarray or None
-        ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool;
+        ``"z"``, ``"area"`` (mm²) and ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the tool;
         ``None`` on a preview frame (the curves along z follow on the full frame).
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
@@ -135,7 +135,7 @@ def _along_z(d: ToolDesign) -> dict[str, np.ndarray]:
     z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
     records = inertia.along_z(d, z)
     out = {"z": z}
-    for name in ("ix", "iy", "i1", "i2"):
+    for name in ("area", "ix", "iy", "i1", "i2"):
         out[name] = np.asarray(records[name], dtype=float)
     out["approx"] = np.asarray(inertia.effective_radius_approximation(d, z), dtype=float)
     return out

@@ -17,6 +17,26 @@ from .design import ToolDesign
 from .files import atomic_write_text
 
 EDGE_POINTS = 400  # points per tooth in the CSV export
+# unit of each quantity a table holds; a column is named ``<quantity>_<unit>`` (`column`)
+UNITS = {
+    "x": "mm", "y": "mm", "z": "mm", "area": "mm2", "cx": "mm", "cy": "mm",
+    "ix": "mm4", "iy": "mm4", "ixy": "mm4", "i1": "mm4", "i2": "mm4", "angle": "rad",
+    "rule_0.8r": "mm4",  # the 80 % rule of thumb π(0.8 r)⁴/4, thesis ch. 1.4
+    "zone": "",
+}  # fmt: skip
+RULE = "rule_0.8r"
+
+
+def column(quantity: str) -> str:
+    """CSV column name of a quantity (`UNITS`) or a design field: ``i1_mm4``, ``helix_angle_deg``.
+
+    Every table export (CLI and GUI) names its columns here, so one quantity has one name.
+    """
+    if quantity in UNITS:
+        unit = UNITS[quantity]
+    else:
+        unit = ToolDesign.field_info(quantity).unit
+    return f"{quantity}_{unit}" if unit else quantity
 
 
 def _csv(header: list[str], rows: np.ndarray) -> str:
@@ -63,11 +83,12 @@ def edges_json_text(d: ToolDesign) -> str:
 
 
 def inertia_csv_text(d: ToolDesign, n_levels: int = 400) -> str:
-    """Section properties along z (mm, mm², mm⁴, rad) from the tip to the shank end."""
+    """Section properties along z (mm, mm², mm⁴, rad) and the 80 % rule, tip to shank end."""
     z = np.linspace(d.tip_z, d.shank_end, n_levels)
     table = inertia.along_z(d, z)
     names = [n for n in table.dtype.names if np.issubdtype(table.dtype[n], np.number)]
-    return _csv(names, np.column_stack([table[n] for n in names]))
+    columns = [table[n] for n in names] + [inertia.effective_radius_approximation(d, z)]
+    return _csv([column(n) for n in [*names, RULE]], np.column_stack(columns))
 
 
 def versus_csv_text(d: ToolDesign, field: str, values) -> str:
@@ -77,7 +98,7 @@ def versus_csv_text(d: ToolDesign, field: str, values) -> str:
     rows = [
         [p.value] + [getattr(p.properties, n) if p.valid else np.nan for n in names] for p in points
     ]
-    return _csv([field, *names], np.array(rows, dtype=float))
+    return _csv([column(n) for n in [field, *names]], np.array(rows, dtype=float))
 
 
 def write_edges(d: ToolDesign, path: str | os.PathLike) -> Path:

@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, section
+from endmill_gui.model import ToolDesign, exports, section
 
 pytestmark = pytest.mark.gui
 
@@ -140,12 +140,17 @@ def test_plot_csv_columns_and_rows(window, tmp_path):
     assert section.properties(xy).area == pytest.approx(f.properties.area, rel=1e-12)
 
     rows = list(csv.reader(export.save_plot(window, "along_z", tmp_path / "z.csv").open()))
-    assert rows[0] == ["z_mm", "ix_mm4", "iy_mm4", "i1_mm4", "i2_mm4", "approx_mm4"]
+    header = ["z_mm", "area_mm2", "ix_mm4", "iy_mm4", "i1_mm4", "i2_mm4", "rule_0.8r_mm4"]
+    assert rows[0] == header
     table = np.array(rows[1:], dtype=float)
     assert len(table) == len(f.along_z["z"])
-    # the shank is a full circle: I = π r⁴ / 4
+    # the shank is a full circle: A = π r², I = π r⁴ / 4
     r = ToolDesign().reference_radius
-    assert table[-1, 1] == pytest.approx(np.pi * r**4 / 4, rel=1e-3)
+    assert table[-1, 1] == pytest.approx(np.pi * r**2, rel=1e-3)
+    assert table[-1, 2] == pytest.approx(np.pi * r**4 / 4, rel=1e-3)
+    # and the same names as the CLI's along_z.csv
+    cli = exports.inertia_csv_text(f.design, 5).splitlines()[0].split(",")
+    assert set(header) <= set(cli)
 
     rows = list(csv.reader(export.save_plot(window, "versus", tmp_path / "n.csv").open()))
     assert rows[0] == ["flutes", "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"]
@@ -188,3 +193,33 @@ def test_every_export_action_writes_its_file(window, tmp_path, monkeypatch):
         assert (tmp_path / name).stat().st_size > 100, text
         assert str(tmp_path / name) in w.statusBar().currentMessage()
     assert set(cases) <= set(actions)
+
+
+def test_section_svg_axes_line_up_with_the_plot_on_screen(window):
+    """The SVG drawn back at its size matches the plot on screen (73 % of dark pixels; 53 % with
+    the axes scaled by 0.75; text antialiasing differs between the painters)."""
+    from PySide6.QtGui import QPainter
+    from PySide6.QtSvg import QSvgRenderer
+
+    frame = window.section_view.plot
+    screen = frame.grab().toImage().convertToFormat(QImage.Format.Format_RGB888)
+    renderer = QSvgRenderer(export.svg_bytes(frame))
+    drawn = QImage(screen.size(), QImage.Format.Format_RGB888)
+    drawn.fill(0xFFFFFF)
+    painter = QPainter(drawn)
+    renderer.render(painter)
+    painter.end()
+
+    def pixels(image):
+        ptr = image.constBits()
+        rows = np.frombuffer(ptr, np.uint8).reshape(image.height(), image.bytesPerLine())
+        return rows[:, : 3 * image.width()].reshape(image.height(), image.width(), 3)
+
+    a, b = pixels(screen).astype(int), pixels(drawn).astype(int)
+    dark_a, dark_b = a.sum(axis=2) < 300, b.sum(axis=2) < 300  # axis lines, ticks, text
+    assert dark_a.sum() > 500
+    near_b = dark_b.copy()  # within a pixel: antialiasing differs between the painters
+    for dy, dx in ((0, 1), (0, -1), (1, 0), (-1, 0)):
+        near_b |= np.roll(dark_b, (dy, dx), axis=(0, 1))
+    agree = (dark_a & near_b).sum() / dark_a.sum()
+    assert agree > 0.65, f"only {agree:.0%} of the plot's dark pixels are dark in the SVG"

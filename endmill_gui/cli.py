@@ -260,7 +260,10 @@ def parser() -> argparse.ArgumentParser:
     e = sub.add_parser("export", help="write meshes, edges, tables or the design")
     design_args(e)
     e.add_argument("--mesh", help="body mesh: .stl .ply .obj .vtp .gltf .glb")
-    e.add_argument("--quality", choices=tuple(solid.QUALITIES), default="full")
+    e.add_argument(
+        "--quality", choices=tuple(solid.QUALITIES), default="full",
+        help="mesh resolution: coarse (as the viewport draws it, smaller files), preview or full",
+    )  # fmt: skip
     e.add_argument("--edges", help="cutting edges: .csv points or .json B-splines")
     e.add_argument("--inertia", help="section properties along z, CSV")
     e.add_argument("--versus", help="reference-section properties versus --field, CSV")

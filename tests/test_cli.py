@@ -145,3 +145,16 @@ def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
     assert status == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
+    from endmill_gui.model import solid
+
+    sizes = {}
+    for quality in ("coarse", "full"):
+        out = tmp_path / f"{quality}.stl"
+        assert cli.main(["export", "--mesh", str(out), "--quality", quality]) == 0
+        sizes[quality] = out.stat().st_size
+        triangles = len(solid.body_mesh(ToolDesign(), quality).triangles)
+        assert sizes[quality] == 84 + 50 * triangles  # binary STL: header, count, 50 B each
+    assert sizes["coarse"] < 0.5 * sizes["full"]

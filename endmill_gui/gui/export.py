@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
     QSpinBox,
 )
 
+from ..model import solid
 from ..model.exports import RULE, column
 from ..model.files import atomic_write_bytes, atomic_write_text
 from . import files
@@ -76,6 +77,16 @@ def window_image(w: MainWindow) -> QImage:
     return image
 
 
+def _ok_cancel(dialog: QDialog, form: QFormLayout) -> None:
+    """Add OK and Cancel buttons at the bottom of an options dialog."""
+    buttons = QDialogButtonBox(
+        QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+    )
+    buttons.accepted.connect(dialog.accept)
+    buttons.rejected.connect(dialog.reject)
+    form.addRow(buttons)
+
+
 class ScreenshotOptions(QDialog):
     """Scale (x1-x4) and transparent-background options of the viewport screenshot."""
 
@@ -89,12 +100,29 @@ class ScreenshotOptions(QDialog):
         form.addRow("Scale", self.scale)
         self.transparent = QCheckBox("Transparent background (PNG)")
         form.addRow(self.transparent)
-        buttons = QDialogButtonBox(
-            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
-        )
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        _ok_cancel(self, form)
+
+
+MESH_QUALITY_LABELS = {
+    "coarse": "Coarse — as the viewport draws it (smallest file)",
+    "preview": "Medium",
+    "full": "Full — the model's accuracy (largest file)",
+}
+
+
+class MeshOptions(QDialog):
+    """Resolution of the exported mesh (`solid.QUALITIES`)."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Export mesh")
+        form = QFormLayout(self)
+        self.quality = QComboBox()
+        for key in solid.QUALITIES:
+            self.quality.addItem(MESH_QUALITY_LABELS[key], key)
+        self.quality.setCurrentIndex(self.quality.findData("full"))
+        form.addRow("Resolution", self.quality)
+        _ok_cancel(self, form)
 
 
 MESH_FILTER = "STL (*.stl);;PLY (*.ply);;OBJ (*.obj);;VTK PolyData (*.vtp);;glTF (*.gltf *.glb)"
@@ -152,7 +180,10 @@ def save_window(w: MainWindow, path) -> Path:
 
 
 def save_mesh(w: MainWindow, path, quality: str = "full") -> Path:
-    """The closed body mesh (mm) as STL, PLY, OBJ, VTP, glTF or GLB, by suffix."""
+    """The closed body mesh (mm) as STL, PLY, OBJ, VTP, glTF or GLB, by suffix.
+
+    ``quality``: ``"coarse"``, ``"preview"`` or ``"full"`` (`solid.QUALITIES`).
+    """
     from ..render import export as render_export
 
     files.set_last_folder(path)
@@ -305,10 +336,14 @@ def window_dialog(w: MainWindow) -> None:
 
 
 def mesh_dialog(w: MainWindow) -> None:
-    """Export > Mesh: STL, PLY, OBJ, VTP or glTF of the full-quality body."""
+    """Export > Mesh: the resolution, then STL, PLY, OBJ, VTP or glTF."""
+    options = MeshOptions(w)
+    if not options.exec():
+        return
+    quality = options.quality.currentData()
     path = _ask(w, "Export mesh", "endmill.stl", MESH_FILTER)
     if path:
-        _run(w, "Mesh export", lambda p: save_mesh(w, p), path)
+        _run(w, "Mesh export", lambda p: save_mesh(w, p, quality), path)
 
 
 def edges_dialog(w: MainWindow) -> None:
@@ -329,12 +364,7 @@ class PlotChoice(QDialog):
         for key, label in PLOT_LABELS.items():
             self.which.addItem(label, key)
         form.addRow("Plot", self.which)
-        buttons = QDialogButtonBox(
-            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
-        )
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        _ok_cancel(self, form)
 
 
 def plots_dialog(w: MainWindow) -> None:

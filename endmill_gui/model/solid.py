@@ -59,7 +59,11 @@ class Quality:
     depth_step: float
 
 
+# "coarse" is also what the viewport draws (`render.mesh.DISPLAY`): polygon tolerance 0.006 mm,
+# for viewing, rendering and printing, about a third of a "full" mesh's size; "preview" and
+# "full" carry the model's accuracy (volume, slices)
 QUALITIES = {
+    "coarse": Quality(tolerance=0.006, lag_step=0.08, meridian_step=0.08, depth_step=0.025),
     "preview": Quality(
         tolerance=flute.PROFILE_TOLERANCE, lag_step=0.05, meridian_step=0.06, depth_step=0.015
     ),
@@ -209,7 +213,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     Parameters
     ----------
     d : ToolDesign
-    quality : {"preview", "full"} or Quality
+    quality : {"coarse", "preview", "full"} or Quality
         ``preview`` for dragging (coarser section and fewer rings), ``full`` otherwise; or an
         explicit resolution (a display mesh coarser than both, `render.mesh.DISPLAY`).
 

@@ -18,7 +18,7 @@ ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surfac
 # (while dragging; a software renderer draws it in half the time): 0.02 mm and 0.03 mm.
 DISPLAY = {
     "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
-    "full": solid.Quality(tolerance=0.006, lag_step=0.08, meridian_step=0.08, depth_step=0.025),
+    "full": solid.QUALITIES["coarse"],
 }
 
 

@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, exports, section
+from endmill_gui.model import ToolDesign, exports, section, solid
 
 pytestmark = pytest.mark.gui
 
@@ -98,10 +98,31 @@ def test_gltf_and_glb_hold_the_whole_mesh(window, tmp_path):
 
 
 def test_unknown_mesh_suffix_reported_by_the_dialog(window, tmp_path, monkeypatch):
+    monkeypatch.setattr(QDialog, "exec", lambda self: 1)  # the resolution dialog: OK
     _save_as(monkeypatch, tmp_path / "tool.xyz")
     _actions(window)["Mesh"].trigger()
     assert "not supported" in window.last_report.text()
     assert not (tmp_path / "tool.xyz").exists()
+
+
+@pytest.mark.parametrize("quality", ["coarse", "full"])
+def test_mesh_resolution_chosen_in_the_dialog(
+    window, tmp_path, monkeypatch, quality, default_volume
+):
+    def choose(dialog):
+        dialog.quality.setCurrentIndex(dialog.quality.findData(quality))
+        return 1
+
+    monkeypatch.setattr(export.MeshOptions, "exec", choose)
+    _save_as(monkeypatch, tmp_path / "tool.stl")
+    _actions(window)["Mesh"].trigger()
+    mesh = pv.read(tmp_path / "tool.stl")
+    expected = solid.body_mesh(window.controller.design, quality)
+    assert mesh.n_cells == len(expected.triangles)
+    assert mesh.volume == pytest.approx(default_volume, rel=2e-3)
+    full = len(solid.body_mesh(window.controller.design, "full").triangles)
+    if quality == "coarse":
+        assert mesh.n_cells < 0.5 * full
 
 
 # --- edges -------------------------------------------------------------------------------

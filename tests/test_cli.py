@@ -153,8 +153,9 @@ def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
     sizes = {}
     for quality in ("coarse", "full"):
         out = tmp_path / f"{quality}.stl"
-        assert cli.main(["export", "--mesh", str(out), "--quality", quality]) == 0
+        argv = ["export", "--preset", "flat", "--mesh", str(out), "--quality", quality]
+        assert cli.main(argv) == 0
         sizes[quality] = out.stat().st_size
-        triangles = len(solid.body_mesh(ToolDesign(), quality).triangles)
+        triangles = len(solid.body_mesh(ToolDesign.preset("flat"), quality).triangles)
         assert sizes[quality] == 84 + 50 * triangles  # binary STL: header, count, 50 B each
     assert sizes["coarse"] < 0.5 * sizes["full"]

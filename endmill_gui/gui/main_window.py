@@ -24,7 +24,7 @@ from .controller import DesignController
 from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
 from .plots import style as plot_style
-from .rebuild import Frame, Rebuilder, default_sweep
+from .rebuild import Frame, Rebuilder
 from .viewport import Viewport
 
 APP_NAME = "EndMill Studio"
@@ -132,7 +132,7 @@ class MainWindow(QMainWindow):
             quality = "preview" if self.controller.dragging else "full"
         d = self.controller.design
         self.busy.start("Rebuilding…")
-        self.rebuilder.request(d, quality, self.section_z, default_sweep(d, self.versus.field))
+        self.rebuilder.request(d, quality, self.section_z, self.versus.sweep(d))
 
     def _rebuild_failed(self, message: str) -> None:
         if not self.rebuilder.busy:

@@ -102,24 +102,50 @@ class Frame:
     extra: dict = field(default_factory=dict)
 
 
-def default_sweep(d: ToolDesign, name: str) -> SweepSpec:
-    """Sweep values for a field: whole numbers over a useful range, else around the value.
-
-    Flute count gives 2..8 (thesis Table 4.1); an angle ±10° around its value; a length or a
-    weight half to one and a half times its value; always within the field's valid range.
-    """
-    info = ToolDesign.field_info(name)
+def current_value(d: ToolDesign, name: str) -> float:
+    """The value of field ``name`` in ``d``; an automatic field's resolved value."""
     value = getattr(d, name)
     if value is None:
         from .parameter_panel import automatic_value
 
         value = automatic_value(d, name)
+    return float(value)
+
+
+def default_range(d: ToolDesign, name: str) -> tuple[float, float, int]:
+    """(from, to, steps) a sweep of ``name`` starts with: a useful range around its value.
+
+    Flute count 2..8 (thesis Table 4.1); another whole-number field its whole valid range; an
+    angle ±10° around its value; a length or a weight half to one and a half times its value;
+    always within the field's valid range.
+    """
+    info = ToolDesign.field_info(name)
+    value = current_value(d, name)
     if info.integer:
         lo, hi = (2, 8) if name == "flutes" else (info.minimum, info.maximum)
-        return SweepSpec(name, tuple(float(v) for v in range(int(lo), int(hi) + 1)))
+        return float(lo), float(hi), int(hi - lo) + 1
     half = 10.0 if info.unit == "deg" else max(0.5 * abs(value), 10 * info.step)
-    lo, hi = max(info.minimum, value - half), min(info.maximum, value + half)
-    return SweepSpec(name, tuple(float(v) for v in np.linspace(lo, hi, 11)))
+    return max(info.minimum, value - half), min(info.maximum, value + half), 11
+
+
+def sweep(d: ToolDesign, name: str, start: float, stop: float, steps: int) -> SweepSpec:
+    """The values of a sweep of ``name`` from ``start`` to ``stop``; the current value among them.
+
+    ``steps`` values evenly spaced (an integer field: every whole number, the range grown to
+    take in the current value), plus the current value, so the plot can always mark it.
+    Clipped to the field's valid range.
+    """
+    info = ToolDesign.field_info(name)
+    value = current_value(d, name)
+    lo = max(info.minimum, min(start, stop))
+    hi = min(info.maximum, max(start, stop))
+    if info.integer:
+        lo, hi = min(lo, value), max(hi, value)
+        values = np.arange(math.ceil(lo), math.floor(hi) + 1, dtype=float)
+    else:
+        values = np.linspace(lo, hi, max(2, int(steps)))
+    values = np.union1d(values, [value]) if info.minimum <= value <= info.maximum else values
+    return SweepSpec(name, tuple(float(v) for v in values))
 
 
 def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:

@@ -292,3 +292,53 @@ def test_banner_in_words_says_how_to_go_back(window):
     assert "last valid design" in text
     assert "Esc" in text
     assert "Invalid design —" not in text
+
+
+def test_versus_offers_only_fields_that_change_the_reference_section(window):
+    from endmill_gui.model import ToolDesign, inertia
+
+    offered = {window.versus.combo.itemData(k) for k in range(window.versus.combo.count())}
+    for name in ("flutes", "rake_angle", "core_radius", "w3"):
+        assert name in offered
+    d = ToolDesign()
+    left_out = set(ToolDesign.numeric_field_names()) - offered
+    assert {"helix_angle", "taylor_order", "shank_length", "spline_tolerance"} <= left_out
+    for name in left_out:  # checked through the inertia study itself, not the polygon
+        value = getattr(d, name)
+        info = ToolDesign.field_info(name)
+        other = value + info.step if value + info.step <= info.maximum else value - info.step
+        a, b = inertia.versus(d, name, [value, other])
+        assert a.properties.i1 == pytest.approx(b.properties.i1, rel=1e-12), name
+
+
+def _type_into(qtbot, box, text):
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box.lineEdit(), text)
+    qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Return)
+
+
+def test_versus_range_is_editable_and_keeps_the_current_value(window, qtbot, settle):
+    w = window
+    view = w.versus
+    view.combo.setCurrentIndex(view.combo.findData("rake_angle"))
+    qtbot.waitUntil(lambda: view.data is not None and view.data["field"] == "rake_angle")
+    _focus(w, qtbot, view.start.lineEdit())
+    _type_into(qtbot, view.start, "10")
+    _type_into(qtbot, view.stop, "20")
+    _type_into(qtbot, view.steps, "3")
+    settle(w)
+    qtbot.waitUntil(lambda: len(view.data["values"]) == 4)
+    # 10, 15, 20 and the current rake angle 8°
+    assert view.data["values"].tolist() == [8.0, 10.0, 15.0, 20.0]
+    x, _ = view.current.getData()
+    assert x.tolist() == [8.0]
+    assert view.start.value() == 8.0
+
+
+def test_versus_marks_ten_flutes(window, qtbot, settle):
+    w = window
+    w.panel.editors["flutes"].spin.setValue(10)
+    settle(w)
+    qtbot.waitUntil(lambda: w.versus.data is not None and 10.0 in w.versus.data["values"])
+    assert w.versus.highlighted_bar() == 10.0
+    assert w.versus.band.opts["x"] == [10.0]

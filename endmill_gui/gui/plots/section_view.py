@@ -30,7 +30,9 @@ POINT_NAMES = ("A", "B", "C", "D", "E", "F")
 CONTROL_NAMES = ("P1", "P2", "P3", "P4", "P5", "P6")
 # label positions tried around a point: (gap in pixels, angle in eighths of π from "away")
 _RING = tuple(
-    (gap, k) for gap in (5, 16, 30) for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
+    (gap, k)
+    for gap in (5, 16, 30, 46)
+    for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
 )
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
 

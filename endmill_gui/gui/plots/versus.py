@@ -1,10 +1,11 @@
 """Inertia versus a parameter: i1 and i2 of the reference section for a sweep of one field.
 
 By default the flute count 2..8 (the thesis's Table 4.1) as bars, the current design's bar
-highlighted; a combo box picks any other numeric field (the rake angle gives Table 5.1), drawn
-as lines with the current value marked. The 80 % rule of thumb π(0.8·R_K)⁴/4 (ch. 1.4) is
-dashed. Values where the design is invalid show as a grey hatched gap; hovering over one shows
-its `DesignError` message.
+highlighted; a combo box picks any other numeric field that shapes the reference section (the
+rake angle gives Table 5.1; `section_fields`), drawn as lines with the current value marked.
+The range (from, to, steps) is editable and always takes in the current value. The 80 % rule
+of thumb π(0.8·R_K)⁴/4 (ch. 1.4) is dashed. Values where the design is invalid show as a grey
+hatched gap; hovering over one shows its `DesignError` message.
 """
 
 from __future__ import annotations
@@ -14,17 +15,63 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, Signal
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QToolTip, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QComboBox,
+    QDoubleSpinBox,
+    QHBoxLayout,
+    QLabel,
+    QSpinBox,
+    QToolTip,
+    QVBoxLayout,
+    QWidget,
+)
 
-from ...model import DesignError, ToolDesign
-from ..rebuild import Frame
+from ...model import DesignError, ToolDesign, flute
+from ..rebuild import Frame, SweepSpec, default_range, sweep
 from . import style
 
 _BAR_WIDTH = 0.38
 
 
+def section_fields(d: ToolDesign | None = None) -> tuple[str, ...]:
+    """The numeric fields that change the reference section of ``d`` (default design).
+
+    A field is left out when a change of it (one step either way that gives a valid design)
+    leaves `flute.reference_polygon` as it was: the helix, the edge law's and the spline's
+    settings, the neck and the shank shape the tool, not the section at R_K, so their line
+    would be flat. A field whose every change is invalid is kept.
+    """
+    d = ToolDesign() if d is None else d
+    reference = flute.reference_polygon(d)
+    kept = []
+    for name in ToolDesign.numeric_field_names():
+        info = ToolDesign.field_info(name)
+        value = getattr(d, name)
+        if value is None:
+            kept.append(name)  # automatic control points shape the flute
+            continue
+        delta = max(info.step, 0.05 * abs(value))
+        changed = None
+        for candidate in (value + delta, value - delta):
+            try:
+                changed = d.with_changes(**{name: int(candidate) if info.integer else candidate})
+                break
+            except DesignError:
+                continue
+        if changed is None:
+            kept.append(name)
+            continue
+        polygon = flute.reference_polygon(changed)
+        if polygon.shape != reference.shape or not np.allclose(polygon, reference, atol=1e-12):
+            kept.append(name)
+    return tuple(kept)
+
+
 class VersusPlot(QWidget):
-    """Bars (whole-number fields) or lines (others) of i1, i2 versus the swept field."""
+    """Bars (whole-number fields) or lines (others) of i1, i2 versus the swept field.
+
+    ``fieldChosen(str)``: another field, or another range, to sweep.
+    """
 
     fieldChosen = Signal(str)
 
@@ -36,15 +83,31 @@ class VersusPlot(QWidget):
         row.setContentsMargins(6, 4, 6, 0)
         row.addWidget(QLabel("Sweep:"))
         self.combo = QComboBox()
-        for name in ToolDesign.numeric_field_names():
+        for name in section_fields():
             info = ToolDesign.field_info(name)
             symbol = f" {info.symbol}" if info.symbol else ""
             self.combo.addItem(f"{info.label}{symbol}", name)
-        self.combo.setCurrentIndex(self.combo.findData("flutes"))
-        self.combo.currentIndexChanged.connect(
-            lambda _i: self.fieldChosen.emit(self.combo.currentData())
+        self.combo.setToolTip(
+            "Fields that shape the reference section; the others (helix, neck, shank, spline"
+            " settings…) leave it unchanged, so they are not offered"
         )
+        self.combo.setCurrentIndex(self.combo.findData("flutes"))
+        self.combo.currentIndexChanged.connect(self._field_changed)
         row.addWidget(self.combo, 1)
+        self.start, self.stop = QDoubleSpinBox(), QDoubleSpinBox()
+        self.steps = QSpinBox()
+        self.steps.setRange(2, 101)
+        for label, box, tip in (
+            ("from", self.start, "First value of the sweep"),
+            ("to", self.stop, "Last value of the sweep (the current value is always included)"),
+            ("steps", self.steps, "Number of values (whole-number fields: one per number)"),
+        ):
+            box.setKeyboardTracking(False)
+            box.setToolTip(tip)
+            box.valueChanged.connect(self._range_edited)
+            row.addWidget(QLabel(label))
+            row.addWidget(box)
+        self._custom: tuple[float, float, int] | None = None  # the user's range, if any
         layout.addLayout(row)
         self.plot = style.PlotFrame("Inertia versus flutes", "Flutes n", "I [mm⁴]", 3)
         layout.addWidget(self.plot)
@@ -97,6 +160,37 @@ class VersusPlot(QWidget):
         """Name of the swept field."""
         return self.combo.currentData()
 
+    def sweep(self, d: ToolDesign) -> SweepSpec:
+        """What to sweep for ``d``: the field over the user's range, or its default range."""
+        start, stop, steps = self._custom or default_range(d, self.field)
+        return sweep(d, self.field, start, stop, steps)
+
+    def _field_changed(self, _index: int) -> None:
+        self._custom = None
+        self.fieldChosen.emit(self.field)
+
+    def _range_edited(self, _value) -> None:
+        self._custom = (self.start.value(), self.stop.value(), self.steps.value())
+        self.fieldChosen.emit(self.field)
+
+    def _show_range(self, name: str, values: np.ndarray) -> None:
+        """The spin boxes show the range swept (without emitting)."""
+        info = ToolDesign.field_info(name)
+        for box in (self.start, self.stop, self.steps):
+            box.blockSignals(True)
+        for box in (self.start, self.stop):
+            box.setDecimals(0 if info.integer else info.decimals)
+            box.setRange(info.minimum, info.maximum)
+            box.setSingleStep(info.step)
+            box.setSuffix(f" {style.unit_text(info.unit)}" if info.unit else "")
+        self.start.setValue(float(values.min()))
+        self.stop.setValue(float(values.max()))
+        self.steps.setEnabled(not info.integer)
+        if self._custom is None:
+            self.steps.setValue(len(values))
+        for box in (self.start, self.stop, self.steps):
+            box.blockSignals(False)
+
     def show_frame(self, frame: Frame) -> None:
         """Redraw from ``frame.sweep`` (kept from the last full frame during a drag)."""
         sweep = frame.sweep
@@ -104,6 +198,7 @@ class VersusPlot(QWidget):
             return
         self.data = sweep
         d, name = frame.design, sweep["field"]
+        self._show_range(name, sweep["values"])
         info = ToolDesign.field_info(name)
         x, i1, i2 = sweep["values"], sweep["i1"], sweep["i2"]
         bad = np.array([bool(e) for e in sweep["errors"]])

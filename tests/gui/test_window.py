@@ -111,8 +111,8 @@ def test_curves_along_z_follow_on_release(window, qtbot, settle):
     assert window.frame.quality == "preview"
     assert window.frame.along_z is None
     np.testing.assert_array_equal(window.along_z.curves["ix"].getData()[1], ix0)
-    _, rows = export.plot_table(window, "along_z")
-    np.testing.assert_array_equal(np.array(rows)[:, 1], ix0)
+    header, rows = export.plot_table(window, "along_z")
+    np.testing.assert_array_equal(np.array(rows)[:, header.index("ix_mm4")], ix0)
     slider.setSliderDown(False)
     f = settle(window)
     z, ix = window.along_z.curves["ix"].getData()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 from pathlib import Path
 
@@ -28,6 +29,7 @@ from .rebuild import Frame, Rebuilder
 from .viewport import Viewport
 
 APP_NAME = "EndMill Studio"
+_log = logging.getLogger(__name__)
 _BANNER_STYLE = (
     "QLabel { background: #fdecea; color: #8b1a1a; border: 1px solid #d32f2f;"
     " border-radius: 4px; padding: 6px 10px; font-weight: bold; }"
@@ -134,10 +136,12 @@ class MainWindow(QMainWindow):
         self.busy.start("Rebuilding…")
         self.rebuilder.request(d, quality, self.section_z, self.versus.sweep(d))
 
-    def _rebuild_failed(self, message: str) -> None:
+    def _rebuild_failed(self, error: Exception) -> None:
+        """Say in the status bar that a rebuild failed; log it with its traceback."""
         if not self.rebuilder.busy:
             self.busy.stop()
-        self.statusBar().showMessage(f"Rebuild failed: {message}", 10000)
+        _log.error("rebuild failed", exc_info=error)
+        self.statusBar().showMessage(f"Rebuild failed: {type(error).__name__}: {error}", 10000)
 
     def _design_changed(self, d: ToolDesign) -> None:
         self.banner.hide()

@@ -291,14 +291,14 @@ class _Worker(QObject):
     """Lives on the worker thread; one frame per job: `compute_frame` or `with_studies`."""
 
     done = Signal(object, int)
-    failed = Signal(str, int)
+    failed = Signal(object, int)
 
     @Slot(object, int)
     def run(self, job, serial):
         try:
             frame = with_studies(*job) if isinstance(job[0], Frame) else compute_frame(*job)
-        except Exception as exc:  # reported in the status bar, never lost
-            self.failed.emit(f"{type(exc).__name__}: {exc}", serial)
+        except Exception as exc:  # the exception itself, its traceback kept: reported, logged
+            self.failed.emit(exc, serial)
             return
         self.done.emit(frame, serial)
 
@@ -313,12 +313,13 @@ class Rebuilder(QObject):
     -------
     frameReady(Frame)
         A frame for the latest design (or an intermediate one during a drag) is ready.
-    rebuildFailed(str)
-        The computation raised; the views keep the last frame.
+    rebuildFailed(Exception)
+        The computation raised (the exception, with its ``__traceback__``); the views keep
+        the last frame.
     """
 
     frameReady = Signal(object)
-    rebuildFailed = Signal(str)
+    rebuildFailed = Signal(object)
     _job = Signal(object, int)
 
     def __init__(self, parent: QObject | None = None):
@@ -382,9 +383,9 @@ class Rebuilder(QObject):
         if not studies:
             self._next()
 
-    def _failed(self, message: str, _serial: int) -> None:
+    def _failed(self, error: Exception, _serial: int) -> None:
         self._busy = False
-        self.rebuildFailed.emit(message)
+        self.rebuildFailed.emit(error)
         self._next()
 
     def _next(self) -> None:

@@ -1,5 +1,7 @@
 """The panel and the views driven as a designer does: wheel, keys, drags."""
 
+import traceback
+
 import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
@@ -342,3 +344,24 @@ def test_versus_marks_ten_flutes(window, qtbot, settle):
     qtbot.waitUntil(lambda: w.versus.data is not None and 10.0 in w.versus.data["values"])
     assert w.versus.highlighted_bar() == 10.0
     assert w.versus.band.opts["x"] == [10.0]
+
+
+def test_a_failed_rebuild_is_reported_with_its_traceback(
+    window, qtbot, settle, monkeypatch, caplog
+):
+    from endmill_gui.gui import rebuild
+
+    def broken(*_args):
+        raise RuntimeError("the worker broke")
+
+    w = window
+    shown = w.frame
+    monkeypatch.setattr(rebuild, "compute_frame", broken)
+    w.controller.set_field("helix_angle", 36.0)
+    qtbot.waitUntil(lambda: "the worker broke" in w.statusBar().currentMessage(), timeout=5000)
+    assert "RuntimeError" in w.statusBar().currentMessage()
+    record = next(r for r in caplog.records if r.message == "rebuild failed")
+    frames = [f.name for f in traceback.extract_tb(record.exc_info[2])]
+    assert "broken" in frames  # where it was raised, not only the message
+    assert w.frame is shown  # the views keep the last frame
+    assert not w.busy.isVisible()

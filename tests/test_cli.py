@@ -41,7 +41,7 @@ def test_export_from_a_design_file(tmp_path):
     assert out["stl"].stat().st_size > 1000
     assert json.loads(out["json"].read_text())["teeth"][2]["tooth"] == 2
     rows = list(csv.reader(out["csv"].open()))
-    assert rows[0][0] == "z"
+    assert rows[0][0] == "z_mm"
     assert len(rows) == 401
     flutes = [int(float(r[0])) for r in list(csv.reader(versus.open()))[1:]]
     assert flutes == list(range(2, 9))
@@ -145,3 +145,17 @@ def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
     assert status == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
+    from endmill_gui.model import solid
+
+    sizes = {}
+    for quality in ("coarse", "full"):
+        out = tmp_path / f"{quality}.stl"
+        argv = ["export", "--preset", "flat", "--mesh", str(out), "--quality", quality]
+        assert cli.main(argv) == 0
+        sizes[quality] = out.stat().st_size
+        triangles = len(solid.body_mesh(ToolDesign.preset("flat"), quality).triangles)
+        assert sizes[quality] == 84 + 50 * triangles  # binary STL: header, count, 50 B each
+    assert sizes["coarse"] < 0.5 * sizes["full"]

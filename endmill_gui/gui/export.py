@@ -27,6 +27,8 @@ from PySide6.QtWidgets import (
     QSpinBox,
 )
 
+from ..model import solid
+from ..model.exports import RULE, column
 from ..model.files import atomic_write_bytes, atomic_write_text
 from . import files
 
@@ -75,6 +77,16 @@ def window_image(w: MainWindow) -> QImage:
     return image
 
 
+def _ok_cancel(dialog: QDialog, form: QFormLayout) -> None:
+    """Add OK and Cancel buttons at the bottom of an options dialog."""
+    buttons = QDialogButtonBox(
+        QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+    )
+    buttons.accepted.connect(dialog.accept)
+    buttons.rejected.connect(dialog.reject)
+    form.addRow(buttons)
+
+
 class ScreenshotOptions(QDialog):
     """Scale (x1-x4) and transparent-background options of the viewport screenshot."""
 
@@ -88,12 +100,29 @@ class ScreenshotOptions(QDialog):
         form.addRow("Scale", self.scale)
         self.transparent = QCheckBox("Transparent background (PNG)")
         form.addRow(self.transparent)
-        buttons = QDialogButtonBox(
-            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
-        )
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        _ok_cancel(self, form)
+
+
+MESH_QUALITY_LABELS = {
+    "coarse": "Coarse — as the viewport draws it (smallest file)",
+    "preview": "Medium",
+    "full": "Full — the model's accuracy (largest file)",
+}
+
+
+class MeshOptions(QDialog):
+    """Resolution of the exported mesh (`solid.QUALITIES`)."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Export mesh")
+        form = QFormLayout(self)
+        self.quality = QComboBox()
+        for key in solid.QUALITIES:
+            self.quality.addItem(MESH_QUALITY_LABELS[key], key)
+        self.quality.setCurrentIndex(self.quality.findData("full"))
+        form.addRow("Resolution", self.quality)
+        _ok_cancel(self, form)
 
 
 MESH_FILTER = "STL (*.stl);;PLY (*.ply);;OBJ (*.obj);;VTK PolyData (*.vtp);;glTF (*.gltf *.glb)"
@@ -151,7 +180,10 @@ def save_window(w: MainWindow, path) -> Path:
 
 
 def save_mesh(w: MainWindow, path, quality: str = "full") -> Path:
-    """The closed body mesh (mm) as STL, PLY, OBJ, VTP, glTF or GLB, by suffix."""
+    """The closed body mesh (mm) as STL, PLY, OBJ, VTP, glTF or GLB, by suffix.
+
+    ``quality``: ``"coarse"``, ``"preview"`` or ``"full"`` (`solid.QUALITIES`).
+    """
     from ..render import export as render_export
 
     files.set_last_folder(path)
@@ -169,21 +201,22 @@ def save_edges(w: MainWindow, path) -> Path:
 def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
     """Header and rows of the data a plot shows (mm and mm⁴).
 
-    ``section``: the section outline ``x_mm, y_mm``; ``along_z``: ``z_mm`` and Ix, Iy, i1, i2
-    and the 80 % rule in mm⁴; ``versus``: the swept value, i1, i2 (empty where invalid), the
-    80 % rule and the `DesignError` message of invalid values.
+    Columns are named by `model.exports.column`, as in the CLI's tables. ``section``: the
+    outline ``x_mm, y_mm``; ``along_z``: ``z_mm``, the area (mm²), Ix, Iy, i1, i2 and the 80 %
+    rule (mm⁴); ``versus``: the swept value, i1, i2 (empty where invalid), the 80 % rule and
+    the `DesignError` message of invalid values.
     """
     frame = w.frame
     if frame is None:
         raise ValueError("no frame has been computed yet")
     if key == "section":
-        return ["x_mm", "y_mm"], frame.section.tolist()
+        return [column("x"), column("y")], frame.section.tolist()
     if key == "along_z":
         curves = w.along_z.data
         if curves is None:
             raise ValueError("the plot along z has no data yet")
-        names = ("z", "ix", "iy", "i1", "i2", "approx")
-        header = ["z_mm"] + [f"{n}_mm4" for n in names[1:]]
+        names = ("z", "area", "ix", "iy", "i1", "i2", "approx")
+        header = [column(n) for n in names[:-1]] + [column(RULE)]
         rows = np.column_stack([curves[n] for n in names]).tolist()  # the rule: fluted part only
         return header, [[v if np.isfinite(v) else "" for v in row] for row in rows]
     if key == "versus":
@@ -198,7 +231,8 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
                 sweep["values"], sweep["i1"], sweep["i2"], rule, sweep["errors"], strict=True
             )
         ]
-        return [sweep["field"], "i1_mm4", "i2_mm4", "rule_0.8r_mm4", "error"], rows
+        header = [column(n) for n in (sweep["field"], "i1", "i2", RULE)]
+        return [*header, "error"], rows
     raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
 
 
@@ -241,7 +275,10 @@ def svg_bytes(frame) -> bytes:
     """An SVG drawing of a `PlotFrame` (plot and legend) at its size on screen.
 
     Qt's own SVG painter draws the scene, so every item (hatched bars, markers, labels)
-    comes out as it looks; pyqtgraph's SVG exporter chokes on some of Qt 6's paths.
+    comes out as it looks; pyqtgraph's SVG exporter chokes on some of Qt 6's paths. The
+    generator gets the screen's resolution: the axes are recorded as a `QPicture` at that
+    resolution, and at the generator's default (72 dpi) they would be replayed scaled by
+    72/96 = 0.75, off the data.
     """
     data = QByteArray()
     buffer = QBuffer(data)
@@ -249,6 +286,7 @@ def svg_bytes(frame) -> bytes:
     rect = frame.ci.sceneBoundingRect()
     generator = QSvgGenerator()
     generator.setOutputDevice(buffer)
+    generator.setResolution(frame.logicalDpiX())
     generator.setSize(rect.size().toSize())
     generator.setViewBox(QRectF(0, 0, rect.width(), rect.height()))
     generator.setTitle(frame.getPlotItem().titleLabel.text)
@@ -273,7 +311,9 @@ def _done(w: MainWindow, path) -> None:
 def _run(w: MainWindow, title: str, write, path) -> None:
     """Call ``write(path)``; a failure is reported, never raised into Qt."""
     try:
-        _done(w, write(path))
+        with w.busy.blocking(f"{title}…"):
+            written = write(path)
+        _done(w, written)
     except (OSError, ValueError) as exc:  # DesignError is a ValueError
         w.report(f"{title} failed", str(exc))
 
@@ -297,10 +337,14 @@ def window_dialog(w: MainWindow) -> None:
 
 
 def mesh_dialog(w: MainWindow) -> None:
-    """Export > Mesh: STL, PLY, OBJ, VTP or glTF of the full-quality body."""
+    """Export > Mesh: the resolution, then STL, PLY, OBJ, VTP or glTF."""
+    options = MeshOptions(w)
+    if not options.exec():
+        return
+    quality = options.quality.currentData()
     path = _ask(w, "Export mesh", "endmill.stl", MESH_FILTER)
     if path:
-        _run(w, "Mesh export", lambda p: save_mesh(w, p), path)
+        _run(w, "Mesh export", lambda p: save_mesh(w, p, quality), path)
 
 
 def edges_dialog(w: MainWindow) -> None:
@@ -321,12 +365,7 @@ class PlotChoice(QDialog):
         for key, label in PLOT_LABELS.items():
             self.which.addItem(label, key)
         form.addRow("Plot", self.which)
-        buttons = QDialogButtonBox(
-            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
-        )
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        _ok_cancel(self, form)
 
 
 def plots_dialog(w: MainWindow) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 from pathlib import Path
 
@@ -18,15 +19,17 @@ from PySide6.QtWidgets import (
 )
 
 from ..model import DesignError, ToolDesign
-from . import dialogs, export, files
+from . import dialogs, docks, export, files
+from .busy import BusyIndicator
 from .controller import DesignController
 from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
 from .plots import style as plot_style
-from .rebuild import Frame, Rebuilder, default_sweep
+from .rebuild import Frame, Rebuilder
 from .viewport import Viewport
 
 APP_NAME = "EndMill Studio"
+_log = logging.getLogger(__name__)
 _BANNER_STYLE = (
     "QLabel { background: #fdecea; color: #8b1a1a; border: 1px solid #d32f2f;"
     " border-radius: 4px; padding: 6px 10px; font-weight: bold; }"
@@ -71,20 +74,12 @@ class MainWindow(QMainWindow):
         self.along_z = AlongZPlot()
         self.versus = VersusPlot()
         self.spline = SplinePanel()
-        self.docks: dict[str, QDockWidget] = {}
-        area = Qt.DockWidgetArea
-        self._dock("parameters", "Parameters", self.panel, area.LeftDockWidgetArea)
-        self._dock("section", "Section", self.section_view, area.RightDockWidgetArea)
-        self._dock("along_z", "Inertia along z", self.along_z, area.RightDockWidgetArea)
-        self._dock("versus", "Inertia versus a parameter", self.versus, area.BottomDockWidgetArea)
-        self._dock("spline", "Edge spline", self.spline, area.BottomDockWidgetArea)
-        self.splitDockWidget(self.docks["section"], self.docks["along_z"], Qt.Orientation.Vertical)
-        self.splitDockWidget(self.docks["versus"], self.docks["spline"], Qt.Orientation.Horizontal)
-        self.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
-        self.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
+        self.docks: dict[str, QDockWidget] = docks.create_docks(self)
 
         # --- status bar -----------------------------------------------------------------
         self.rebuild_label = QLabel("")
+        self.busy = BusyIndicator()
+        self.statusBar().addPermanentWidget(self.busy)
         self.statusBar().addPermanentWidget(self.rebuild_label)
 
         # --- wiring ---------------------------------------------------------------------
@@ -96,12 +91,11 @@ class MainWindow(QMainWindow):
         c.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
         self.rebuilder.frameReady.connect(self._apply_frame)
         self._framePainted.connect(self._apply_plots, Qt.ConnectionType.QueuedConnection)
-        self.rebuilder.rebuildFailed.connect(
-            lambda msg: self.statusBar().showMessage(f"Rebuild failed: {msg}", 10000)
-        )
+        self.rebuilder.rebuildFailed.connect(self._rebuild_failed)
         self.along_z.zMoved.connect(lambda z: self.set_section_z(z, "preview"))
         self.along_z.zReleased.connect(lambda z: self.set_section_z(z, "full"))
         self.versus.fieldChosen.connect(lambda _name: self.request("full"))
+        self.section_view.dragRefused.connect(lambda msg: self.statusBar().showMessage(msg, 15000))
 
         from .menus import build_menus
 
@@ -111,14 +105,6 @@ class MainWindow(QMainWindow):
         self.request("full")
 
     # --- layout -------------------------------------------------------------------------
-    def _dock(self, key: str, title: str, widget: QWidget, area) -> QDockWidget:
-        dock = QDockWidget(title, self)
-        dock.setObjectName(f"dock_{key}")
-        dock.setWidget(widget)
-        self.addDockWidget(area, dock)
-        self.docks[key] = dock
-        return dock
-
     def _restore_layout(self) -> None:
         settings = QSettings()
         geometry = settings.value("window/geometry")
@@ -147,7 +133,15 @@ class MainWindow(QMainWindow):
         if quality is None:
             quality = "preview" if self.controller.dragging else "full"
         d = self.controller.design
-        self.rebuilder.request(d, quality, self.section_z, default_sweep(d, self.versus.field))
+        self.busy.start("Rebuilding…")
+        self.rebuilder.request(d, quality, self.section_z, self.versus.sweep(d))
+
+    def _rebuild_failed(self, error: Exception) -> None:
+        """Say in the status bar that a rebuild failed; log it with its traceback."""
+        if not self.rebuilder.busy:
+            self.busy.stop()
+        _log.error("rebuild failed", exc_info=error)
+        self.statusBar().showMessage(f"Rebuild failed: {type(error).__name__}: {error}", 10000)
 
     def _design_changed(self, d: ToolDesign) -> None:
         self.banner.hide()
@@ -193,10 +187,15 @@ class MainWindow(QMainWindow):
             f"{frame.quality} rebuild {1000 * frame.seconds:.0f} ms · "
             f"{len(frame.body.points)} points · {len(frame.body.triangles)} triangles"
         )
+        if not self.rebuilder.busy:
+            self.busy.stop()
         self.frameApplied.emit(frame)
 
     def _rejected(self, error: DesignError) -> None:
-        self.banner.setText(f"⚠ Invalid design — {error}. The last valid design stays shown.")
+        self.banner.setText(
+            f"⚠ This change does not give a valid tool: {error}. The window keeps showing the"
+            " last valid design; Esc or Ctrl+Z goes back to it."
+        )
         self.banner.show()
 
     # --- files --------------------------------------------------------------------------
@@ -304,6 +303,7 @@ class MainWindow(QMainWindow):
         self.save_layout()
         self.rebuilder.frameReady.disconnect(self._apply_frame)
         self.controller.undo_stack.cleanChanged.disconnect()
+        self.actions.edit.detach()
         self.rebuilder.shutdown()
         self.viewport.close()
         for plot in (self.section_view, self.along_z, self.versus):

@@ -6,17 +6,18 @@ import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QEvent, QObject, QSettings, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QMenu
+from PySide6.QtWidgets import QApplication, QMenu, QWidget
 
 from ..model import ToolDesign
-from . import dialogs, export, files
+from . import dialogs, docks, export, files
 from .viewport import CAMERA_PRESETS
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
 
+REFRAME_KEY = "view/reframe_on_size_change"
 _CAMERA_KEYS = {"iso": "0", "front": "1", "side": "3", "top": "7", "tip": "9"}
 
 
@@ -31,6 +32,7 @@ class WindowActions:
     viewport_shot: QAction
     parallel: QAction
     envelope: QAction
+    edit: EditState
 
     def refresh_recent(self) -> None:
         """Rebuild the Open Recent menu from QSettings."""
@@ -74,16 +76,17 @@ def build_menus(w: MainWindow) -> WindowActions:
     _action(m, "&Quit", w.close, std.Quit)
 
     m = bar.addMenu("&Edit")
-    undo = c.undo_stack.createUndoAction(w, "&Undo")
-    undo.setShortcut(QKeySequence(std.Undo))
+    undo = _action(m, "&Undo", c.undo, std.Undo, "Undo the last step, or discard an invalid edit")
     redo = c.undo_stack.createRedoAction(w, "&Redo")
     redo.setShortcuts([QKeySequence(std.Redo), QKeySequence("Ctrl+Y")])
-    m.addAction(undo)
     m.addAction(redo)
+    discard = _action(m, "&Discard invalid edit", c.discard_draft, "Esc",
+                      "Back to the last valid design")  # fmt: skip
     m.addSeparator()
-    _action(m, "Reset &field", lambda: _reset_focused(w), "Ctrl+Shift+R",
-            "Reset the field whose editor has the focus to its default")  # fmt: skip
+    reset = _action(m, "Reset &field", lambda: _reset_focused(w), "Ctrl+Shift+R")
     _action(m, "Reset &all fields", c.reset_all, None, "Back to the default design")
+
+    edit = EditState(w, undo, discard, reset)
 
     m = bar.addMenu("&Presets")
     for name in ToolDesign.preset_names():
@@ -99,6 +102,12 @@ def build_menus(w: MainWindow) -> WindowActions:
         _action(cam, preset.capitalize(), lambda p=preset: w.viewport.camera(p),
                 f"Ctrl+{_CAMERA_KEYS[preset]}")  # fmt: skip
     _action(cam, "&Reset", lambda: w.viewport.camera("iso"), "R")
+    reframe = cam.addAction("Re-&frame on size changes")
+    reframe.setCheckable(True)
+    reframe.setStatusTip("Frame the tool again when its size changes a lot (same direction)")
+    reframe.toggled.connect(lambda on: _set_reframe(w, on))
+    reframe.setChecked(QSettings().value(REFRAME_KEY, True, type=bool))
+    _set_reframe(w, reframe.isChecked())
     parallel = m.addAction("&Parallel projection")
     parallel.setCheckable(True)
     parallel.setShortcut(QKeySequence("Ctrl+P"))
@@ -127,7 +136,7 @@ def build_menus(w: MainWindow) -> WindowActions:
     _action(m, "&Keyboard shortcuts", lambda: dialogs.ShortcutList(bar, w).show(), "Ctrl+/")
     _action(m, "&About", lambda: dialogs.about(w))
 
-    actions = WindowActions(w, recent, undo, redo, shot, parallel, envelope)
+    actions = WindowActions(w, recent, undo, redo, shot, parallel, envelope, edit)
     actions.refresh_recent()
     if QSettings().value("window/state") is None:  # first start: size the docks once shown
         QTimer.singleShot(0, w, lambda: default_layout(w))
@@ -135,48 +144,85 @@ def build_menus(w: MainWindow) -> WindowActions:
 
 
 def default_layout(w: MainWindow) -> None:
-    """Dock layout a designer starts from: every dock shown, the viewport the largest.
-
-    Parameters on the left; section over inertia along z on the right; the versus plot and
-    the edge-spline table below the viewport. Sizes follow the window size.
-    """
-    area = Qt.DockWidgetArea
-    places = {
-        "parameters": area.LeftDockWidgetArea,
-        "section": area.RightDockWidgetArea,
-        "along_z": area.RightDockWidgetArea,
-        "versus": area.BottomDockWidgetArea,
-        "spline": area.BottomDockWidgetArea,
-    }
-    docks = w.docks
-    for key, place in places.items():
-        docks[key].setFloating(False)
-        w.addDockWidget(place, docks[key])
-        docks[key].show()
-    w.splitDockWidget(docks["section"], docks["along_z"], Qt.Orientation.Vertical)
-    w.splitDockWidget(docks["versus"], docks["spline"], Qt.Orientation.Horizontal)
-    w.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
-    w.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
-    width, height = max(w.width(), 1200), max(w.height(), 800)
-    side, right = (340 if width >= 1500 else 320), int(0.3 * width)
-    middle = width - side - right
-    horizontal = Qt.Orientation.Horizontal
-    w.resizeDocks([docks["parameters"], docks["section"]], [side, right], horizontal)
-    w.resizeDocks(
-        [docks["versus"], docks["spline"]], [middle // 2, middle - middle // 2], horizontal
-    )
-    w.resizeDocks([docks["versus"]], [int(0.36 * height)], Qt.Orientation.Vertical)
-    w.resizeDocks(
-        [docks["section"], docks["along_z"]],
-        [int(0.52 * height), int(0.48 * height)],
-        Qt.Orientation.Vertical,
-    )
+    """View > Reset layout: every dock back in its place (`docks.DOCKS`), sized for the window."""
+    docks.apply_default_layout(w, w.docks)
 
 
-def _reset_focused(w: MainWindow) -> None:
+def _set_reframe(w: MainWindow, on: bool) -> None:
+    """View > Camera > Re-frame on size changes: the viewport's `auto_frame`, persisted."""
+    w.viewport.auto_frame = on
+    QSettings().setValue(REFRAME_KEY, on)
+
+
+def _focused_field(w: MainWindow) -> str | None:
+    """The field whose editor has the keyboard focus, ``None`` if none has."""
     focus = w.focusWidget()
     for name, editor in w.panel.editors.items():
         if focus is not None and editor.isAncestorOf(focus):
-            w.controller.reset_field(name)
-            return
-    w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
+            return name
+    return None
+
+
+def _reset_focused(w: MainWindow) -> None:
+    name = _focused_field(w)
+    if name is None:
+        w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
+        return
+    target = w.controller.reset_target(name)
+    w.controller.reset_field(name)
+    w.statusBar().showMessage(f"{ToolDesign.field_info(name).label} reset to its {target}", 5000)
+
+
+class EditState(QObject):
+    """Keeps the Edit menu's Undo, Discard and Reset field saying what they will do.
+
+    It is also an application event filter, so that the window's Undo and Esc win over any
+    widget's own use of the keys: a spin box's line edit claims Ctrl+Z (its text undo) and a
+    combo box Esc; while the focus is anywhere in the window, floating docks included, the
+    actions' shortcuts fire instead.
+    """
+
+    def __init__(self, w: MainWindow, undo: QAction, discard: QAction, reset: QAction):
+        super().__init__(w)
+        self._window, self._undo, self._discard, self._reset = w, undo, discard, reset
+        c = w.controller
+        for signal in (c.undo_stack.indexChanged, c.designRejected, c.draftCleared):
+            signal.connect(self.refresh)
+        for menu in reset.associatedObjects():
+            menu.aboutToShow.connect(self.refresh)
+        self.refresh()
+        QApplication.instance().installEventFilter(self)  # Qt drops it with this object
+
+    def detach(self) -> None:
+        """Stop following the undo stack (the window closes; the stack may go first)."""
+        self._window.controller.undo_stack.indexChanged.disconnect(self.refresh)
+
+    def refresh(self, *_args) -> None:
+        """Texts and enabled states of the actions for the current draft and focus."""
+        c = self._window.controller
+        self._undo.setText(f"&Undo {c.undo_text()}".rstrip())
+        self._undo.setEnabled(c.can_undo())
+        self._discard.setEnabled(bool(c.draft))
+        name = _focused_field(self._window)
+        target = c.reset_target(name) if name is not None else "default"
+        self._reset.setText(f"Reset &field to its {target}")
+        self._reset.setStatusTip(f"Set the field whose editor has the focus to its {target}")
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:  # noqa: N802 -- Qt's name
+        """Refuse a ShortcutOverride for Undo's and Discard's keys, so their shortcuts fire."""
+        if event.type() != QEvent.Type.ShortcutOverride or not isinstance(watched, QWidget):
+            return False
+        pressed = QKeySequence(event.keyCombination())
+        if not any(
+            a.isEnabled() and pressed.matches(k) == QKeySequence.SequenceMatch.ExactMatch
+            for a in (self._undo, self._discard)
+            for k in a.shortcuts()
+        ):
+            return False
+        widget = watched
+        while widget is not None and widget is not self._window:
+            widget = widget.parentWidget()
+        if widget is None:
+            return False
+        event.ignore()
+        return True

@@ -39,6 +39,7 @@ from ..model.errors import format_number, format_range
 from ..model.fields import GROUPS, UNIT_TEXT
 from ..model.ranges import REFINED, field_range
 from .controller import DesignController
+from .wheel_guard import guard_wheel
 
 _UNIT_SUFFIX = {unit: f" {text}" if text else "" for unit, text in UNIT_TEXT.items()}
 REFINE_DELAY_MS = 250
@@ -306,6 +307,7 @@ class ParameterPanel(QScrollArea):
         column.addStretch(1)
         self.setWidget(body)
         self.setMinimumWidth(330)
+        self.wheel_guard = guard_wheel(body)  # the wheel scrolls the panel, never an editor
 
         self._refine_timer = QTimer(self, singleShot=True, interval=REFINE_DELAY_MS)
         self._refine_timer.timeout.connect(self._refine_next)
@@ -357,7 +359,7 @@ class ParameterPanel(QScrollArea):
         """Mirror the controller's current values and clear the error outlines."""
         d = self.controller.design
         error = self.controller.error
-        bad = set(error.fields) if error is not None else set()
+        bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
             value = self.controller.value(name)
             resolved = automatic_value(d, name) if editor.info.auto and value is None else None
@@ -376,7 +378,7 @@ class ParameterPanel(QScrollArea):
             self.derived[key].setText(text)
 
     def show_error(self, error: DesignError) -> None:
-        """Outline the offending fields of ``error`` in red."""
-        bad = set(error.fields)
+        """Outline the fields that caused ``error`` in red (`DesignController.error_fields`)."""
+        bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
             editor.set_error(str(error) if name in bad else None)

@@ -74,7 +74,7 @@ class Frame:
         (scale S, turn ψ in rad) that carry the reference profile to the section at ``z``;
         ``None`` above the fluted part, where control points do not apply.
     along_z : dict of str to ndarray or None
-        ``"z"`` and the fields ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the whole tool;
+        ``"z"``, ``"area"`` (mm²) and ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) along the tool;
         ``None`` on a preview frame (the curves along z follow on the full frame).
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
@@ -102,24 +102,50 @@ class Frame:
     extra: dict = field(default_factory=dict)
 
 
-def default_sweep(d: ToolDesign, name: str) -> SweepSpec:
-    """Sweep values for a field: whole numbers over a useful range, else around the value.
-
-    Flute count gives 2..8 (thesis Table 4.1); an angle ±10° around its value; a length or a
-    weight half to one and a half times its value; always within the field's valid range.
-    """
-    info = ToolDesign.field_info(name)
+def current_value(d: ToolDesign, name: str) -> float:
+    """The value of field ``name`` in ``d``; an automatic field's resolved value."""
     value = getattr(d, name)
     if value is None:
         from .parameter_panel import automatic_value
 
         value = automatic_value(d, name)
+    return float(value)
+
+
+def default_range(d: ToolDesign, name: str) -> tuple[float, float, int]:
+    """(from, to, steps) a sweep of ``name`` starts with: a useful range around its value.
+
+    Flute count 2..8 (thesis Table 4.1); another whole-number field its whole valid range; an
+    angle ±10° around its value; a length or a weight half to one and a half times its value;
+    always within the field's valid range.
+    """
+    info = ToolDesign.field_info(name)
+    value = current_value(d, name)
     if info.integer:
         lo, hi = (2, 8) if name == "flutes" else (info.minimum, info.maximum)
-        return SweepSpec(name, tuple(float(v) for v in range(int(lo), int(hi) + 1)))
+        return float(lo), float(hi), int(hi - lo) + 1
     half = 10.0 if info.unit == "deg" else max(0.5 * abs(value), 10 * info.step)
-    lo, hi = max(info.minimum, value - half), min(info.maximum, value + half)
-    return SweepSpec(name, tuple(float(v) for v in np.linspace(lo, hi, 11)))
+    return max(info.minimum, value - half), min(info.maximum, value + half), 11
+
+
+def sweep(d: ToolDesign, name: str, start: float, stop: float, steps: int) -> SweepSpec:
+    """The values of a sweep of ``name`` from ``start`` to ``stop``; the current value among them.
+
+    ``steps`` values evenly spaced (an integer field: every whole number, the range grown to
+    take in the current value), plus the current value, so the plot can always mark it.
+    Clipped to the field's valid range.
+    """
+    info = ToolDesign.field_info(name)
+    value = current_value(d, name)
+    lo = max(info.minimum, min(start, stop))
+    hi = min(info.maximum, max(start, stop))
+    if info.integer:
+        lo, hi = min(lo, value), max(hi, value)
+        values = np.arange(math.ceil(lo), math.floor(hi) + 1, dtype=float)
+    else:
+        values = np.linspace(lo, hi, max(2, int(steps)))
+    values = np.union1d(values, [value]) if info.minimum <= value <= info.maximum else values
+    return SweepSpec(name, tuple(float(v) for v in values))
 
 
 def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
@@ -135,7 +161,7 @@ def _along_z(d: ToolDesign) -> dict[str, np.ndarray]:
     z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
     records = inertia.along_z(d, z)
     out = {"z": z}
-    for name in ("ix", "iy", "i1", "i2"):
+    for name in ("area", "ix", "iy", "i1", "i2"):
         out[name] = np.asarray(records[name], dtype=float)
     out["approx"] = np.asarray(inertia.effective_radius_approximation(d, z), dtype=float)
     return out
@@ -242,34 +268,37 @@ def with_studies(frame: Frame, sweep: SweepSpec) -> Frame:
     )
 
 
+def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
+    """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
+    scale, turn = placement
+    c, s = math.cos(turn), math.sin(turn)
+    return scale * np.array([[c, -s], [s, c]])
+
+
 def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
     """Points A-F and P1-P6 of tooth 0's gap carried to a section: name -> (2,) ndarray."""
-    scale, turn = placement
+    rot = placement_matrix(placement)
     prof = flute.profile(d)
-    c, s = math.cos(turn), math.sin(turn)
-    rot = scale * np.array([[c, -s], [s, c]])
     return {k: rot @ v for k, v in {**prof.points, **prof.control}.items()}
 
 
 def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
     """Inverse of `reference_profile_at` for one point: section coordinates -> reference."""
-    scale, turn = placement
-    c, s = math.cos(-turn), math.sin(-turn)
-    return np.array([[c, -s], [s, c]]) @ np.asarray(xy, dtype=float) / scale
+    return np.linalg.solve(placement_matrix(placement), np.asarray(xy, dtype=float))
 
 
 class _Worker(QObject):
     """Lives on the worker thread; one frame per job: `compute_frame` or `with_studies`."""
 
     done = Signal(object, int)
-    failed = Signal(str, int)
+    failed = Signal(object, int)
 
     @Slot(object, int)
     def run(self, job, serial):
         try:
             frame = with_studies(*job) if isinstance(job[0], Frame) else compute_frame(*job)
-        except Exception as exc:  # reported in the status bar, never lost
-            self.failed.emit(f"{type(exc).__name__}: {exc}", serial)
+        except Exception as exc:  # the exception itself, its traceback kept: reported, logged
+            self.failed.emit(exc, serial)
             return
         self.done.emit(frame, serial)
 
@@ -284,12 +313,13 @@ class Rebuilder(QObject):
     -------
     frameReady(Frame)
         A frame for the latest design (or an intermediate one during a drag) is ready.
-    rebuildFailed(str)
-        The computation raised; the views keep the last frame.
+    rebuildFailed(Exception)
+        The computation raised (the exception, with its ``__traceback__``); the views keep
+        the last frame.
     """
 
     frameReady = Signal(object)
-    rebuildFailed = Signal(str)
+    rebuildFailed = Signal(object)
     _job = Signal(object, int)
 
     def __init__(self, parent: QObject | None = None):
@@ -353,9 +383,9 @@ class Rebuilder(QObject):
         if not studies:
             self._next()
 
-    def _failed(self, message: str, _serial: int) -> None:
+    def _failed(self, error: Exception, _serial: int) -> None:
         self._busy = False
-        self.rebuildFailed.emit(message)
+        self.rebuildFailed.emit(error)
         self._next()
 
     def _next(self) -> None:

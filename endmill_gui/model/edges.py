@@ -164,6 +164,14 @@ def cutting_edges(d: ToolDesign, n_points: int = 400) -> list[np.ndarray]:
     return [turned(tooth0, 2.0 * math.pi * k / d.flutes) for k in range(d.flutes)]
 
 
+def tooth_angles(d: ToolDesign) -> np.ndarray:
+    """Angular positions of the teeth, 2πk/n (rad) for k = 0..n-1: equal pitch.
+
+    Tooth k's edge is tooth 0's turned counter-clockwise (seen from +z) by the k-th angle.
+    """
+    return 2.0 * np.pi * np.arange(d.flutes) / d.flutes
+
+
 def turned(points: np.ndarray, angle: float) -> np.ndarray:
     """A copy of ``points`` (N, 2) or (N, 3), in mm, turned by ``angle`` (rad) about the axis.
 

@@ -1,0 +1,149 @@
+"""A cantilever of varying, anisotropic section: Euler–Bernoulli bending plus Timoshenko shear.
+
+The beam runs from the clamp (s = 0) to the free tip (s = L); s = z_clamp − z on the tool.
+Between nodes s_i each interval has one section: its centroidal tensor
+J = [[∫x² dA, ∫xy dA], [∫xy dA, ∫y² dA]] and area A. Point loads F_p (2-vectors) at s_p bend
+it by
+
+    u_b'' = (E J)⁻¹ m(s),  m(s) = Σ_{s_p > s} F_p (s_p − s)      (unsymmetric bending)
+    u_s'  = V(s) / (κ G A), V(s) = Σ_{s_p > s} F_p                  (shear)
+
+with u = u_b + u_s, u(0) = u'(0) = 0. With the loads on nodes m is linear in every interval,
+so the integration below (exact for linear curvature) and the cubic Hermite interpolation
+between nodes are exact for piecewise-constant sections: a uniform shaft under a tip load gives
+δ = F L³/(3 E I) + F L/(κ G A) to rounding. A load along a principal axis of J bends only in
+that axis; any other load also bends across it, which is why the 2×2 tensor is used.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def shear_coefficient(poisson_ratio: float) -> float:
+    """Timoshenko's shear coefficient of a solid circle, κ = 6(1 + ν)/(7 + 6ν).
+
+    Used for the fluted sections too (an approximation: their κ is not known in closed form).
+    """
+    return 6.0 * (1.0 + poisson_ratio) / (7.0 + 6.0 * poisson_ratio)
+
+
+def tensor(ix, iy, ixy) -> np.ndarray:
+    """The 2×2 tensors [[∫x², ∫xy], [∫xy, ∫y²]] (mm⁴) from Ix = ∫y², Iy = ∫x², Ixy, (..., 2, 2)."""
+    ix, iy, ixy = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (ix, iy, ixy)))
+    return np.stack([np.stack([iy, ixy], -1), np.stack([ixy, ix], -1)], -2)
+
+
+def _inverse(j: np.ndarray) -> np.ndarray:
+    """Inverse of 2×2 symmetric positive tensors (..., 2, 2)."""
+    a, b, c = j[..., 0, 0], j[..., 0, 1], j[..., 1, 1]
+    det = a * c - b * b
+    return np.stack([np.stack([c, -b], -1), np.stack([-b, a], -1)], -2) / det[..., None, None]
+
+
+@dataclass(frozen=True)
+class Beam:
+    """A clamped cantilever with one section per interval between nodes.
+
+    Attributes
+    ----------
+    z_clamp : float
+        Height of the clamp (mm, tool frame); s = z_clamp − z.
+    s : (K + 1,) ndarray
+        Node distances from the clamp, 0 .. L (mm), increasing.
+    flexibility : (K, 2, 2) ndarray
+        (E J)⁻¹ of each interval (1/(N·mm²)).
+    shear_flexibility : (K,) ndarray
+        1/(κ G A) of each interval (1/N).
+    """
+
+    z_clamp: float
+    s: np.ndarray
+    flexibility: np.ndarray
+    shear_flexibility: np.ndarray
+
+    @classmethod
+    def from_sections(cls, z_clamp, s, area, j, young, shear_modulus, kappa) -> Beam:
+        """A beam from interval areas (mm²) and tensors ``j`` (K, 2, 2) (mm⁴); E, G in N/mm²."""
+        s = np.asarray(s, dtype=float)
+        flex = _inverse(np.asarray(j, dtype=float)) / young
+        shear = 1.0 / (kappa * shear_modulus * np.asarray(area, dtype=float))
+        for a in (s, flex, shear):
+            a.setflags(write=False)
+        return cls(float(z_clamp), s, flex, shear)
+
+    @property
+    def length(self) -> float:
+        """L, clamp to tip (mm)."""
+        return float(self.s[-1])
+
+    def moment(self, s, load_s, loads) -> np.ndarray:
+        """m(s) = Σ_{s_p > s} F_p (s_p − s) (N·mm), (..., len(s), 2)."""
+        arm = np.maximum(np.asarray(load_s)[None, :] - np.asarray(s)[:, None], 0.0)
+        return np.matmul(arm, loads)
+
+    def _curvature(self, m: np.ndarray) -> np.ndarray:
+        """(E J)⁻¹ m per interval for moments m (..., K, 2) (1/mm)."""
+        f = self.flexibility
+        mx, my = m[..., 0], m[..., 1]
+        return np.stack([f[:, 0, 0] * mx + f[:, 0, 1] * my, f[:, 1, 0] * mx + f[:, 1, 1] * my], -1)
+
+    def nodes(self, load_s, loads) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Bending deflection, its slope and the shear deflection at the nodes, (..., K + 1, 2).
+
+        ``loads`` (..., P, 2) in N act at ``load_s`` (P,) in mm from the clamp; for exact
+        results put them on nodes.
+        """
+        s, h = self.s, np.diff(self.s)
+        loads = np.asarray(loads, dtype=float)
+        load_s = np.asarray(load_s, dtype=float)
+        m = self.moment(s, load_s, loads)
+        mid = 0.5 * (s[:-1] + s[1:])
+        shear = np.matmul((load_s[None, :] > mid[:, None]) * 1.0, loads)
+        k_left, k_right = self._curvature(m[..., :-1, :]), self._curvature(m[..., 1:, :])
+        hh = h[:, None]
+        zero = np.zeros((*loads.shape[:-2], 1, 2))
+        slope = np.concatenate([zero, np.cumsum(hh * (k_left + k_right) / 2, axis=-2)], axis=-2)
+        bend_step = hh * slope[..., :-1, :] + hh**2 * (2 * k_left + k_right) / 6
+        bending = np.concatenate([zero, np.cumsum(bend_step, axis=-2)], axis=-2)
+        shear_step = (hh * self.shear_flexibility[:, None]) * shear
+        return bending, slope, np.concatenate([zero, np.cumsum(shear_step, axis=-2)], axis=-2)
+
+    def deflection(self, z, load_z, loads) -> np.ndarray:
+        """Deflection (mm) of the axis at heights ``z`` under ``loads`` (N) at ``load_z``.
+
+        Parameters
+        ----------
+        z : (Q,) array_like
+            Heights (mm); above the clamp the deflection is 0.
+        load_z : (P,) array_like
+            Heights of the loads (mm).
+        loads : (..., P, 2) array_like
+            Loads (N) in the frame of the section tensors.
+
+        Returns
+        -------
+        (..., Q, 2) ndarray
+        """
+        bending, slope, shear = self.nodes(self.z_clamp - np.asarray(load_z, dtype=float), loads)
+        sq = np.clip(self.z_clamp - np.asarray(z, dtype=float), 0.0, self.length)
+        i = np.clip(np.searchsorted(self.s, sq, side="right") - 1, 0, len(self.s) - 2)
+        h = (self.s[i + 1] - self.s[i])[:, None]
+        t = (sq - self.s[i])[:, None] / h
+        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
+        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
+        u = (h00 * bending[..., i, :] + h10 * h * slope[..., i, :]
+             + h01 * bending[..., i + 1, :] + h11 * h * slope[..., i + 1, :])  # fmt: skip
+        return u + shear[..., i, :] + t * (shear[..., i + 1, :] - shear[..., i, :])
+
+
+def circle_beam(z_clamp, s, radius, young, shear_modulus, kappa) -> Beam:
+    """A uniform solid circular shaft of ``radius`` (mm) with nodes ``s`` (mm from the clamp)."""
+    s = np.asarray(s, dtype=float)
+    inertia = np.full(len(s) - 1, math.pi * radius**4 / 4)
+    area = np.full(len(s) - 1, math.pi * radius**2)
+    j = tensor(inertia, inertia, np.zeros_like(inertia))
+    return Beam.from_sections(z_clamp, s, area, j, young, shear_modulus, kappa)

@@ -1,0 +1,259 @@
+"""Milling forces of the mechanistic model on the tool's own edges (Altintas, ch. 2).
+
+Frame and angles (Altintas): x is the feed direction, y normal to it, z the tool axis toward
+the spindle (the tool frame's z); the immersion angle φ is measured clockwise from +y, the
+direction in which a right-hand-cut tool turns (seen from +z). Tooth j at height z is at
+
+    φ_j(z) = φ − τ_j − ψ(z)
+
+with φ the cutter angle (tooth 0's tip), τ_j = `edges.tooth_angles` and ψ(z) =
+`edges.lag_angle`, so corner radii, tapers and ball ends lag as their edges do. A slice of
+height dz on the envelope of radius r(z) and slope r'(z) has the axial immersion angle κ
+(sin κ = 1/√(1 + r'²)), chip thickness h = c·sin φ·sin κ inside the engagement and 0 outside,
+chip width db = dz / sin κ and edge length dS (`edge_lengths`). Its forces
+
+    dF_t,r,a = K_tc,rc,ac · h · db + K_te,re,ae · dS
+
+are projected (Engin & Altintas 2001) to
+
+    dFx = −dFt cos φ − (dFr sin κ + dFa cos κ) sin φ
+    dFy = +dFt sin φ − (dFr sin κ + dFa cos κ) cos φ
+    dFz = dFr cos κ − dFa sin κ.
+
+Edge-force convention: the edge terms follow the edge length dS, so with a helix θ on a
+cylinder they are 1/cos θ times those of a straight tooth; the cutting terms follow the chip
+area and keep their zero-helix averages. The cut engages the flutes from the tip up to the
+axial depth; the radial depth is measured from the wall (`engagement`). A
+left-hand tool is computed as its mirror image (y → −y): Fy and the torque change sign.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import edges, envelope
+from ..model.design import ToolDesign
+from ..model.errors import check_count
+from . import materials
+from .materials import Coefficients
+from .operation import Operation, check_fits
+
+N_SLICES = 100
+
+
+@dataclass(frozen=True)
+class CuttingForces:
+    """Forces on the tool at each cutter angle (N, N·m, W; Altintas's frame).
+
+    Attributes
+    ----------
+    angles : (A,) ndarray
+        Cutter angles φ (rad).
+    fx, fy, fz : (A,) ndarray
+        Force components on the tool (N).
+    torque : (A,) ndarray
+        Torque about the axis (N·m), positive against a right-hand cut's rotation.
+    power : (A,) ndarray
+        Spindle power (W).
+    slice_z : (K,) ndarray
+        Heights of the axial slices (mm, tool frame).
+    slice_fx, slice_fy : (A, K) ndarray
+        Each slice's force, summed over the teeth (N): the loads of the bending model.
+    slice_torque : (A, K) ndarray
+        Each slice's torque (N·mm).
+    coefficients : Coefficients
+        The force coefficients used.
+    """
+
+    angles: np.ndarray
+    fx: np.ndarray
+    fy: np.ndarray
+    fz: np.ndarray
+    torque: np.ndarray
+    power: np.ndarray
+    slice_z: np.ndarray
+    slice_fx: np.ndarray
+    slice_fy: np.ndarray
+    slice_torque: np.ndarray
+    coefficients: Coefficients
+
+    @property
+    def resultant(self) -> np.ndarray:
+        """|F| = √(Fx² + Fy² + Fz²) (N) at each angle."""
+        return np.sqrt(self.fx**2 + self.fy**2 + self.fz**2)
+
+    @property
+    def peak_index(self) -> int:
+        """Index of the angle with the largest resultant."""
+        return int(np.argmax(self.resultant))
+
+
+def right_handed(d: ToolDesign) -> tuple[ToolDesign, float]:
+    """The right-hand tool the computation uses and the sign (±1) of y for ``d``."""
+    if d.hand == "right":
+        return d, 1.0
+    return d.with_changes(hand="right"), -1.0
+
+
+def normal_rake(d: ToolDesign) -> float:
+    """Normal rake αn (rad) of the edge: tan αn = tan α1 · cos θ (α1 radial, θ helix)."""
+    return math.atan(math.tan(math.radians(d.rake_angle)) * math.cos(d.helix_rad))
+
+
+def wall_radius(d: ToolDesign, z) -> np.ndarray:
+    """r_w(z) = R_K + (z + Ls)·tan α (mm): the wall the cone part of the envelope leaves."""
+    z = np.asarray(z, dtype=float)
+    return d.reference_radius + (z + d.tangency_offset) * math.tan(d.taper_rad)
+
+
+def engagement(d: ToolDesign, op: Operation, z, radius) -> tuple[np.ndarray, np.ndarray]:
+    """Entry and exit angles (rad) of slices at heights ``z`` of envelope radius ``radius``.
+
+    The finished wall is the cone line `wall_radius` (the cylinder R_K without taper),
+    continued over the corner; the material reaches ``radial_depth`` inside it, so a slice
+    cuts where r·cos φ >= r_w − a_e. A corner slice that does not reach it has entry = exit.
+    ``radial_depth`` = D is a slot: every slice cuts from 0 to π. Up milling starts at φ = 0,
+    down milling ends at φ = π.
+    """
+    radius = np.asarray(radius, dtype=float)
+    if op.radial_depth >= d.diameter:
+        reach = np.full_like(radius, np.pi)
+    else:
+        bound = (wall_radius(d, z) - op.radial_depth) / radius
+        reach = np.arccos(np.clip(bound, -1.0, 1.0))
+    if op.mode == "up":
+        return np.zeros_like(reach), reach
+    return np.pi - reach, np.full_like(reach, np.pi)
+
+
+def mean_chip_thickness(op: Operation, entry: float, exit_: float) -> float:
+    """Average chip thickness c·(cos φst − cos φex)/(φex − φst) (mm) over the engagement."""
+    if exit_ <= entry:
+        return op.feed_per_tooth
+    return op.feed_per_tooth * (math.cos(entry) - math.cos(exit_)) / (exit_ - entry)
+
+
+def coefficients(d: ToolDesign, op: Operation) -> Coefficients:
+    """The force coefficients of ``op.material`` for this tool and cut.
+
+    Orthogonal data are turned oblique for αn = `normal_rake` and the inclination i = θ, with
+    the chip ratio at the mean chip thickness of the cut (Altintas's average-chip approach).
+    """
+    entry, exit_ = engagement(d, op, 0.0, np.array(d.reference_radius))
+    h = mean_chip_thickness(op, float(entry), float(exit_))
+    return materials.get(op.material).coefficients(normal_rake(d), d.helix_rad, h)
+
+
+def slices(d: ToolDesign, op: Operation, n_slices: int = N_SLICES) -> np.ndarray:
+    """Mid-heights (mm) of ``n_slices`` equal axial slices of the engaged flutes."""
+    check_count(n_slices, 1, "n_slices")
+    edges_z = np.linspace(d.tip_z, d.tip_z + op.axial_depth, n_slices + 1)
+    return 0.5 * (edges_z[:-1] + edges_z[1:])
+
+
+def meridian_at(d: ToolDesign, z) -> np.ndarray:
+    """Meridian arc length (mm) from the tip to height ``z`` on the fluted part."""
+    z = np.clip(np.asarray(z, dtype=float), *envelope.z_range(d))
+    s_torus, _ = envelope.meridian_length(d)
+    r_corner = d.corner_radius
+    eta = np.arcsin(np.clip(np.divide(z, r_corner, out=np.zeros_like(z), where=r_corner > 0),
+                            -1.0, 1.0))  # fmt: skip
+    torus = r_corner * (eta + np.pi / 2)
+    cone = s_torus + (z + d.tangency_offset) / np.cos(d.taper_rad)
+    return np.where(envelope.on_torus(d, z), torus, cone)
+
+
+def edge_lengths(d: ToolDesign, op: Operation, n_slices: int = N_SLICES) -> np.ndarray:
+    """Length dS (mm) of one tooth's edge within each slice.
+
+    Along the meridian L the edge stretches by |dH/dL| = √(1 + (r·ψ'·dz/dL)²), which is the
+    constant 1/cos θ of the constant-helix law and smooth for the constant-lead law, so the
+    midpoint rule in L is exact or close even where dz/dL vanishes at a corner's tip.
+    """
+    bounds = meridian_at(d, np.linspace(d.tip_z, d.tip_z + op.axial_depth, n_slices + 1))
+    mid = envelope.z_at_meridian(d, 0.5 * (bounds[:-1] + bounds[1:]))
+    dz_dl = 1.0 / np.sqrt(1.0 + envelope.slope(d, mid) ** 2)
+    turn = envelope.radius(d, mid) * edges.lag_rate(d, mid) * dz_dl
+    return np.diff(bounds) * np.sqrt(1.0 + turn**2)
+
+
+def cutting_forces(d: ToolDesign, op: Operation, angles, n_slices: int = N_SLICES) -> CuttingForces:
+    """Forces, torque and power at each cutter angle (module docstring; Altintas ch. 2).
+
+    Parameters
+    ----------
+    d : ToolDesign
+    op : Operation
+    angles : (A,) array_like
+        Cutter angles φ (rad), tooth 0's tip immersion.
+    n_slices : int
+        Number of axial slices of the engaged length.
+
+    Raises
+    ------
+    OperationError
+        When the cut does not fit the tool (`operation.check_fits`).
+    """
+    check_fits(d, op)
+    d_right, sign = right_handed(d)
+    angles = np.atleast_1d(np.asarray(angles, dtype=float))
+    k = coefficients(d_right, op)
+    # 1. slice geometry
+    z = slices(d_right, op, n_slices)
+    dz = op.axial_depth / n_slices
+    r = envelope.radius(d_right, z)
+    slope = envelope.slope(d_right, z)
+    stretch = np.sqrt(1.0 + slope**2)  # |dL/dz|
+    sin_k, cos_k = 1.0 / stretch, slope / stretch
+    psi = edges.lag_angle(d_right, z)
+    d_s = edge_lengths(d_right, op, n_slices)
+    d_b = stretch * dz
+    entry, exit_ = engagement(d_right, op, z, r)
+    entry = np.where(exit_ > entry, entry, np.inf)  # a slice short of the wall never cuts
+    # 2. per tooth: immersion (A, K), engagement g, g·sin φ and their products with sin, cos
+    sums = np.zeros((5, angles.size, z.size))  # Σ_j of g, g sin, g cos, g sin², g sin cos
+    for tau in edges.tooth_angles(d_right):
+        phi = np.mod(angles[:, None] - (tau + psi)[None, :], 2 * np.pi)
+        g = ((phi >= entry) & (phi <= exit_)).astype(float)
+        sin_p, cos_p = np.sin(phi), np.cos(phi)
+        gs, gc = g * sin_p, g * cos_p
+        sums[0] += g
+        sums[1] += gs
+        sums[2] += gc
+        sums[3] += gs * sin_p
+        sums[4] += gs * cos_p
+    g_sum, s_sum, c_sum, ss_sum, sc_sum = sums[:5]
+    # 3. elemental forces dF = K_c·c·sin κ·db·(g sin φ) + K_e·dS·g, projected and summed
+    chip = op.feed_per_tooth * sin_k * d_b  # h·db / sin φ
+    t1, t2 = k.k_tc * chip, k.k_te * d_s
+    r1, r2 = k.k_rc * chip, k.k_re * d_s
+    a1, a2 = k.k_ac * chip, k.k_ae * d_s
+    o1, o2 = r1 * sin_k + a1 * cos_k, r2 * sin_k + a2 * cos_k  # radially outward part
+    sfx = -(t1 * sc_sum + t2 * c_sum) - (o1 * ss_sum + o2 * s_sum)
+    sfy = (t1 * ss_sum + t2 * s_sum) - (o1 * sc_sum + o2 * c_sum)
+    sfz = (r1 * cos_k - a1 * sin_k) * s_sum + (r2 * cos_k - a2 * sin_k) * g_sum
+    storque = (t1 * s_sum + t2 * g_sum) * r
+    torque = storque.sum(axis=1) / 1000.0
+    omega = 2.0 * math.pi * op.rpm / 60.0
+    return CuttingForces(
+        angles=angles,
+        fx=sfx.sum(axis=1),
+        fy=sign * sfy.sum(axis=1),
+        fz=sfz.sum(axis=1),
+        torque=sign * torque,
+        power=np.abs(torque) * omega,
+        slice_z=z,
+        slice_fx=sfx,
+        slice_fy=sign * sfy,
+        slice_torque=sign * storque,
+        coefficients=k,
+    )
+
+
+def revolution(n_angles: int = 360) -> np.ndarray:
+    """``n_angles`` cutter angles evenly over one revolution, [0, 2π) (rad)."""
+    check_count(n_angles, 1, "n_angles")
+    return np.linspace(0.0, 2.0 * np.pi, n_angles, endpoint=False)

@@ -166,3 +166,16 @@ def test_the_rake_angle_changes_titanium_forces():
     assert normal_rake(d) == pytest.approx(
         math.atan(math.tan(math.radians(12.0)) * math.cos(math.radians(30.0)))
     )
+
+
+@pytest.mark.parametrize(("ae", "mode"), [(20.0, "down"), (2.0, "down"), (5.0, "up")])
+def test_titanium_coefficients_at_the_mean_chip_thickness(ae, mode):
+    """h̄ = c·(cos φst − cos φex)/(φex − φst) (slotting: 2c/π), αn from the rake, i = θ."""
+    d = ToolDesign.preset("thesis-table-4.3")
+    op = Operation.preset("thesis-ch5").with_changes(radial_depth=ae, mode=mode)
+    reach = math.acos(max(-1.0, 1 - ae / d.reference_radius))
+    entry, exit_ = (0.0, reach) if mode == "up" else (math.pi - reach, math.pi)
+    h = op.feed_per_tooth * (math.cos(entry) - math.cos(exit_)) / (exit_ - entry)
+    alpha_n = math.atan(math.tan(math.radians(d.rake_angle)) * math.cos(d.helix_rad))
+    expected = materials.get("Ti-6Al-4V").coefficients(alpha_n, d.helix_rad, h)
+    assert cutting_forces(d, op, [0.0]).coefficients == pytest.approx(expected, rel=1e-12)

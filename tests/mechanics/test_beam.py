@@ -105,7 +105,7 @@ def test_deflection_turns_with_the_tool():
     op = Operation(stickout=25.0, axial_depth=4.0, radial_depth=3.0)
     ref = inertia.reference_properties(d)
     j_body = tensor(ref.ix, ref.iy, ref.ixy)
-    for angle in (2.0, 2.6, 3.1):  # tooth 0 in the cut (down milling, φ from 1.88 to π)
+    for angle in (2.4, 2.8, 3.1):  # tooth 0 in the cut (down milling, φ from 2.35 to π)
         f = cutting_forces(d, op, [angle])
         beta = math.pi / 2 - angle
         c, s = math.cos(beta), math.sin(beta)

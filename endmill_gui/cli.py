@@ -5,6 +5,8 @@ Examples::
     endmill report design.json --json
     endmill export --preset ball --mesh ball.stl --edges edges.json --inertia along_z.csv
     endmill screenshot design.json tool.png --view tip --size 800x600
+    endmill cut design.json --material Ti-6Al-4V --rpm 1273 --fz 0.039 --ae 2 --ap 1 --json
+    endmill cut --operation thesis-ch5 --csv forces.csv
 
 Bad input (unreadable or damaged file, invalid field) prints one line on stderr and exits
 with status 2; no output file is left behind.
@@ -22,6 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .mechanics import CutAnalysis, Operation, analyse, materials
+from .mechanics.document import Document
+from .mechanics.operation import PRESETS as OPERATION_PRESETS
+from .mechanics.operation import preset_design
+from .mechanics.tables import write_forces
 from .model import edge_spline, edges, inertia, solid
 from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
@@ -31,14 +38,19 @@ EXIT_BAD_INPUT = 2
 VERSUS_FLUTES = range(2, 9)
 
 
-def _load(args: argparse.Namespace) -> ToolDesign:
+def _load_document(args: argparse.Namespace) -> Document:
+    """The design file (design + cutting conditions) or the preset with default conditions."""
     if args.preset is not None:
         if args.design is not None:
             raise DesignError("give either a design file or --preset, not both")
-        return ToolDesign.preset(args.preset)
+        return Document(ToolDesign.preset(args.preset))
     if args.design is None:
         raise DesignError("a design file or --preset NAME is required")
-    return ToolDesign.from_json(args.design)
+    return Document.load(args.design)
+
+
+def _load(args: argparse.Namespace) -> ToolDesign:
+    return _load_document(args).design
 
 
 def report_data(d: ToolDesign) -> dict:
@@ -236,6 +248,67 @@ def _screenshot(args: argparse.Namespace) -> None:
     )  # fmt: skip
 
 
+# ``endmill cut`` options and the `Operation` fields they set
+CUT_OPTIONS = {
+    "material": "material",
+    "rpm": "rpm",
+    "fz": "feed_per_tooth",
+    "ae": "radial_depth",
+    "ap": "axial_depth",
+    "stickout": "stickout",
+    "mode": "mode",
+    "young": "young_modulus",
+}
+
+
+def _cut_document(args: argparse.Namespace) -> Document:
+    """Design and operation of ``endmill cut``: file or preset, then the options' changes."""
+    for path in args.materials or ():
+        materials.add_file(path)
+    if args.operation is not None and args.design is None and args.preset is None:
+        doc = Document(preset_design(args.operation), Operation.preset(args.operation))
+    else:
+        doc = _load_document(args)
+        if args.operation is not None:
+            doc = Document(doc.design, Operation.preset(args.operation))
+    changes = {
+        field: getattr(args, option)
+        for option, field in CUT_OPTIONS.items()
+        if getattr(args, option) is not None
+    }
+    return Document(doc.design, doc.operation.with_changes(**changes))
+
+
+def cut_data(doc: Document, torsion: bool = True) -> tuple[dict, CutAnalysis]:
+    """What `cut` prints as plain JSON values, and the analysis they come from.
+
+    The values are the Cutting dock's key numbers.
+    """
+    result = analyse(doc.design, doc.operation, torsion=torsion)
+    return {"operation": doc.operation.to_dict(), "results": result.summary()}, result
+
+
+def _cut(args: argparse.Namespace) -> None:
+    doc = _cut_document(args)
+    data, result = cut_data(doc, torsion=not args.no_torsion)
+    if args.csv:
+        write_forces(args.csv, result.forces)
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return
+    print("operation")
+    for key, value in data["operation"].items():
+        unit = Operation.field_info(key).unit
+        print(f"  {key.replace('_', ' ')}: {value}{' ' + unit if unit else ''}")
+    print("results")
+    for key, value in data["results"].items():
+        if isinstance(value, dict):
+            value = ", ".join(f"{k} {v:.6g}" for k, v in value.items())
+        elif isinstance(value, float):
+            value = f"{value:.6g}"
+        print(f"  {key}: {value}")
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse that reports usage errors in one line with exit status 2."""
 
@@ -283,6 +356,27 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--scale", type=_scale, default=1, help="image scale factor 1..8")
     s.add_argument("--transparent", action="store_true", help="transparent background")
     s.set_defaults(run=_screenshot)
+
+    c = sub.add_parser("cut", help="milling forces, deflection, stress and torsion of a cut")
+    design_args(c)
+    c.add_argument(
+        "--operation",
+        choices=tuple(OPERATION_PRESETS),
+        help="cutting-conditions preset (with its tool when no design is given)",
+    )
+    c.add_argument("--material", help="workpiece material, e.g. Ti-6Al-4V, Al7075-T6")
+    c.add_argument("--materials", action="append", help="extra materials JSON file")
+    c.add_argument("--rpm", type=float, help="spindle speed (rpm)")
+    c.add_argument("--fz", type=float, help="feed per tooth (mm)")
+    c.add_argument("--ae", type=float, help="radial depth of cut (mm)")
+    c.add_argument("--ap", type=float, help="axial depth of cut (mm)")
+    c.add_argument("--stickout", type=float, help="tip to holder face (mm)")
+    c.add_argument("--mode", choices=("down", "up"), help="down (climb) or up milling")
+    c.add_argument("--young", type=float, help="tool Young's modulus (GPa)")
+    c.add_argument("--no-torsion", action="store_true", help="skip the FE torsion analysis")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+    c.add_argument("--csv", help="forces per cutter angle, CSV")
+    c.set_defaults(run=_cut)
     return p
 
 

@@ -145,3 +145,63 @@ def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
     assert status == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+# --- endmill cut (issue 14) ----------------------------------------------------------------
+def test_cut_prints_the_thesis_chapter_5_cut(capsys):
+    from endmill_gui.mechanics import Operation, analyse
+    from endmill_gui.mechanics.operation import preset_design
+
+    assert cli.main(["cut", "--operation", "thesis-ch5", "--json", "--no-torsion"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["operation"]["material"] == "Ti-6Al-4V"
+    a = analyse(preset_design("thesis-ch5"), Operation.preset("thesis-ch5"), torsion=False)
+    assert data["results"]["peak_force_N"] == pytest.approx(a.peak_force, rel=1e-12)
+    assert data["results"]["max_tip_deflection_mm"] == pytest.approx(a.max_tip_deflection)
+
+
+def test_cut_options_override_the_files_conditions(tmp_path, capsys):
+    from endmill_gui.mechanics import Operation
+    from endmill_gui.mechanics.document import Document
+
+    path = Document(ToolDesign.preset("flat"), Operation(rpm=5000.0)).save(tmp_path / "d.json")
+    csv_path = tmp_path / "forces.csv"
+    argv = ["cut", str(path), "--ae", "2", "--ap", "6", "--fz", "0.04", "--material",
+            "Al7075-T6", "--mode", "up", "--stickout", "35", "--csv", str(csv_path),
+            "--json", "--no-torsion"]  # fmt: skip
+    assert cli.main(argv) == 0
+    op = json.loads(capsys.readouterr().out)["operation"]
+    assert (op["rpm"], op["radial_depth"], op["axial_depth"], op["mode"]) == (
+        5000.0,
+        2.0,
+        6.0,
+        "up",
+    )
+    rows = list(csv.DictReader(csv_path.open()))
+    assert len(rows) == 360
+    assert float(rows[90]["angle_deg"]) == pytest.approx(90.0)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["--ae", "-1"], ["--ae", "30"], ["--ap", "100"], ["--material", "Cheese"],
+     ["--stickout", "2"]],
+)  # fmt: skip
+def test_cut_bad_conditions_are_one_line_and_leave_no_file(tmp_path, capsys, args):
+    csv_path = tmp_path / "forces.csv"
+    assert cli.main(["cut", "--preset", "flat", "--csv", str(csv_path), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("endmill: error:")
+    assert err.count("\n") == 1
+    assert not csv_path.exists()
+
+
+def test_report_and_export_read_version_2_files(tmp_path, capsys):
+    from endmill_gui.mechanics import Operation
+    from endmill_gui.mechanics.document import Document
+
+    path = Document(ToolDesign.preset("flat"), Operation(rpm=4321.0)).save(tmp_path / "d.json")
+    assert cli.main(["report", str(path), "--json"]) == 0
+    again = tmp_path / "again.json"
+    assert cli.main(["export", str(path), "--design", str(again)]) == 0
+    assert ToolDesign.from_json(again) == ToolDesign.preset("flat")  # the design alone, v1

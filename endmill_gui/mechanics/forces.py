@@ -212,14 +212,21 @@ def cutting_forces(d: ToolDesign, op: Operation, angles, n_slices: int = N_SLICE
     d_s = edge_lengths(d_right, op, n_slices)
     d_b = stretch * dz
     entry, exit_ = engagement(d_right, op, z, r)
-    entry = np.where(exit_ > entry, entry, np.inf)  # a slice short of the wall never cuts
-    # 2. per tooth: immersion (A, K), engagement g, g·sin φ and their products with sin, cos
-    sums = np.zeros((5, angles.size, z.size))  # Σ_j of g, g sin, g cos, g sin², g sin cos
+    # φ in [entry, exit] ⊂ [0, π] ⇔ sin φ >= 0 and cos exit <= cos φ <= cos entry
+    cos_in = np.where(exit_ > entry, np.cos(entry), -2.0)  # a slice short of the wall: never
+    cos_out = np.cos(exit_)
+    # 2. per tooth: immersion φ = φ_a − b_jk by the angle-difference formulas (no sin, cos,
+    # mod of the (A, K) grid), engagement g and the sums over teeth of g, g sin φ, g cos φ,
+    # g sin² φ, g sin φ cos φ
+    sin_a, cos_a = np.sin(angles)[:, None], np.cos(angles)[:, None]
+    sums = np.zeros((5, angles.size, z.size))
     for tau in edges.tooth_angles(d_right):
-        phi = np.mod(angles[:, None] - (tau + psi)[None, :], 2 * np.pi)
-        g = ((phi >= entry) & (phi <= exit_)).astype(float)
-        sin_p, cos_p = np.sin(phi), np.cos(phi)
-        gs, gc = g * sin_p, g * cos_p
+        b = tau + psi
+        sin_b, cos_b = np.sin(b)[None, :], np.cos(b)[None, :]
+        sin_p = sin_a * cos_b - cos_a * sin_b
+        cos_p = cos_a * cos_b + sin_a * sin_b
+        g = (sin_p >= 0.0) & (cos_p >= cos_out) & (cos_p <= cos_in)
+        gs, gc = np.where(g, sin_p, 0.0), np.where(g, cos_p, 0.0)
         sums[0] += g
         sums[1] += gs
         sums[2] += gc

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .mechanics import CutAnalysis, Operation, analyse, materials
+from .mechanics import CutAnalysis, Operation, analyse, materials, study
 from .mechanics.document import Document
 from .mechanics.operation import PRESETS as OPERATION_PRESETS
 from .mechanics.operation import preset_design
@@ -290,7 +290,17 @@ def cut_data(doc: Document, torsion: bool = True) -> tuple[dict, CutAnalysis]:
 
 def _cut(args: argparse.Namespace) -> None:
     doc = _cut_document(args)
+    values = _versus_values(doc.design, args.versus, args.values) if args.versus else None
     data, result = cut_data(doc, torsion=not args.no_torsion)
+    if values is not None:
+        data["versus"] = {
+            "field": args.versus,
+            "points": [
+                {"value": p.value, "peak_force_N": p.peak_force,
+                 "max_tip_deflection_mm": p.max_tip_deflection, "error": p.error}
+                for p in study.versus(doc.design, doc.operation, args.versus, values)
+            ],
+        }  # fmt: skip
     if args.csv:
         write_forces(args.csv, result.forces)
     if args.json:
@@ -307,6 +317,11 @@ def _cut(args: argparse.Namespace) -> None:
         elif isinstance(value, float):
             value = f"{value:.6g}"
         print(f"  {key}: {value}")
+    if "versus" in data:
+        print(f"versus {data['versus']['field']}: value, peak force N, max tip deflection mm")
+        for p in data["versus"]["points"]:
+            tail = p["error"] or f"{p['peak_force_N']:.6g}  {p['max_tip_deflection_mm']:.6g}"
+            print(f"  {p['value']:g}: {tail}")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -374,6 +389,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--mode", choices=("down", "up"), help="down (climb) or up milling")
     c.add_argument("--young", type=float, help="tool Young's modulus (GPa)")
     c.add_argument("--no-torsion", action="store_true", help="skip the FE torsion analysis")
+    c.add_argument("--versus", help="numeric design field to sweep: peak force, tip deflection")
+    c.add_argument("--values", help="comma-separated values for --versus")
     c.add_argument("--json", action="store_true", help="machine-readable output")
     c.add_argument("--csv", help="forces per cutter angle, CSV")
     c.set_defaults(run=_cut)

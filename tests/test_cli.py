@@ -205,3 +205,12 @@ def test_report_and_export_read_version_2_files(tmp_path, capsys):
     again = tmp_path / "again.json"
     assert cli.main(["export", str(path), "--design", str(again)]) == 0
     assert ToolDesign.from_json(again) == ToolDesign.preset("flat")  # the design alone, v1
+
+
+def test_cut_versus_a_design_field(capsys):
+    argv = ["cut", "--operation", "thesis-ch5", "--no-torsion", "--json", "--versus",
+            "rake_angle", "--values", "4,12,20"]  # fmt: skip
+    assert cli.main(argv) == 0
+    points = json.loads(capsys.readouterr().out)["versus"]["points"]
+    forces = [p["peak_force_N"] for p in points]
+    assert forces[0] > forces[1] > forces[2]  # Ti-6Al-4V: more rake, smaller coefficients

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QSettings
 
-from ..model import ToolDesign
+from ..mechanics.document import Document
 
 SUFFIX = ".endmill.json"
 FILE_FILTER = f"EndMill designs (*{SUFFIX});;JSON files (*.json);;All files (*)"
@@ -20,14 +20,14 @@ def with_suffix(path: str | os.PathLike) -> Path:
     return path if path.name.endswith(".json") else path.with_name(path.name + SUFFIX)
 
 
-def save_design(d: ToolDesign, path: str | os.PathLike) -> Path:
-    """Write ``d`` atomically (a crash never leaves half a file); returns the path."""
-    return d.to_json(with_suffix(path))
+def save_document(doc: Document, path: str | os.PathLike) -> Path:
+    """Write design and cutting conditions atomically (never half a file); returns the path."""
+    return doc.save(with_suffix(path))
 
 
-def load_design(path: str | os.PathLike) -> ToolDesign:
-    """Read a design file; raises `DesignError` with a clear message if it is damaged."""
-    return ToolDesign.from_json(path)
+def load_document(path: str | os.PathLike) -> Document:
+    """Read a design file of any version; raises `DesignError` if it is damaged."""
+    return Document.load(path)
 
 
 def recent_files() -> list[str]:

@@ -17,8 +17,10 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from ..mechanics import Operation
+from ..mechanics.document import Document
 from ..model import DesignError, ToolDesign
-from . import dialogs, export, files
+from . import cutting_dock, dialogs, export, files
 from .controller import DesignController
 from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
@@ -82,6 +84,7 @@ class MainWindow(QMainWindow):
         self.splitDockWidget(self.docks["versus"], self.docks["spline"], Qt.Orientation.Horizontal)
         self.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
         self.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
+        self.cutting = cutting_dock.install(self)
 
         # --- status bar -----------------------------------------------------------------
         self.rebuild_label = QLabel("")
@@ -219,17 +222,19 @@ class MainWindow(QMainWindow):
             return
         self.path = None
         self.controller.load(ToolDesign())
+        self.cutting.controller.load(Operation())
         self._update_title()
 
     def open_path(self, path: str | os.PathLike) -> bool:
         """Open a design file; a damaged file is reported and the current design stays."""
         try:
-            d = files.load_design(path)
+            doc = files.load_document(path)
         except DesignError as exc:
             self.report(f"Cannot open {os.fspath(path)}", str(exc))
             return False
         self.path = Path(path)
-        self.controller.load(d)
+        self.controller.load(doc.design)
+        self.cutting.controller.load(doc.operation)
         files.remember(path)
         self.actions.refresh_recent()
         self._update_title()
@@ -248,7 +253,8 @@ class MainWindow(QMainWindow):
     def save_path(self, path: str | os.PathLike) -> bool:
         """Save the current design to ``path`` (atomic write)."""
         try:
-            written = files.save_design(self.controller.design, path)
+            doc = Document(self.controller.design, self.cutting.controller.operation)
+            written = files.save_document(doc, path)
         except (OSError, DesignError) as exc:
             self.report("Cannot save the design", str(exc))
             return False
@@ -305,6 +311,7 @@ class MainWindow(QMainWindow):
         self.rebuilder.frameReady.disconnect(self._apply_frame)
         self.controller.undo_stack.cleanChanged.disconnect()
         self.rebuilder.shutdown()
+        self.cutting.shutdown()
         self.viewport.close()
         for plot in (self.section_view, self.along_z, self.versus):
             plot.plot.close()  # pyqtgraph items go before Python's teardown reaches them

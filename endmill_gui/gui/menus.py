@@ -149,12 +149,17 @@ def default_layout(w: MainWindow) -> None:
         "spline": area.BottomDockWidgetArea,
     }
     docks = w.docks
+    w.removeDockWidget(docks["cutting"])  # re-docked below as a tab: never three side by side
     for key, place in places.items():
         docks[key].setFloating(False)
         w.addDockWidget(place, docks[key])
         docks[key].show()
     w.splitDockWidget(docks["section"], docks["along_z"], Qt.Orientation.Vertical)
     w.splitDockWidget(docks["versus"], docks["spline"], Qt.Orientation.Horizontal)
+    docks["cutting"].setFloating(False)
+    w.tabifyDockWidget(docks["versus"], docks["cutting"])
+    docks["cutting"].show()
+    docks["versus"].raise_()
     w.setCorner(Qt.Corner.BottomRightCorner, area.RightDockWidgetArea)
     w.setCorner(Qt.Corner.BottomLeftCorner, area.LeftDockWidgetArea)
     width, height = max(w.width(), 1200), max(w.height(), 800)

@@ -40,8 +40,13 @@ _COLLAPSED = ("Flute control points & weights", "Spline conversion")
 def field_label(name: str, info: FieldInfo) -> str:
     """Label text of a field: its name, thesis symbol and unit, e.g. ``Helix angle θ [°]``."""
     symbol = f" {info.symbol}" if info.symbol else ""
-    unit = f" [{_UNIT_SUFFIX[info.unit].strip()}]" if info.unit else ""
+    unit = f" [{unit_suffix(info.unit).strip()}]" if info.unit else ""
     return f"{info.label}{symbol}{unit}"
+
+
+def unit_suffix(unit: str) -> str:
+    """Spin-box suffix of a unit: ``" mm"``, ``" °"``, ``" rpm"``..."""
+    return _UNIT_SUFFIX.get(unit, f" {unit}")
 
 
 def field_tooltip(name: str, info: FieldInfo) -> str:
@@ -61,16 +66,20 @@ def automatic_value(d: ToolDesign, name: str) -> float:
 
 
 class FieldEditor(QWidget):
-    """Slider + spin box (numeric) or combo box (choice) for one design field."""
+    """Slider + spin box (numeric) or combo box (choice) for one field.
+
+    ``info`` is the field's metadata; by default the `ToolDesign` field's (cutting
+    conditions pass their own `FieldInfo`).
+    """
 
     edited = Signal(str, object)
     dragStarted = Signal()
     dragEnded = Signal()
 
-    def __init__(self, name: str, parent: QWidget | None = None):
+    def __init__(self, name: str, parent: QWidget | None = None, info: FieldInfo | None = None):
         super().__init__(parent)
         self.name = name
-        self.info = info = ToolDesign.field_info(name)
+        self.info = info = ToolDesign.field_info(name) if info is None else info
         layout = QGridLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setHorizontalSpacing(6)
@@ -100,7 +109,7 @@ class FieldEditor(QWidget):
         self.slider.setSingleStep(info.step)
         self.slider.setPageStep(info.step * 10)
         self.spin.setSingleStep(info.step)
-        self.spin.setSuffix(_UNIT_SUFFIX[info.unit])
+        self.spin.setSuffix(unit_suffix(info.unit))
         self.spin.setKeyboardTracking(False)
         self.spin.setMinimumWidth(92)
         self.spin.setAccelerated(True)

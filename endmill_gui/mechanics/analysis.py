@@ -9,6 +9,7 @@ the shop-floor 0.8·D), and, optionally, St Venant torsion (`torsion`): twist an
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -204,14 +205,11 @@ def analyse(
     d_eq = _equivalent_diameter(
         d_right, op, nodes_z, f.slice_z, body[peak], float(np.hypot(*tip[peak]))
     )
-    shear_stress = twist = None
-    if torsion:
-        shear_stress, twist = _torsion(d_right, op, f, z)
     mirrored = CuttingForces(
         **{**f.__dict__, "fy": sign * f.fy, "torque": sign * f.torque,
            "slice_fy": sign * f.slice_fy, "slice_torque": sign * f.slice_torque}
     )  # fmt: skip
-    return CutAnalysis(
+    result = CutAnalysis(
         forces=mirrored,
         z=z,
         deflection=u * flip,
@@ -222,21 +220,23 @@ def analyse(
         form_error=form,
         equivalent_diameter=d_eq,
         diameter=d.diameter,
-        shear_stress=shear_stress,
-        twist=None if twist is None else sign * twist,
     )
+    return with_torsion(d, op, result) if torsion else result
 
 
-def _torsion(d: ToolDesign, op: Operation, f: CuttingForces, z) -> tuple[np.ndarray, float]:
-    """Shear stress (MPa) along ``z`` and the tip's twist (rad) at the peak torque.
+def with_torsion(d: ToolDesign, op: Operation, a: CutAnalysis) -> CutAnalysis:
+    """``a`` with St Venant torsion at the peak torque: shear stress along z and tip twist.
 
     The torque carried at z is that of the slices below it; twist = ∫ T / (G J) dz from the
-    holder face to the tip (trapezoid rule on ``z``).
+    holder face to the tip (trapezoid rule on ``a.z``). Needs the reference section's J
+    (`torsion.reference_torsion`, seconds for a new section shape).
     """
+    d_right, _ = right_handed(d)
+    f = a.forces
     peak = int(np.argmax(np.abs(f.torque)))
-    per_slice = f.slice_torque[peak]  # N·mm
-    carried = (per_slice[None, :] * (f.slice_z[None, :] < z[:, None])).sum(axis=1)
-    j, tau = torsion_module.along_z(d, z)
+    per_slice = f.slice_torque[peak]  # N·mm, sign of the tool's own hand
+    carried = (per_slice[None, :] * (f.slice_z[None, :] < a.z[:, None])).sum(axis=1)
+    j, tau = torsion_module.along_z(d_right, a.z)
     rate = carried / (op.shear_modulus * j)
-    twist = float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(z)))
-    return np.abs(carried) * tau, twist
+    twist = float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(a.z)))
+    return dataclasses.replace(a, shear_stress=np.abs(carried) * tau, twist=twist)

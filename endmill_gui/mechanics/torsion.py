@@ -80,11 +80,12 @@ def along_z(d: ToolDesign, z, ref: Torsion | None = None) -> tuple[np.ndarray, n
     j = np.where(rec.zone == inertia.FLUTED, ref.j * scale**4, polar * (1 + (ratio - 1) * g))
     rs = d.shank_radius
     j = np.where(rec.zone == inertia.SHANK, math.pi * rs**4 / 2, j)
-    end_modulus = ref.j / ref.shear_per_torque * (d.top_radius / d.reference_radius) ** 3
+    # torsional modulus W = T / τ_max: W_ref·S³ on the flutes, π r³/2 on the shank
+    end_modulus = (d.top_radius / d.reference_radius) ** 3 / ref.shear_per_torque
     shank_modulus = math.pi * rs**3 / 2
     modulus = np.where(
         rec.zone == inertia.FLUTED,
-        ref.j / ref.shear_per_torque * scale**3,
+        scale**3 / ref.shear_per_torque,
         shank_modulus + (end_modulus - shank_modulus) * g,
     )
     return j, 1.0 / modulus

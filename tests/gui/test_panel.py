@@ -5,6 +5,7 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 from endmill_gui.gui import dialogs
 from endmill_gui.gui.main_window import MainWindow
+from endmill_gui.mechanics.document import Document
 from endmill_gui.model import ToolDesign
 
 pytestmark = pytest.mark.gui
@@ -91,7 +92,8 @@ def test_unsaved_changes_prompt_on_new(window, monkeypatch, tmp_path, answer, ke
     assert (w.controller.design.helix_angle == 41.0) is kept
     assert (tmp_path / "s.endmill.json").exists() is (answer == Button.Save)
     if answer == Button.Save:
-        assert ToolDesign.from_json(tmp_path / "s.endmill.json").helix_angle == 41.0
+        saved = Document.load(tmp_path / "s.endmill.json")  # design file version 2
+        assert saved.design.helix_angle == 41.0
     w.controller.undo_stack.setClean()
 
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from endmill_gui.mechanics import Operation, analyse, deflection
 from endmill_gui.mechanics.beam import shear_coefficient
-from endmill_gui.model import ToolDesign, edges, inertia, section
+from endmill_gui.model import DesignError, ToolDesign, edges, inertia, section
 
 
 @pytest.fixture(scope="module")
@@ -119,3 +119,19 @@ def test_every_preset_gives_finite_numbers(preset, flutes, helix, mode, ae_fract
     values = [a.peak_force, a.max_tip_deflection, a.max_stress, a.equivalent_diameter]
     assert all(math.isfinite(v) and v > 0 for v in values)
     assert np.isfinite(a.form_error).all()
+
+
+def test_versus_study_reports_each_value_and_invalid_ones():
+    from endmill_gui.mechanics import study
+
+    d, op = ToolDesign(), Operation(radial_depth=2.0)
+    points = study.versus(d, op, "rake_angle", [4.0, 12.0])
+    for p in points:
+        a = analyse(d.with_changes(rake_angle=p.value), op, torsion=False)
+        assert p.peak_force == pytest.approx(a.peak_force, rel=1e-12)
+        assert p.max_tip_deflection == pytest.approx(a.max_tip_deflection, rel=1e-9)
+    bad = study.versus(d, op, "helix_angle", [80.0])[0]  # beyond its range
+    assert math.isnan(bad.peak_force)
+    assert "helix_angle" in bad.error
+    with pytest.raises(DesignError):
+        study.versus(d, op, "hand", [1.0])

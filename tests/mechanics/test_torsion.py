@@ -54,5 +54,6 @@ def test_along_z_shank_is_the_circle_and_fluted_scales():
         d.reference_radius
     )
     assert j[1] == pytest.approx(ref.j * scale**4, rel=1e-12)
+    assert tau[1] == pytest.approx(ref.shear_per_torque / scale**3, rel=1e-12)  # τ ∝ 1/S³
     assert j[2] == pytest.approx(math.pi * d.shank_radius**4 / 2, rel=1e-12)
     assert tau[2] == pytest.approx(2 / (math.pi * d.shank_radius**3), rel=1e-12)

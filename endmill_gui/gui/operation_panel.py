@@ -1,0 +1,67 @@
+"""The cutting-conditions panel, generated from the `Operation` field metadata.
+
+Like the design's parameter panel (it uses the same `FieldEditor`), it holds no state: edits
+go to the `OperationController`, values are mirrored from it, offending fields are outlined
+and the error is shown under the editors.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
+from superqt.utils import signals_blocked
+
+from ..mechanics import Operation, materials
+from ..model import DesignError
+from .operation_controller import OperationController
+from .parameter_panel import FieldEditor
+
+
+class OperationPanel(QWidget):
+    """One editor per `Operation` field and an error line."""
+
+    def __init__(self, controller: OperationController, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.controller = controller
+        column = QVBoxLayout(self)
+        column.setContentsMargins(4, 4, 4, 4)
+        column.setSpacing(4)
+        self.editors: dict[str, FieldEditor] = {}
+        for name in Operation.field_names():
+            editor = FieldEditor(name, info=Operation.field_info(name))
+            editor.edited.connect(controller.set_field)
+            editor.dragStarted.connect(controller.begin_drag)
+            editor.dragEnded.connect(controller.end_drag)
+            column.addWidget(editor)
+            self.editors[name] = editor
+        self.error = QLabel()
+        self.error.setWordWrap(True)
+        self.error.setStyleSheet("color: #d32f2f; font-weight: bold;")
+        self.error.hide()
+        column.addWidget(self.error)
+        column.addStretch(1)
+        controller.operationChanged.connect(self.refresh)
+        controller.draftCleared.connect(self.refresh)
+        controller.operationRejected.connect(self.show_error)
+        self.refresh()
+
+    def refresh(self, *_args) -> None:
+        """Mirror the controller's values (materials added since are listed too)."""
+        combo = self.editors["material"].combo
+        if combo.count() != len(materials.names()):
+            with signals_blocked(combo):
+                combo.clear()
+                combo.addItems(list(materials.names()))
+        error = self.controller.error
+        for name, editor in self.editors.items():
+            editor.show_value(self.controller.value(name))
+            bad = error is not None and name in error.fields
+            editor.set_error(str(error) if bad else None)
+        self.error.setVisible(error is not None)
+        self.error.setText("" if error is None else f"⚠ {error}")
+
+    def show_error(self, error: DesignError) -> None:
+        """Outline the offending fields and say what is wrong."""
+        for name, editor in self.editors.items():
+            editor.set_error(str(error) if name in error.fields else None)
+        self.error.setText(f"⚠ {error}. The last valid conditions stay.")
+        self.error.show()

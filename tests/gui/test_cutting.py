@@ -1,0 +1,137 @@
+"""The Cutting dock: conditions panel, undo on the window's stack, plots with model numbers."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+
+from endmill_gui.mechanics import Operation, analyse
+from endmill_gui.mechanics.document import Document
+from endmill_gui.model import ToolDesign
+
+pytestmark = pytest.mark.gui
+
+
+def _analysed(qtbot, w, d, op, final=False):
+    """Wait until the dock shows the analysis of ``d`` with ``op`` (with torsion if final)."""
+    dock = w.cutting
+
+    def shown():
+        return dock.shown == (d, op) and not (final and dock.busy)
+
+    qtbot.waitUntil(shown, timeout=30000)
+    a = dock.plot.analysis
+    assert a.peak_force == pytest.approx(analyse(d, op, torsion=False).peak_force, rel=1e-12)
+    return a
+
+
+def test_dock_shows_the_model_numbers_of_the_current_design(window, qtbot):
+    w = window
+    a = _analysed(qtbot, w, ToolDesign(), Operation(), final=True)
+    expected = analyse(ToolDesign(), Operation())
+    x, fy = w.cutting.plot.curves["fy"].getData()
+    assert len(x) == 360
+    np.testing.assert_allclose(fy, expected.forces.fy, rtol=1e-12)
+    z, delta = w.cutting.plot.curves["tool"].getData()
+    np.testing.assert_allclose(delta, 1e3 * np.hypot(*expected.deflection.T), rtol=1e-12)
+    _, cylinder = w.cutting.plot.curves["cylinder"].getData()
+    assert cylinder[0] > delta[0]  # the 0.8·D rule is softer than the real sections here
+    assert w.cutting.plot.curves["cylinder"].opts["pen"].style() == Qt.PenStyle.DashLine
+    text = w.cutting.plot.numbers.text()
+    assert f"peak force {expected.peak_force:.1f} N" in text
+    assert f"D_eq/D = {expected.equivalent_ratio:.3f}" in text
+    assert a.twist == pytest.approx(expected.twist, rel=1e-9)
+    assert not w.cutting.plot.busy
+
+
+def test_typing_a_condition_is_one_undo_step_on_the_window_stack(window, qtbot):
+    w = window
+    _analysed(qtbot, w, ToolDesign(), Operation())
+    spin = w.cutting.panel.editors["rpm"].spin
+    spin.setFocus()
+    spin.selectAll()
+    qtbot.keyClicks(spin, "4000")
+    qtbot.keyClick(spin, Qt.Key.Key_Return)
+    op = Operation(rpm=4000.0)
+    assert w.cutting.controller.operation == op
+    a = _analysed(qtbot, w, ToolDesign(), op)
+    # forces do not depend on the speed, power does: P = T·2π·n/60
+    assert a.forces.power.mean() == pytest.approx(
+        abs(a.forces.torque).mean() * 2 * math.pi * 4000 / 60, rel=1e-12
+    )
+    assert w.controller.undo_stack.undoText() == "Change rpm"
+    w.actions.undo.trigger()
+    assert w.cutting.controller.operation == Operation()
+    assert spin.value() == pytest.approx(8000.0)
+    w.actions.redo.trigger()
+    assert w.cutting.controller.operation.rpm == 4000.0
+
+
+def test_design_and_condition_edits_share_one_history(window, qtbot, settle):
+    w = window
+    w.controller.set_field("flutes", 3)
+    w.cutting.controller.set_field("radial_depth", 2.0)
+    w.controller.set_field("helix_angle", 40.0)
+    stack = w.controller.undo_stack
+    assert [stack.text(i) for i in range(stack.count())] == [
+        "Change flutes", "Change radial_depth", "Change helix_angle"
+    ]  # fmt: skip
+    w.actions.undo.trigger()
+    w.actions.undo.trigger()
+    assert w.cutting.controller.operation.radial_depth == Operation().radial_depth
+    assert w.controller.design.flutes == 3
+    d = ToolDesign().with_changes(flutes=3)
+    settle(w)
+    _analysed(qtbot, w, d, Operation())
+
+
+def test_a_new_design_is_analysed_on_its_full_frame(window, qtbot, settle):
+    w = window
+    _analysed(qtbot, w, ToolDesign(), Operation())
+    slider = w.panel.editors["rake_angle"].slider
+    slider.setSliderDown(True)
+    for v in (10.0, 14.0, 18.0):
+        slider.setValue(v)
+    slider.setSliderDown(False)
+    settle(w)
+    d = ToolDesign().with_changes(rake_angle=18.0)
+    assert w.controller.design == d
+    _analysed(qtbot, w, d, Operation())
+
+
+def test_a_cut_wider_than_the_tool_is_refused_and_named(window, qtbot):
+    w = window
+    _analysed(qtbot, w, ToolDesign(), Operation())
+    editor = w.cutting.panel.editors["radial_depth"]
+    editor.spin.setValue(20.0)  # D = 12 mm
+    assert w.cutting.controller.operation == Operation()
+    assert "radial_depth" in w.cutting.controller.error.fields
+    assert "larger than the tool diameter" in w.cutting.panel.error.text()
+    assert "#d32f2f" in editor.spin.styleSheet()
+    editor.spin.setValue(6.0)
+    assert w.cutting.controller.operation.radial_depth == 6.0
+    assert w.cutting.panel.error.isHidden()
+    assert editor.spin.styleSheet() == ""
+
+
+def test_save_and_open_keep_the_conditions(window, qtbot, tmp_path):
+    w = window
+    w.cutting.controller.set_field("material", "Ti-6Al-4V")
+    w.cutting.controller.set_field("stickout", 50.0)
+    path = tmp_path / "cut"
+    assert w.save_path(path)
+    saved = json.loads((tmp_path / "cut.endmill.json").read_text())
+    assert saved["version"] == 2
+    assert saved["operation"]["material"] == "Ti-6Al-4V"
+    w.new()
+    assert w.cutting.controller.operation == Operation()
+    assert w.open_path(tmp_path / "cut.endmill.json")
+    assert w.cutting.controller.operation == Operation(material="Ti-6Al-4V", stickout=50.0)
+    assert w.cutting.panel.editors["material"].combo.currentText() == "Ti-6Al-4V"
+    old = ToolDesign.preset("flat").to_json(tmp_path / "old.json")  # version 1
+    assert w.open_path(old)
+    assert w.controller.design == ToolDesign.preset("flat")
+    assert w.cutting.controller.operation == Operation()
+    assert Document.load(old).operation == Operation()

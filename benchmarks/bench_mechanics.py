@@ -10,21 +10,12 @@ import statistics
 import time
 
 import numpy as np
+from bench_sections import median_ms
 
 from endmill_gui.mechanics import Operation, analyse, cutting_forces, deflection, revolution
 from endmill_gui.mechanics.deflection import tool_deflection
 from endmill_gui.mechanics.torsion import reference_torsion
 from endmill_gui.model import ToolDesign
-
-
-def median_ms(func, repeat: int = 20) -> float:
-    """Median wall time of ``func(i)`` in ms."""
-    times = []
-    for i in range(repeat):
-        t0 = time.perf_counter()
-        func(i)
-        times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
 
 
-@thread_worker(start_thread=False)
+@thread_worker(start_thread=False, ignore_errors=True)  # errors go to `_failed`
 def _analysis_steps(d: ToolDesign, op: Operation):
     """Yield the analysis without torsion, then return it with torsion."""
     fast = analyse(d, op, torsion=False)

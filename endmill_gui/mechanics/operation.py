@@ -8,27 +8,16 @@ one field raise `OperationError` naming it; `check_fits` adds the checks that ne
 from __future__ import annotations
 
 import dataclasses
-import math
-import numbers
 from dataclasses import dataclass
 from typing import Any
 
-from ..model.design import FieldInfo, ToolDesign
+from ..model.design import FieldInfo, ToolDesign, _check_field, _choice, _num
+from ..model.errors import DesignError
 from . import materials
 from .errors import OperationError
 
 GROUPS = ("Cutting conditions", "Tool material")
 _CUT, _TOOL = GROUPS
-
-
-def _num(default, label, symbol, unit, lo, hi, step, group, tooltip):
-    info = FieldInfo(label, symbol, unit, lo, hi, step, group, tooltip)
-    return dataclasses.field(default=default, metadata={"info": info})
-
-
-def _choice(default, label, choices, group, tooltip):
-    info = FieldInfo(label, "", "", math.nan, math.nan, 1.0, group, tooltip, choices=choices)
-    return dataclasses.field(default=default, metadata={"info": info})
 
 
 @dataclass(frozen=True)
@@ -81,7 +70,7 @@ class Operation:
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
-            _check_field(f.name, getattr(self, f.name), f.metadata["info"])
+            _check_condition(f.name, getattr(self, f.name), f.metadata["info"])
             value = getattr(self, f.name)
             if f.metadata["info"].numeric and type(value) is not float:
                 object.__setattr__(self, f.name, float(value))
@@ -177,32 +166,20 @@ def preset_design(name: str) -> ToolDesign:
     return ToolDesign.preset(base).with_changes(**changes)
 
 
-def _check_field(name: str, value: Any, info: FieldInfo) -> None:
-    """Type and range of one field; raises `OperationError` naming it."""
-    what = f"{name} ({info.symbol})" if info.symbol else name
-    if info.choices and name != "material":
-        if value not in info.choices:
-            raise OperationError(
-                f"{what} must be one of {', '.join(map(repr, info.choices))}, got {value!r}",
-                (name,),
-            )
-        return
+def _check_condition(name: str, value: Any, info: FieldInfo) -> None:
+    """Type and range of one field as the design's are checked; raises `OperationError`.
+
+    The material is checked against the library (which a user's file can extend) instead of
+    the field's built-in choices.
+    """
     if name == "material":
         if not isinstance(value, str):
             raise OperationError(f"material must be a name, got {value!r}", (name,))
         return
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise OperationError(f"{what} must be a number, got {value!r}", (name,))
-    value = float(value)
-    if not math.isfinite(value):
-        raise OperationError(f"{what} must be a finite number, got {value!r}", (name,))
-    if not info.minimum <= value <= info.maximum:
-        unit = f" {info.unit}" if info.unit else ""
-        raise OperationError(
-            f"{what} = {value:g}{unit} is outside its range "
-            f"{info.minimum:g} .. {info.maximum:g}{unit}",
-            (name,),
-        )
+    try:
+        _check_field(name, value, info)
+    except DesignError as exc:
+        raise OperationError(str(exc), exc.fields) from None
 
 
 def check_fits(d: ToolDesign, op: Operation) -> None:

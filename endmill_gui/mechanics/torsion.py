@@ -22,7 +22,7 @@ from ..model import flute, inertia, section
 from ..model.design import ToolDesign
 
 POLYGON_TOLERANCE = 3e-3  # mm at R_K = 1: the section polygon handed to the FE mesher
-MESH_CELLS = 100  # largest triangle = area / MESH_CELLS
+MESH_CELLS = 50  # largest triangle = area / MESH_CELLS
 
 
 class Torsion(NamedTuple):

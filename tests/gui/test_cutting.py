@@ -135,3 +135,15 @@ def test_save_and_open_keep_the_conditions(window, qtbot, tmp_path):
     assert w.controller.design == ToolDesign.preset("flat")
     assert w.cutting.controller.operation == Operation()
     assert Document.load(old).operation == Operation()
+
+
+def test_a_design_the_cut_no_longer_fits_is_reported_in_the_dock(window, qtbot, settle):
+    w = window
+    w.cutting.controller.set_field("radial_depth", 11.0)  # fits D = 12
+    w.load_preset("flat")  # D = 10
+    settle(w)
+    qtbot.waitUntil(lambda: "radial_depth" in w.cutting.plot.numbers.text(), timeout=20000)
+    assert "larger than the tool diameter" in w.cutting.plot.numbers.text()
+    assert w.cutting.controller.operation.radial_depth == 11.0  # nothing is lost
+    w.cutting.controller.set_field("radial_depth", 4.0)
+    _analysed(qtbot, w, ToolDesign.preset("flat"), Operation(radial_depth=4.0))

@@ -135,3 +135,26 @@ def test_versus_study_reports_each_value_and_invalid_ones():
     assert "helix_angle" in bad.error
     with pytest.raises(DesignError):
         study.versus(d, op, "hand", [1.0])
+
+
+def test_twist_is_the_integral_of_the_carried_torque_over_gj():
+    """θ = ∫ T(z) / (G J(z)) dz, T(z) the torque of the slices below z (quadrature)."""
+    from scipy.integrate import quad
+
+    from endmill_gui.mechanics import torsion
+
+    d = ToolDesign.preset("thesis-table-4.3")
+    op = Operation(radial_depth=3.0, axial_depth=10.0, stickout=60.0)
+    a = analyse(d, op, n_z=600)
+    f = a.forces
+    per_slice = f.slice_torque[int(np.argmax(np.abs(f.torque)))]
+    ref = torsion.reference_torsion(d)
+
+    def rate(z):
+        carried = per_slice[f.slice_z < z].sum()
+        return carried / (op.shear_modulus * torsion.along_z(d, [z], ref)[0][0])
+
+    points = [d.flute_end, d.neck_end]
+    expected, _ = quad(rate, d.tip_z, d.tip_z + op.stickout, points=points, limit=400)
+    assert a.twist == pytest.approx(expected, rel=2e-3)
+    assert a.twist > 0

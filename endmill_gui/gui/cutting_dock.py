@@ -42,11 +42,12 @@ class CuttingDock(QSplitter):
         scroll = QScrollArea()
         scroll.setWidgetResizable(True)
         scroll.setWidget(self.panel)
-        scroll.setMinimumWidth(150)
+        scroll.setMinimumWidth(140)
         self.plot = CuttingPlot()
         self.addWidget(scroll)
         self.addWidget(self.plot)
         self.setStretchFactor(1, 1)
+        self.setSizes([160, 10_000])  # the plots take what the panel leaves
         self._design: ToolDesign | None = None
         self._asked: tuple | None = None
         self._serial = 0

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..model import inertia, section
+from ..model import edges, inertia, section
 from ..model.design import ToolDesign
 from . import deflection as bending
 from . import torsion as torsion_module
@@ -186,14 +186,12 @@ def analyse(
     # 1. tip and wall deflection from the compliance of the slices, any angle at once
     probe = np.concatenate([[d.tip_z], f.slice_z])
     c = _compliance(beam, f.slice_z, probe)  # tool frame
-    body = bending._slice_loads(f)  # (A, K, 2) tool frame
+    body = bending.slice_loads(f)  # (A, K, 2) tool frame
     tip = bending.turned(np.einsum("kcd,akd->ac", c[0], body), np.pi / 2 - f.angles)
     wall = 0.0 if op.mode == "up" else math.pi
-    from ..model import edges
-
     form_angles = wall + edges.lag_angle(d_right, f.slice_z)
     fw = cutting_forces(d_right, op, form_angles)
-    uw = np.einsum("qkcd,qkd->qc", c[1:], bending._slice_loads(fw))
+    uw = np.einsum("qkcd,qkd->qc", c[1:], bending.slice_loads(fw))
     uw = bending.turned(uw[:, None, :], np.pi / 2 - fw.angles)[:, 0, :]
     form = uw[:, 1] if op.mode == "down" else -uw[:, 1]
     # 2. along z at the peak angle: the tool, the 0.8·D cylinder and the bending stress

@@ -52,7 +52,7 @@ def tool_beam(d: ToolDesign, op: Operation, load_z) -> Beam:
     return _tool_beam(d, z_clamp, op.elastic_modulus, op.shear_modulus, kappa, load)
 
 
-def _slice_loads(f: CuttingForces) -> np.ndarray:
+def slice_loads(f: CuttingForces) -> np.ndarray:
     """The slice forces (A, K, 2) turned from the fixed frame into the tool frame."""
     loads = np.stack([f.slice_fx, f.slice_fy], axis=-1)
     return turned(loads, -(np.pi / 2 - f.angles))
@@ -72,7 +72,7 @@ def tool_deflection(d: ToolDesign, op: Operation, f: CuttingForces, z) -> np.nda
     ``f`` must come from `forces.cutting_forces` of the right-hand tool (see `deflection`).
     """
     beam = tool_beam(d, op, f.slice_z)
-    u = beam.deflection(z, f.slice_z, _slice_loads(f))
+    u = beam.deflection(z, f.slice_z, slice_loads(f))
     return turned(u, np.pi / 2 - f.angles)
 
 

@@ -38,6 +38,8 @@ def test_dock_shows_the_model_numbers_of_the_current_design(window, qtbot):
     np.testing.assert_allclose(delta, 1e3 * np.hypot(*expected.deflection.T), rtol=1e-12)
     _, cylinder = w.cutting.plot.curves["cylinder"].getData()
     assert cylinder[0] > delta[0]  # the 0.8·D rule is softer than the real sections here
+    zf, form = w.cutting.plot.curves["form"].getData()
+    np.testing.assert_allclose(form, 1e3 * expected.form_error, rtol=1e-12)
     assert w.cutting.plot.curves["cylinder"].opts["pen"].style() == Qt.PenStyle.DashLine
     text = w.cutting.plot.numbers.text()
     assert f"peak force {expected.peak_force:.1f} N" in text

@@ -8,7 +8,8 @@ tool's own.
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtWidgets import QGridLayout, QLabel, QProgressBar, QWidget
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QGridLayout, QLabel, QProgressBar, QTabWidget, QWidget
 
 from ...mechanics import CutAnalysis
 from . import style
@@ -22,25 +23,26 @@ FORCE_CURVES = (
 
 
 def key_numbers(a: CutAnalysis) -> str:
-    """The dock's key numbers as one line of text (N, µm, MPa, mm)."""
-    text = (
-        f"peak force {a.peak_force:.1f} N · max tip deflection "
-        f"{1e3 * a.max_tip_deflection:.2f} µm · wall form error up to "
-        f"{1e3 * np.abs(a.form_error).max():.2f} µm · max bending stress {a.max_stress:.1f} MPa "
-        f"at z = {a.z_max_stress:.1f} mm · D_eq/D = {a.equivalent_ratio:.3f} (rule 0.8) · "
-        f"peak torque {np.abs(a.forces.torque).max():.3g} N·m · "
-        f"mean power {a.forces.power.mean():.3g} W"
-    )
+    """The dock's key numbers, one per line (N, µm, MPa, mm)."""
+    lines = [
+        f"peak force {a.peak_force:.1f} N",
+        f"max tip deflection {1e3 * a.max_tip_deflection:.2f} µm",
+        f"wall form error up to {1e3 * np.abs(a.form_error).max():.2f} µm",
+        f"max bending stress {a.max_stress:.1f} MPa at z = {a.z_max_stress:.1f} mm",
+        f"D_eq/D = {a.equivalent_ratio:.3f} (rule 0.8)",
+        f"peak torque {np.abs(a.forces.torque).max():.3g} N·m",
+        f"mean power {a.forces.power.mean():.3g} W",
+    ]
     if a.twist is not None:
-        text += (
-            f" · max shear stress {a.shear_stress.max():.2f} MPa · "
-            f"tip twist {1e3 * abs(a.twist):.3f} mrad"
-        )
-    return text
+        lines += [
+            f"max shear stress {a.shear_stress.max():.2f} MPa",
+            f"tip twist {1e3 * abs(a.twist):.3f} mrad",
+        ]
+    return "\n".join(lines)
 
 
 class CuttingPlot(QWidget):
-    """Four plots and the key numbers of one `CutAnalysis`."""
+    """Four plots (as tabs) and the key numbers of one `CutAnalysis`."""
 
     def __init__(self, parent: QWidget | None = None):
         super().__init__(parent)
@@ -48,11 +50,11 @@ class CuttingPlot(QWidget):
         grid.setContentsMargins(0, 0, 0, 0)
         self.forces = style.PlotFrame("Forces, one revolution", "cutter angle φ [°]", "F [N]", 4)
         self.torque = style.PlotFrame("Torque", "φ [°]", "T [N·m]", 1)
-        self.deflection = style.PlotFrame("Tool deflection along z", "z [mm]", "|δ| [µm]", 2)
+        self.deflection = style.PlotFrame("Tool deflection along z", "z [mm]", "δ [µm]", 3)
         self.stress = style.PlotFrame("Largest stress along z", "z [mm]", "σ, τ [MPa]", 2)
         self.plots = (self.forces, self.torque, self.deflection, self.stress)
-        for plot in self.plots:  # four share the dock: let the window stay 1400 px wide
-            plot.setMinimumSize(100, 120)
+        for plot in self.plots:  # let the window stay 1400 px wide
+            plot.setMinimumSize(120, 150)
         self.curves = {}
         for key, label, color in FORCE_CURVES:
             self.curves[key] = self.forces.getPlotItem().plot(pen=style.pen(color))
@@ -65,24 +67,34 @@ class CuttingPlot(QWidget):
             pen=style.pen("approx", 1.5, dashed=True)
         )
         self.deflection.add_legend(self.curves["cylinder"], "0.8·D cylinder")
+        self.curves["form"] = self.deflection.getPlotItem().plot(
+            pen=style.pen("#009E73", 2.0, style=Qt.PenStyle.DotLine)
+        )
+        self.deflection.add_legend(self.curves["form"], "wall form error")
         self.curves["stress"] = self.stress.getPlotItem().plot(pen=style.pen("#D55E00"))
         self.stress.add_legend(self.curves["stress"], "bending σ")
         self.curves["shear"] = self.stress.getPlotItem().plot(pen=style.pen("#56B4E9"))
         self.stress.add_legend(self.curves["shear"], "torsion τ")
-        grid.addWidget(self.forces, 0, 0)
-        grid.addWidget(self.torque, 0, 1)
-        grid.addWidget(self.deflection, 1, 0)
-        grid.addWidget(self.stress, 1, 1)
-        grid.setColumnStretch(0, 3)
-        grid.setColumnStretch(1, 2)
+        # one page at a time: the dock shares the bottom area with the versus plot
+        self.tabs = QTabWidget()
+        self.tabs.setDocumentMode(True)
         self.numbers = QLabel("")
         self.numbers.setWordWrap(True)
-        grid.addWidget(self.numbers, 2, 0, 1, 2)
+        self.numbers.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        self.numbers.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.numbers.setMargin(6)
+        self.tabs.addTab(self.numbers, "Key numbers")
+        for plot, name in zip(
+            self.plots, ("Forces", "Torque", "Deflection", "Stress"), strict=True
+        ):
+            self.tabs.addTab(plot, name)
+        self.tabs.setCurrentWidget(self.forces)
+        grid.addWidget(self.tabs, 0, 0)
         self.progress = QProgressBar()
         self.progress.setTextVisible(True)
-        self.progress.setMaximumHeight(18)
+        self.progress.setMaximumHeight(16)
         self.set_busy(False)
-        grid.addWidget(self.progress, 3, 0, 1, 2)
+        grid.addWidget(self.progress, 1, 0)
         self.analysis: CutAnalysis | None = None
 
     def show_analysis(self, a: CutAnalysis) -> None:
@@ -95,6 +107,7 @@ class CuttingPlot(QWidget):
         self.curves["torque"].setData(angles, f.torque)
         self.curves["tool"].setData(a.z, 1e3 * np.hypot(*a.deflection.T))
         self.curves["cylinder"].setData(a.z, 1e3 * np.hypot(*a.cylinder_deflection.T))
+        self.curves["form"].setData(a.form_z, 1e3 * a.form_error)
         self.curves["stress"].setData(a.z, a.stress)
         if a.shear_stress is None:
             self.curves["shear"].setData([], [])
@@ -125,6 +138,7 @@ class CuttingPlot(QWidget):
         """Say why there is no analysis for the current tool and cut (the plots keep the last)."""
         self.numbers.setStyleSheet("color: #d32f2f; font-weight: bold;")
         self.numbers.setText(f"⚠ {message}")
+        self.tabs.setCurrentWidget(self.numbers)
 
     def close(self) -> bool:
         """Close the plots before Python's teardown reaches their items."""

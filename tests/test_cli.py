@@ -177,7 +177,7 @@ def test_cut_options_override_the_files_conditions(tmp_path, capsys):
         6.0,
         "up",
     )
-    rows = list(csv.DictReader(csv_path.open()))
+    rows = list(csv.DictReader(csv_path.read_text().splitlines()))
     assert len(rows) == 360
     assert float(rows[90]["angle_deg"]) == pytest.approx(90.0)
 

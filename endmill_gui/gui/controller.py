@@ -17,6 +17,15 @@ from ..model import DesignError, ToolDesign
 _MERGE_ID = 0x454D  # all field edits share one id; `mergeWith` compares field and drag
 
 
+def edit_text(model: type, changed) -> str:
+    """Undo text of an edit: the labels of the ``changed`` fields of ``model`` in panel order.
+
+    ``model`` is `ToolDesign` or another class with ``field_names`` and ``field_info`` (the
+    cutting conditions), e.g. "Core diameter" for ``core_ratio``.
+    """
+    return ", ".join(model.field_info(n).label for n in model.field_names() if n in changed)
+
+
 class _EditCommand(QUndoCommand):
     """Replace the current design by another one; merges the steps of one slider drag."""
 
@@ -148,9 +157,7 @@ class DesignController(QObject):
             self.draftCleared.emit()
         if new != self._design:
             names = tuple(sorted(draft))
-            text = ", ".join(
-                ToolDesign.field_info(n).label for n in ToolDesign.field_names() if n in draft
-            )
+            text = edit_text(ToolDesign, draft)
             self.undo_stack.push(_EditCommand(self, self._design, new, text, names, self._drag))
         return True
 

@@ -74,6 +74,7 @@ DOCKS = (
         0.45,
         tab_below=1500,
     ),  # fmt: skip
+    DockSpec("cutting", "Cutting", "cutting", Area.BottomDockWidgetArea, "versus"),  # tabbed
 )
 
 

@@ -54,13 +54,18 @@ def field_label(name: str, info: FieldInfo, d: ToolDesign | None = None) -> str:
     their resolved value): ``Rake face length l_AB [× D] = 1.000 mm``.
     """
     symbol = f" {info.symbol}" if info.symbol else ""
-    unit = f" [{_UNIT_SUFFIX[info.unit].strip()}]" if info.unit else ""
+    unit = f" [{unit_suffix(info.unit).strip()}]" if info.unit else ""
     millimetres = ""
     if d is not None and info.unit == "D":
         value = getattr(d, name)
         value = automatic_value(d, name) if value is None else value
         millimetres = f" = {value * d.diameter:.3f} mm"
     return f"{info.label}{symbol}{unit}{millimetres}"
+
+
+def unit_suffix(unit: str) -> str:
+    """Spin-box suffix of a unit: ``" mm"``, ``" °"``, ``" rpm"``..."""
+    return _UNIT_SUFFIX.get(unit, f" {unit}")
 
 
 def _number(value: float, info: FieldInfo) -> str:
@@ -87,7 +92,7 @@ def field_tooltip(
             lo, hi = info.minimum, info.maximum
         else:
             lo, hi = valid_range if valid_range is not None else field_range(d, name)
-        unit = _UNIT_SUFFIX[info.unit]
+        unit = unit_suffix(info.unit)
         valid = f"{_number(lo, info)} .. {_number(hi, info)}{unit}"
         if d is not None and info.unit == "D":
             valid += f" ({lo * d.diameter:.3f} .. {hi * d.diameter:.3f} mm)"
@@ -109,16 +114,20 @@ def automatic_value(d: ToolDesign, name: str) -> float:
 
 
 class FieldEditor(QWidget):
-    """Slider + spin box (numeric) or combo box (choice) for one design field."""
+    """Slider + spin box (numeric) or combo box (choice) for one field.
+
+    ``info`` is the field's metadata; by default the `ToolDesign` field's (cutting
+    conditions pass their own `FieldInfo`).
+    """
 
     edited = Signal(str, object)
     dragStarted = Signal()
     dragEnded = Signal()
 
-    def __init__(self, name: str, parent: QWidget | None = None):
+    def __init__(self, name: str, parent: QWidget | None = None, info: FieldInfo | None = None):
         super().__init__(parent)
         self.name = name
-        self.info = info = ToolDesign.field_info(name)
+        self.info = info = ToolDesign.field_info(name) if info is None else info
         layout = QGridLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setHorizontalSpacing(6)
@@ -148,7 +157,7 @@ class FieldEditor(QWidget):
         self.slider.setSingleStep(info.step)
         self.slider.setPageStep(info.step * 10)
         self.spin.setSingleStep(info.step)
-        self.spin.setSuffix(_UNIT_SUFFIX[info.unit])
+        self.spin.setSuffix(unit_suffix(info.unit))
         self.spin.setKeyboardTracking(False)
         self.spin.setMinimumWidth(92)
         self.spin.setAccelerated(True)

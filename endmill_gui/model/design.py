@@ -212,7 +212,7 @@ class ToolDesign:
             if ball and f.name == "corner_radius":
                 continue  # derived from D below
             info = f.metadata["info"]
-            _check_field(f.name, getattr(self, f.name), info)
+            check_field(f.name, getattr(self, f.name), info)
             value = getattr(self, f.name)
             if info.integer:  # 4.0 from a file or a spin box is the whole number 4
                 object.__setattr__(self, f.name, int(value))
@@ -408,28 +408,11 @@ class ToolDesign:
 
     @classmethod
     def from_json_text(cls, text: str) -> ToolDesign:
-        """Parse `to_json_text` output; raises `DesignError` on any defect.
+        """Parse `to_json_text` output (or any older version); raises `DesignError` on any defect.
 
-        A leading UTF-8 byte-order mark is accepted; a document nested too deeply for the
-        parser (e.g. ``[`` × 100000) or an integer too long to read is refused like any
-        other damaged file.
+        See `read_document`; other top-level members (e.g. cutting conditions) are ignored.
         """
-        try:
-            doc = json.loads(text.removeprefix("\ufeff"))
-        except RecursionError:
-            raise DesignError(
-                "the file is not a readable design file: it is nested too deeply"
-            ) from None
-        except json.JSONDecodeError as exc:
-            raise DesignError(
-                f"the file is not a readable design file: its text breaks off or is mistyped "
-                f"at line {exc.lineno}, column {exc.colno} ({exc.msg})"
-            ) from None
-        except ValueError as exc:  # an integer of over 4300 digits
-            raise DesignError(f"the file is not a readable design file: {exc}") from None
-        if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
-            raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
-        return cls.from_dict(upgrade(doc).get("design"))
+        return cls.from_dict(read_document(text).get("design"))
 
     def to_json(self, path: str | os.PathLike) -> Path:
         """Write the design to ``path`` atomically."""
@@ -438,11 +421,41 @@ class ToolDesign:
     @classmethod
     def from_json(cls, path: str | os.PathLike) -> ToolDesign:
         """Read a design file; a missing, unreadable or damaged file raises `DesignError`."""
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise DesignError(f"cannot read design file {os.fspath(path)!r}: {exc}") from None
-        return cls.from_json_text(text)
+        return cls.from_json_text(read_text(path))
+
+
+# --- design files ----------------------------------------------------------------------------
+def read_text(path: str | os.PathLike) -> str:
+    """The text of a design file; a missing or unreadable file raises `DesignError`."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DesignError(f"cannot read design file {os.fspath(path)!r}: {exc}") from None
+
+
+def read_document(text: str) -> dict[str, Any]:
+    """A design file's JSON document, brought to the current version (`migrations.upgrade`).
+
+    A leading UTF-8 byte-order mark is accepted; a document nested too deeply for the parser
+    (e.g. ``[`` × 100000) or an integer too long to read is refused like any other damaged
+    file, with a `DesignError`.
+    """
+    try:
+        doc = json.loads(text.removeprefix("\ufeff"))
+    except RecursionError:
+        raise DesignError(
+            "the file is not a readable design file: it is nested too deeply"
+        ) from None
+    except json.JSONDecodeError as exc:
+        raise DesignError(
+            f"the file is not a readable design file: its text breaks off or is mistyped "
+            f"at line {exc.lineno}, column {exc.colno} ({exc.msg})"
+        ) from None
+    except ValueError as exc:  # an integer of over 4300 digits
+        raise DesignError(f"the file is not a readable design file: {exc}") from None
+    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
+        raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
+    return upgrade(doc)
 
 
 # --- validation ----------------------------------------------------------------------------
@@ -450,7 +463,7 @@ def _describe(name: str, info: FieldInfo) -> str:
     return f"{name} ({info.symbol})" if info.symbol else name
 
 
-def _check_field(name: str, value: Any, info: FieldInfo) -> None:
+def check_field(name: str, value: Any, info: FieldInfo) -> None:
     """Type and range of one field; raises `DesignError` naming it."""
     what = _describe(name, info)
     if info.choices:

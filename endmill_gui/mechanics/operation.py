@@ -13,7 +13,7 @@ from typing import Any
 
 from ..model.design import FieldInfo, ToolDesign, check_field
 from ..model.errors import DesignError
-from ..model.fields import choice, num
+from ..model.fields import FieldTable, choice, num
 from . import materials
 from .errors import OperationError
 
@@ -22,7 +22,7 @@ _CUT, _TOOL = GROUPS
 
 
 @dataclass(frozen=True)
-class Operation:
+class Operation(FieldTable):
     """Cutting conditions of a side-milling cut (Altintas, *Manufacturing Automation*, ch. 2).
 
     The cut engages the flutes from the tool's tip up to ``axial_depth``; the tool is clamped
@@ -95,19 +95,6 @@ class Operation:
         if unknown:
             raise OperationError(f"unknown cutting condition(s): {', '.join(unknown)}", unknown)
         return dataclasses.replace(self, **changes)
-
-    @classmethod
-    def field_names(cls) -> tuple[str, ...]:
-        """Names of all fields, in panel order."""
-        return tuple(f.name for f in dataclasses.fields(cls))
-
-    @classmethod
-    def field_info(cls, name: str) -> FieldInfo:
-        """Metadata of one field."""
-        for f in dataclasses.fields(cls):
-            if f.name == name:
-                return f.metadata["info"]
-        raise KeyError(name)
 
     @classmethod
     def preset(cls, name: str) -> Operation:

@@ -25,6 +25,7 @@ from .fields import (
     GROUPS,
     SIZES,
     FieldInfo,
+    FieldTable,
     choice,
     control_distance,
     free_point,
@@ -55,7 +56,7 @@ class _Size:
 
 
 @dataclass(frozen=True)
-class ToolDesign:
+class ToolDesign(FieldTable):
     """One solid carbide end mill, fully described (thesis ch. 2-4).
 
     The inputs are what a tool designer gives: the cutting diameter D, the end type and the
@@ -338,29 +339,6 @@ class ToolDesign:
         """
         default = cls()
         return default.with_changes(**default.fields_for(**sizes))
-
-    @classmethod
-    def field_names(cls) -> tuple[str, ...]:
-        """Names of all design fields, in panel order."""
-        return tuple(f.name for f in dataclasses.fields(cls))
-
-    @classmethod
-    def field_info(cls, name: str) -> FieldInfo:
-        """Metadata of one field."""
-        for f in dataclasses.fields(cls):
-            if f.name == name:
-                return f.metadata["info"]
-        raise KeyError(name)
-
-    @classmethod
-    def numeric_field_names(cls) -> tuple[str, ...]:
-        """Names of the numeric fields (those one can sweep)."""
-        return tuple(n for n in cls.field_names() if cls.field_info(n).numeric)
-
-    @classmethod
-    def fields_in_group(cls, group: str) -> tuple[str, ...]:
-        """Names of the fields of one panel group, in order."""
-        return tuple(n for n in cls.field_names() if cls.field_info(n).group == group)
 
     # --- presets ---------------------------------------------------------------------------
     @classmethod

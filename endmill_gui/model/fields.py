@@ -100,6 +100,37 @@ class FieldInfo:
         return max(0, -math.floor(math.log10(self.step))) + 1
 
 
+class FieldTable:
+    """Class methods of a frozen dataclass whose fields carry a `FieldInfo` (``metadata["info"]``).
+
+    `ToolDesign` and the cutting conditions (`mechanics.Operation`) share them, so that the
+    panel, the undo texts and the files read either the same way.
+    """
+
+    @classmethod
+    def field_names(cls) -> tuple[str, ...]:
+        """Names of all fields, in panel order."""
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    def field_info(cls, name: str) -> FieldInfo:
+        """Metadata of one field."""
+        for f in dataclasses.fields(cls):
+            if f.name == name:
+                return f.metadata["info"]
+        raise KeyError(name)
+
+    @classmethod
+    def numeric_field_names(cls) -> tuple[str, ...]:
+        """Names of the numeric fields (those one can sweep)."""
+        return tuple(n for n in cls.field_names() if cls.field_info(n).numeric)
+
+    @classmethod
+    def fields_in_group(cls, group: str) -> tuple[str, ...]:
+        """Names of the fields of one panel group, in order."""
+        return tuple(n for n in cls.field_names() if cls.field_info(n).group == group)
+
+
 def num(default, label, symbol, unit, lo, hi, step, group, tooltip, *, auto=False, integer=False):
     """A numeric dataclass field with its `FieldInfo`."""
     info = FieldInfo(label, symbol, unit, lo, hi, step, group, tooltip, auto=auto, integer=integer)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Signal
-from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
 from ...model import ToolDesign
 from . import style
@@ -37,12 +37,7 @@ class CuttingVersus(QWidget):
         row = QHBoxLayout()
         row.setContentsMargins(6, 4, 6, 0)
         row.addWidget(QLabel("Sweep:"))
-        self.combo = QComboBox()
-        for name in ToolDesign.numeric_field_names():
-            info = ToolDesign.field_info(name)
-            symbol = f" {info.symbol}" if info.symbol else ""
-            self.combo.addItem(f"{info.label}{symbol}", name)
-        self.combo.setCurrentIndex(self.combo.findData(DEFAULT_FIELD))
+        self.combo = style.field_combo(ToolDesign.numeric_field_names(), DEFAULT_FIELD)
         self.combo.setToolTip("The design field whose values the cut is studied at")
         self.combo.currentIndexChanged.connect(lambda _i: self.fieldChosen.emit(self.field))
         row.addWidget(self.combo, 1)

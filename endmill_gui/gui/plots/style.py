@@ -9,7 +9,9 @@ from __future__ import annotations
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor, QFont
+from PySide6.QtWidgets import QComboBox
 
+from ...model import ToolDesign
 from ...model.fields import UNIT_TEXT
 
 BACKGROUND = "#ffffff"
@@ -138,3 +140,14 @@ class PlotFrame(pg.GraphicsLayoutWidget):
         if self.legend is not None:
             self.fit_legend()
         super().resizeEvent(event)
+
+
+def field_combo(names, selected: str) -> QComboBox:
+    """A combo box of design fields ``names``: label and thesis symbol shown, the name as data."""
+    combo = QComboBox()
+    for name in names:
+        info = ToolDesign.field_info(name)
+        symbol = f" {info.symbol}" if info.symbol else ""
+        combo.addItem(f"{info.label}{symbol}", name)
+    combo.setCurrentIndex(combo.findData(selected))
+    return combo

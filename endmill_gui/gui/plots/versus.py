@@ -16,7 +16,6 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, Signal
 from PySide6.QtWidgets import (
-    QComboBox,
     QDoubleSpinBox,
     QHBoxLayout,
     QLabel,
@@ -82,16 +81,11 @@ class VersusPlot(QWidget):
         row = QHBoxLayout()
         row.setContentsMargins(6, 4, 6, 0)
         row.addWidget(QLabel("Sweep:"))
-        self.combo = QComboBox()
-        for name in section_fields():
-            info = ToolDesign.field_info(name)
-            symbol = f" {info.symbol}" if info.symbol else ""
-            self.combo.addItem(f"{info.label}{symbol}", name)
+        self.combo = style.field_combo(section_fields(), "flutes")
         self.combo.setToolTip(
             "Fields that shape the reference section; the others (helix, neck, shank, spline"
             " settings…) leave it unchanged, so they are not offered"
         )
-        self.combo.setCurrentIndex(self.combo.findData("flutes"))
         self.combo.currentIndexChanged.connect(self._field_changed)
         row.addWidget(self.combo, 1)
         self.start, self.stop = QDoubleSpinBox(), QDoubleSpinBox()

@@ -3,8 +3,9 @@
 The Cutting dock's counterpart of the inertia versus plot: the same sweep values
 (`rebuild.default_range`, `rebuild.sweep`: the current value always among them), the cut of
 the dock's conditions, every number from `mechanics.study.versus`. Two plots share the x axis:
-the largest cutting force over a revolution and the largest tip deflection; the current value
-is marked in both, values where the design cannot be built leave a gap.
+the largest cutting force over a revolution and the largest tip deflection; a ring marks the
+current value in both (no legend: the titles say it all and the dock is short), values where
+the design cannot be built leave a gap.
 """
 
 from __future__ import annotations
@@ -58,8 +59,7 @@ class CuttingVersus(QWidget):
                 size=14, symbol="o", pen=pg.mkPen(style.COLORS["current"], width=2.5), brush=None
             )
             item.addItem(self.markers[key])
-            plot.add_legend(self.curves[key], "this tool and cut")
-            plot.add_legend(self.markers[key], "current design")
+            plot.setToolTip("The ring marks the current design; a gap, a value it cannot have")
             layout.addWidget(plot, 1)
         self.deflection.getPlotItem().setXLink(self.force.getPlotItem())
         self.points: list | None = None
@@ -84,7 +84,8 @@ class CuttingVersus(QWidget):
         }
         value = getattr(d, field)
         for key, plot in (("force", self.force), ("deflection", self.deflection)):
-            plot.set_labels(x_label, plot.getPlotItem().getAxis("left").labelText)
+            shared = x_label if plot is self.deflection else ""  # one x label for the pair
+            plot.set_labels(shared, plot.getPlotItem().getAxis("left").labelText)
             self.curves[key].setData(x, y[key], connect="finite")
             at = np.interp(value, x, y[key]) if value is not None and len(x) else math.nan
             shown = value is not None and np.isfinite(at)

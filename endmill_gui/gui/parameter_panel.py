@@ -387,7 +387,13 @@ class ParameterPanel(QScrollArea):
             self.derived[key].setText(text)
 
     def show_error(self, error: DesignError) -> None:
-        """Outline the fields that caused ``error`` in red (`DesignController.error_fields`)."""
+        """Outline the fields that caused ``error`` in red (`DesignController.error_fields`).
+
+        A collapsed group that holds one of them is opened, so that the outline can be seen.
+        """
         bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
             editor.set_error(str(error) if name in bad else None)
+        for group in {ToolDesign.field_info(name).group for name in bad & set(self.editors)}:
+            if not self.groups[group].isExpanded():
+                self.groups[group].expand(animate=False)

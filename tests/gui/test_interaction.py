@@ -214,7 +214,10 @@ def test_error_outline_marks_the_edited_fields_it_names(window, qtbot):
     fields = flute.control_point_fields(
         c.design, "P2", to_reference(w.frame.placement, (0.4, -0.7))
     )
+    group = w.panel.groups["Flute control points & weights"]
+    assert not group.isExpanded()  # collapsed by default
     c.set_fields(fields)
+    assert group.isExpanded(), "the outlined P2 field stayed hidden in its collapsed group"
     assert "core_ratio" in c.error.fields
     assert set(c.error_fields) == set(fields)
     assert "border" in w.panel.editors["p2_radius_ratio"].spin.styleSheet()

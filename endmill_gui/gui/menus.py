@@ -169,7 +169,7 @@ def _reset_focused(w: MainWindow) -> None:
         w.statusBar().showMessage("Click into a field's editor first, then Reset field", 5000)
         return
     target = w.controller.reset_target(name)
-    w.controller.reset_field(name)
+    w.panel.reset_field(name)
     w.statusBar().showMessage(f"{ToolDesign.field_info(name).label} reset to its {target}", 5000)
 
 

@@ -334,6 +334,15 @@ class ParameterPanel(QScrollArea):
             return
         self.controller.set_field(name, value)
 
+    def reset_field(self, name: str) -> bool:
+        """Edit ▸ Reset field: `DesignController.reset_field`, the end type in one step.
+
+        Going back to the default end type adjusts what has to follow, as choosing it does.
+        """
+        if name == "end_type" and self.controller.reset_target(name) == "default":
+            return self.choose_end_type(ToolDesign().end_type)
+        return self.controller.reset_field(name)
+
     def choose_end_type(self, end_type: str) -> bool:
         """Turn the design into ``end_type`` in one step and say what changed (`with_end_type`)."""
         try:

@@ -368,3 +368,24 @@ def test_a_failed_rebuild_is_reported_with_its_traceback(
     assert "broken" in frames  # where it was raised, not only the message
     assert w.frame is shown  # the views keep the last frame
     assert not w.busy.isVisible()
+
+
+def test_reset_field_on_the_end_type_goes_back_in_one_step(window, qtbot, settle):
+    from endmill_gui.model import ToolDesign
+    from endmill_gui.model.end_type import with_end_type
+
+    w = window
+    combo = w.panel.editors["end_type"].combo
+    _focus(w, qtbot, combo)
+    combo.setCurrentText("ball")  # the panel turns the tool into a ball in one step
+    assert w.controller.design.end_type == "ball"
+    settle(w)
+    edit = next(a.menu() for a in w.menuBar().actions() if a.text() == "&Edit")
+    edit.aboutToShow.emit()
+    reset = next(a for a in edit.actions() if a.text().startswith("Reset &field"))
+    _focus(w, qtbot, combo)
+    reset.trigger()
+    expected, _ = with_end_type(with_end_type(ToolDesign(), "ball")[0], "corner-radius")
+    assert w.controller.error is None, "going back to a corner radius was refused"
+    assert w.controller.design == expected
+    assert w.controller.design.end_type == ToolDesign().end_type

@@ -35,6 +35,19 @@ from .errors import DesignError
 
 REGION_NAMES = ("tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face")
 TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(len(REGION_NAMES))
+# Carbide grey body. Faces that cut or rub (rake face, land) are lighter and tinted, the flute
+# gullet darker, the tip face warm so that the end geometry stands out from the body. The
+# viewport, the glTF export and the STEP/IGES colours all use this table.
+REGION_COLORS = {
+    "tip": "#dccb9f",
+    "rake face": "#9fc0e2",
+    "flute": "#6e7680",
+    "clearance": "#a0a8b1",
+    "land": "#efe3c2",
+    "neck": "#8a929b",
+    "shank": "#b4bbc2",
+    "end face": "#c6cbd1",
+}
 
 
 @dataclass(frozen=True)

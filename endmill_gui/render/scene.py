@@ -34,18 +34,7 @@ from ..model import solid
 from ..model.design import ToolDesign
 from . import mesh
 
-# Carbide grey body. Faces that cut or rub (rake face, land) are lighter and tinted, the flute
-# gullet darker, the tip face warm so that the end geometry stands out from the body.
-REGION_COLORS = {
-    "tip": "#dccb9f",
-    "rake face": "#9fc0e2",
-    "flute": "#6e7680",
-    "clearance": "#a0a8b1",
-    "land": "#efe3c2",
-    "neck": "#8a929b",
-    "shank": "#b4bbc2",
-    "end face": "#c6cbd1",
-}
+REGION_COLORS = solid.REGION_COLORS  # one table for every representation
 EDGE_COLOR = "#ff8000"
 SECTION_COLOR = "#1f8fff"
 ENVELOPE_COLOR = "#6fb7ff"

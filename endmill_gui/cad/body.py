@@ -1,0 +1,199 @@
+"""The whole tool as one OpenCascade solid with named faces (B-rep for STEP and IGES).
+
+1. Faces: the B-spline patches of `faces` (fluted part exact in the profile direction, neck
+   and shank through the model's rings), a planar tip face bounded by the fluted faces'
+   lowest rows (a ball's faces close at the apex instead) and a planar end face on the
+   shank's top rows.
+2. Sewing into one shell, then one solid, oriented outward.
+3. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
+   degenerate edge at a ball's apex on one), positive volume.
+
+End cuts (issue 12: end teeth, gash) will be cut volumes applied to `ToolSolid.shape` with
+OCC booleans (`BRepAlgoAPI_Cut`); `ToolSolid.names` then follows the faces through the
+boolean's history (`Modified`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from OCP.BRep import BRep_Tool
+from OCP.BRepBuilderAPI import (
+    BRepBuilderAPI_MakeEdge,
+    BRepBuilderAPI_MakeFace,
+    BRepBuilderAPI_MakeSolid,
+    BRepBuilderAPI_MakeWire,
+    BRepBuilderAPI_Sewing,
+)
+from OCP.BRepCheck import BRepCheck_Analyzer
+from OCP.BRepGProp import BRepGProp
+from OCP.collections import (
+    IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
+)
+from OCP.GProp import GProp_GProps
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
+from OCP.TopExp import TopExp, TopExp_Explorer
+from OCP.TopoDS import TopoDS, TopoDS_Shape
+
+from ..model.design import ToolDesign
+from ..model.errors import DesignError
+from ..model.solid import END_FACE, REGION_NAMES, SHANK, TIP
+from . import faces, nurbs
+
+SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn (the neck joint is ~1e-7 off)
+_VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
+# Gauss rule is 0.8 % off on the rational flute faces)
+
+
+@dataclass(frozen=True)
+class ToolSolid:
+    """The tool's B-rep.
+
+    Attributes
+    ----------
+    shape : TopoDS_Solid
+        One closed solid, outward oriented, in mm.
+    faces : list of TopoDS_Face
+        Its faces.
+    regions : list of int
+        Region of each face (index into `solid.REGION_NAMES`).
+    names : list of str
+        Name of each face, e.g. ``"rake face 2"`` (region and tooth), ``"shank 1"``, ``"tip"``.
+    tolerance : float
+        Largest distance from the model's sections the faces were built for (mm).
+    """
+
+    shape: TopoDS_Shape
+    faces: list
+    regions: list[int]
+    names: list[str]
+    tolerance: float
+
+    @property
+    def volume(self) -> float:
+        """Volume (mm³) by OCC's `BRepGProp`."""
+        return volume(self.shape)
+
+
+def face_name(region: int, tooth: int) -> str:
+    """A face's name: its region, and its tooth (1..n) where it belongs to one."""
+    name = REGION_NAMES[region]
+    return f"{name} {tooth}" if tooth else name
+
+
+def _row_curve(patch: faces.Patch, row: int):
+    weights = None if patch.weights is None else patch.weights[:, row]
+    return nurbs.curve(patch.u, patch.poles[:, row], weights)
+
+
+def _planar_face(patches: list[faces.Patch], row: int):
+    """A planar face bounded by the iso-curves ``row`` (0 or -1) of ``patches``, in order."""
+    wire = BRepBuilderAPI_MakeWire()
+    for patch in patches:
+        wire.Add(BRepBuilderAPI_MakeEdge(_row_curve(patch, row)).Edge())
+    if not wire.IsDone():
+        raise RuntimeError("OpenCascade could not close the wire of a planar face")
+    maker = BRepBuilderAPI_MakeFace(wire.Wire(), True)
+    if not maker.IsDone():
+        raise RuntimeError("OpenCascade could not make a planar face")
+    return maker.Face()
+
+
+def shapes(shape, kind) -> list:
+    """The sub-shapes of ``shape`` of one `TopAbs_ShapeEnum` kind, in explorer order."""
+    out, explorer = [], TopExp_Explorer(shape, kind)
+    while explorer.More():
+        out.append(explorer.Current())
+        explorer.Next()
+    return out
+
+
+def volume(shape) -> float:
+    """Volume (mm³) of a shape by `BRepGProp`."""
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props, _VOLUME_EPS)
+    return props.Mass()
+
+
+def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> ToolSolid:
+    """The whole tool as one checked, named OCC solid (module docstring).
+
+    Parameters
+    ----------
+    d : ToolDesign
+    tolerance : float
+        Largest distance (mm) of the faces from the model's sections, 1e-5 .. 0.1.
+
+    Raises
+    ------
+    DesignError
+        For a tolerance out of range, or if OCC's checks fail (`check`).
+    """
+    if not (1e-5 <= tolerance <= 0.1):
+        raise DesignError(f"the CAD tolerance ({tolerance:g} mm) must be 1e-05 .. 0.1 mm", ())
+    # 1. faces
+    fluted, pieces = faces.fluted_patches(d, tolerance)
+    upper = faces.neck_and_shank_patches(d, pieces, tolerance)
+    built = [(nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.tooth) for p in fluted + upper]
+    if not d.is_ball:
+        built.append((_planar_face(fluted, 0), TIP, 0))
+    shank = [p for p in upper if p.region == SHANK]
+    built.append((_planar_face(shank, -1), END_FACE, 0))
+    # 2. sewing, solid
+    sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
+    for face, _, _ in built:
+        sewing.Add(face)
+    sewing.Perform()
+    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
+    if len(shells) != 1:
+        raise DesignError(f"OpenCascade sewed {len(shells)} shells, not one closed shell", ())
+    maker = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0]))
+    shape = maker.Solid()
+    if volume(shape) < 0:
+        shape.Reverse()
+    # 3. names follow the sewing
+    sewn, regions, names = [], [], []
+    for face, region, tooth in built:
+        sewn.append(TopoDS.Face(sewing.Modified(face)))
+        regions.append(region)
+        names.append(face_name(region, tooth))
+    result = ToolSolid(shape, sewn, regions, names, tolerance)
+    check(result.shape, expected_faces=len(built))
+    return result
+
+
+def edge_face_counts(shape) -> np.ndarray:
+    """Number of faces on each non-degenerate edge of ``shape`` (2 everywhere when closed)."""
+    edge_faces = EdgeFaceMap()
+    TopExp.MapShapesAndAncestors_s(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces)
+    counts = []
+    for i in range(1, edge_faces.Extent() + 1):
+        edge = TopoDS.Edge(edge_faces.FindKey(i))
+        if BRep_Tool.Degenerated_s(edge):
+            continue
+        counts.append(edge_faces.FindFromIndex(i).Size())
+    return np.array(counts, dtype=int)
+
+
+def check(shape, expected_faces: int | None = None) -> None:
+    """Raise `DesignError` unless ``shape`` is one valid closed solid (module docstring, 3)."""
+    problems = []
+    if not BRepCheck_Analyzer(shape).IsValid():
+        problems.append("BRepCheck finds it invalid")
+    solids = len(shapes(shape, TopAbs_SOLID))
+    if solids != 1:
+        problems.append(f"{solids} solids")
+    shells = len(shapes(shape, TopAbs_SHELL))
+    if shells != 1:
+        problems.append(f"{shells} shells")
+    counts = edge_face_counts(shape)
+    if (counts != 2).any():
+        problems.append(f"{int((counts != 2).sum())} edges not shared by two faces")
+    n_faces = len(shapes(shape, TopAbs_FACE))
+    if expected_faces is not None and n_faces != expected_faces:
+        problems.append(f"{n_faces} faces instead of {expected_faces}")
+    if volume(shape) <= 0:
+        problems.append("no positive volume")
+    if problems:
+        raise DesignError("the CAD solid is not sound: " + ", ".join(problems), ())

@@ -1,0 +1,164 @@
+"""STEP (AP214, mm) and IGES files of the tool solid, with face names and region colours.
+
+The solid goes into an XCAF document (`document`): one shape label named for the design,
+one sub-shape label per face with its name (`TDataStd_Name`) and its region's colour
+(`XCAFDoc_ColorTool`, `solid.REGION_COLORS`). STEP keeps the face names as the names of its
+``ADVANCED_FACE`` entities and the colours as styled items; IGES writes the solid as a
+manifold solid B-rep (type 186) with the colours. Files are written atomically
+(`files.atomic_write`): a failed export leaves no file and keeps an older one.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from OCP.collections import Sequence_TDF_Label
+from OCP.IFSelect import IFSelect_ReturnStatus
+from OCP.IGESCAFControl import IGESCAFControl_Writer
+from OCP.IGESControl import IGESControl_Controller
+from OCP.Interface import Interface_Static
+from OCP.Message import Message, Message_Gravity
+from OCP.Quantity import Quantity_Color, Quantity_TOC_sRGB
+from OCP.STEPCAFControl import (
+    STEPCAFControl_Controller,
+    STEPCAFControl_Reader,
+    STEPCAFControl_Writer,
+)
+from OCP.STEPControl import STEPControl_AsIs
+from OCP.TCollection import TCollection_ExtendedString
+from OCP.TDataStd import TDataStd_Name
+from OCP.TDF import TDF_Label
+from OCP.TDocStd import TDocStd_Document
+from OCP.TopAbs import TopAbs_FACE
+from OCP.XCAFDoc import XCAFDoc_ColorType, XCAFDoc_DocumentTool
+
+from ..model.errors import DesignError
+from ..model.files import atomic_write
+from ..model.solid import REGION_COLORS, REGION_NAMES
+from .body import ToolSolid, shapes
+
+_STATICS = {
+    "write.step.schema": "AP214IS",
+    "write.step.unit": "MM",
+    "write.iges.unit": "MM",
+}
+_INT_STATICS = {
+    "write.stepcaf.subshapes.name": 1,  # face names into ADVANCED_FACE names
+    "read.stepcaf.subshapes.name": 1,
+    "write.iges.brep.mode": 1,  # a solid B-rep (MSBO, type 186), not loose trimmed surfaces
+}
+_initialised = False
+
+
+def _initialise() -> None:
+    """Register the STEP/IGES parameters once and keep OCC's statistics off stdout."""
+    global _initialised
+    if _initialised:
+        return
+    STEPCAFControl_Controller.Init_s()
+    IGESControl_Controller.Init_s()
+    for key, value in _STATICS.items():
+        Interface_Static.SetCVal_s(key, value)
+    for key, value in _INT_STATICS.items():
+        Interface_Static.SetIVal_s(key, value)
+    printers = Message.DefaultMessenger_s().Printers()
+    for i in range(1, printers.Length() + 1):
+        printers.Value(i).SetTraceLevel(Message_Gravity.Message_Fail)
+    _initialised = True
+
+
+def _colour(hex_rgb: str) -> Quantity_Color:
+    r, g, b = (int(hex_rgb[i : i + 2], 16) / 255 for i in (1, 3, 5))
+    return Quantity_Color(r, g, b, Quantity_TOC_sRGB)
+
+
+def document(solid: ToolSolid, name: str = "end mill") -> TDocStd_Document:
+    """An XCAF document with the solid, its face names and region colours."""
+    _initialise()
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    shapes_tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    colours = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
+    label = shapes_tool.AddShape(solid.shape, False)
+    TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
+    for face, region, face_name in zip(solid.faces, solid.regions, solid.names, strict=True):
+        sub = shapes_tool.AddSubShape(label, face)
+        TDataStd_Name.Set_s(sub, TCollection_ExtendedString(face_name))
+        colour = _colour(REGION_COLORS[REGION_NAMES[region]])
+        colours.SetColor(sub, colour, XCAFDoc_ColorType.XCAFDoc_ColorSurf)
+    return doc
+
+
+def _check_suffix(path, suffixes: tuple[str, ...], kind: str) -> None:
+    if Path(path).suffix.lower() not in suffixes:
+        raise DesignError(f"a {kind} file must end in {' or '.join(suffixes)}, got {path!s}", ())
+
+
+def write_step(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
+    """Write the solid as STEP AP214 in mm with face names and colours, atomically."""
+    _check_suffix(path, (".step", ".stp"), "STEP")
+    doc = document(solid, name)
+
+    def write(tmp: Path) -> None:
+        writer = STEPCAFControl_Writer()
+        writer.SetColorMode(True)
+        writer.SetNameMode(True)
+        if not writer.Transfer(doc, STEPControl_AsIs):
+            raise DesignError("OpenCascade could not translate the solid to STEP", ())
+        if writer.Write(str(tmp)) != IFSelect_ReturnStatus.IFSelect_RetDone:
+            raise OSError(f"OpenCascade could not write {path!s}")
+
+    return atomic_write(path, write)
+
+
+def write_iges(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
+    """Write the solid as an IGES solid B-rep in mm with colours, atomically."""
+    _check_suffix(path, (".igs", ".iges"), "IGES")
+    doc = document(solid, name)
+
+    def write(tmp: Path) -> None:
+        writer = IGESCAFControl_Writer()
+        writer.SetColorMode(True)
+        writer.SetNameMode(True)
+        if not writer.Transfer(doc):
+            raise DesignError("OpenCascade could not translate the solid to IGES", ())
+        if not writer.Write(str(tmp)):
+            raise OSError(f"OpenCascade could not write {path!s}")
+
+    return atomic_write(path, write)
+
+
+def read_step(path: str | os.PathLike) -> tuple[object, list[str]]:
+    """The shape of a STEP file and the names of its faces (in `TopExp_Explorer` order).
+
+    Raises
+    ------
+    DesignError
+        If the file cannot be read or holds no shape.
+    """
+    _initialise()
+    reader = STEPCAFControl_Reader()
+    reader.SetNameMode(True)
+    reader.SetColorMode(True)
+    if reader.ReadFile(str(path)) != IFSelect_ReturnStatus.IFSelect_RetDone:
+        raise DesignError(f"cannot read the STEP file {path!s}", ())
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    if not reader.Transfer(doc):
+        raise DesignError(f"the STEP file {path!s} holds no shape OpenCascade can read", ())
+    shapes_tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    roots = Sequence_TDF_Label()
+    shapes_tool.GetFreeShapes(roots)
+    if roots.Length() != 1:
+        raise DesignError(f"the STEP file {path!s} holds {roots.Length()} shapes, not one", ())
+    label = roots.Value(1)
+    shape = shapes_tool.GetShape_s(label)
+    names = []
+    for face in shapes(shape, TopAbs_FACE):
+        sub = TDF_Label()
+        attribute = TDataStd_Name()
+        found = shapes_tool.FindSubShape(label, face, sub)
+        if found and sub.FindAttribute(TDataStd_Name.GetID_s(), attribute):
+            names.append(attribute.Get().ToExtString())
+        else:
+            names.append("")
+    return shape, names

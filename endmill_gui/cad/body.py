@@ -59,7 +59,7 @@ class ToolSolid:
     regions : list of int
         Region of each face (index into `solid.REGION_NAMES`).
     names : list of str
-        Name of each face, e.g. ``"rake face 2"`` (region and tooth), ``"shank 1"``, ``"tip"``.
+        Name of each face (`faces.Patch.name`, ``"tip"``, ``"end face"``), all different.
     tolerance : float
         Largest distance from the model's sections the faces were built for (mm).
     """
@@ -74,12 +74,6 @@ class ToolSolid:
     def volume(self) -> float:
         """Volume (mm³) by OCC's `BRepGProp`."""
         return volume(self.shape)
-
-
-def face_name(region: int, tooth: int) -> str:
-    """A face's name: its region, and its tooth (1..n) where it belongs to one."""
-    name = REGION_NAMES[region]
-    return f"{name} {tooth}" if tooth else name
 
 
 def _row_curve(patch: faces.Patch, row: int):
@@ -135,11 +129,11 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
     # 1. faces
     fluted, pieces = faces.fluted_patches(d, tolerance)
     upper = faces.neck_and_shank_patches(d, pieces, tolerance)
-    built = [(nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.tooth) for p in fluted + upper]
+    built = [(nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.name) for p in fluted + upper]
     if not d.is_ball:
-        built.append((_planar_face(fluted, 0), TIP, 0))
+        built.append((_planar_face(fluted, 0), TIP, REGION_NAMES[TIP]))
     shank = [p for p in upper if p.region == SHANK]
-    built.append((_planar_face(shank, -1), END_FACE, 0))
+    built.append((_planar_face(shank, -1), END_FACE, REGION_NAMES[END_FACE]))
     # 2. sewing, solid
     sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
     for face, _, _ in built:
@@ -154,10 +148,10 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
         shape.Reverse()
     # 3. names follow the sewing
     sewn, regions, names = [], [], []
-    for face, region, tooth in built:
+    for face, region, name in built:
         sewn.append(TopoDS.Face(sewing.Modified(face)))
         regions.append(region)
-        names.append(face_name(region, tooth))
+        names.append(name)
     result = ToolSolid(shape, sewn, regions, names, tolerance)
     check(result.shape, expected_faces=len(built))
     return result

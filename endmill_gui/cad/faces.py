@@ -29,7 +29,7 @@ import numpy as np
 
 from ..model import edges, envelope, flute, section
 from ..model.design import ToolDesign
-from ..model.solid import CLEARANCE, FLUTE, LAND, NECK, RAKE_FACE, SHANK
+from ..model.solid import CLEARANCE, FLUTE, LAND, NECK, RAKE_FACE, REGION_NAMES, SHANK
 from .nurbs import Spline, evaluate, interpolation, joined
 
 DEFAULT_TOLERANCE = 0.005  # mm: largest distance of the B-rep from the model's sections
@@ -51,8 +51,9 @@ class Patch:
         Rational weights (None: polynomial).
     region : int
         Index into `solid.REGION_NAMES`.
-    tooth : int
-        Tooth (gap) number 1..n, 0 for the faces that belong to no tooth.
+    name : str
+        Face name: region and tooth (1..n), e.g. ``"flute 2"``; neck and shank faces also
+        name the profile piece below them, e.g. ``"neck 2 (flute)"``.
     """
 
     u: Spline
@@ -60,18 +61,28 @@ class Patch:
     poles: np.ndarray
     weights: np.ndarray | None
     region: int
-    tooth: int
+    name: str
 
 
 @dataclass(frozen=True)
 class ProfilePiece:
-    """One piece of the section at the reference radius, in the tool frame (mm)."""
+    """One piece of the section at the reference radius, in the tool frame (mm).
+
+    ``joints`` are the piece's inner points where it is only tangent-continuous (the flute's
+    C, where its two Bézier pieces meet and the curvature jumps), (j, 2).
+    """
 
     spline: Spline
     poles: np.ndarray  # (k, 2)
     weights: np.ndarray | None
     region: int
     tooth: int
+    joints: np.ndarray
+
+    @property
+    def name(self) -> str:
+        """``"<region> <tooth>"``, e.g. ``"rake face 1"``."""
+        return f"{REGION_NAMES[self.region]} {self.tooth}"
 
 
 def profile_pieces(d: ToolDesign) -> list[ProfilePiece]:
@@ -102,7 +113,8 @@ def profile_pieces(d: ToolDesign) -> list[ProfilePiece]:
             turned = edges.turned(poles, k * spacing)
             if d.hand == "right":
                 turned = turned * np.array([1.0, -1.0])
-            pieces.append(ProfilePiece(spline, turned, weights, region, k + 1))
+            joints = turned[4:5] if region == FLUTE else turned[:0]  # C, the shared pole
+            pieces.append(ProfilePiece(spline, turned, weights, region, k + 1, joints))
     return pieces
 
 
@@ -161,21 +173,28 @@ def fluted_patches(d: ToolDesign, tol: float) -> tuple[list[Patch], list[Profile
         if piece.weights is not None:
             weights = np.repeat(piece.weights[:, None], len(z), axis=1)
         patches.append(
-            Patch(piece.spline, v, np.moveaxis(poles, 0, -1), weights, piece.region, piece.tooth)
+            Patch(piece.spline, v, np.moveaxis(poles, 0, -1), weights, piece.region, piece.name)
         )
     return patches, pieces
 
 
-def _runs(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[np.ndarray]:
-    """Polygon vertex indices of each profile piece (start and end vertex included)."""
+def _runs(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[list[np.ndarray]]:
+    """Polygon vertex indices of each profile piece, split at its joints (ends included)."""
     poly = flute.reference_polygon(d, tol)
     m = len(poly)
+
+    def vertex(q):
+        return int(np.argmin(np.linalg.norm(poly - q, axis=1)))
+
     runs = []
     for piece in pieces:
-        i0, i1 = (int(np.argmin(np.linalg.norm(poly - q, axis=1))) for q in piece.poles[[0, -1]])
+        i0, i1 = vertex(piece.poles[0]), vertex(piece.poles[-1])
         if (i1 - i0) % m > (i0 - i1) % m:
             i0, i1 = i1, i0
-        runs.append((i0 + np.arange((i1 - i0) % m + 1)) % m)
+        cuts = sorted((vertex(q) - i0) % m for q in piece.joints)
+        bounds = [0, *cuts, (i1 - i0) % m]
+        pairs = zip(bounds[:-1], bounds[1:], strict=True)
+        runs.append([(i0 + np.arange(a, b + 1)) % m for a, b in pairs])
     return runs
 
 
@@ -203,10 +222,15 @@ def neck_sweep(d: ToolDesign, ring_tol: float, tol: float) -> tuple[Spline, np.n
     return v, values
 
 
-def _ring_patch(u_params, values, v: Spline, region: int, tooth: int) -> Patch:
-    """Tensor-product interpolant of ring vertices (nu, nv, 3) already interpolated along v."""
-    u, poles = interpolation(u_params, values)
-    return Patch(u, v, poles, None, region, tooth)
+def _ring_patch(u_params, values, v: Spline, region: int, below: ProfilePiece) -> Patch:
+    """Tensor-product interpolant of ring vertices already interpolated along v.
+
+    ``u_params`` and ``values`` (nu_i, nv, 3) are lists, one per part between joints; the
+    parts are interpolated apart and joined (C0 in u, like the profile itself).
+    """
+    u, poles = joined([interpolation(x, y) for x, y in zip(u_params, values, strict=True)])
+    name = f"{REGION_NAMES[region]} {below.tooth} ({REGION_NAMES[below.region]})"
+    return Patch(u, v, poles, None, region, name)
 
 
 def neck_and_shank_patches(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[Patch]:
@@ -218,17 +242,16 @@ def neck_and_shank_patches(d: ToolDesign, pieces: list[ProfilePiece], tol: float
     shank_z = np.broadcast_to(np.array([[d.neck_end], [d.shank_end]])[..., None], (2, m, 1))
     shank = np.concatenate([shank_rings, shank_z], axis=-1)
     v_shank = Spline.bezier(1)
-    poly = flute.reference_polygon(d, ring_tol)
+    ends = section.rings(d, [d.flute_end, d.neck_end], ring_tol)
     patches = []
-    for piece, run in zip(pieces, _runs(d, pieces, ring_tol), strict=True):
-        pts = poly[run]
-        pts = np.vstack([pts[:-1], pts[-1:]])
-        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-        u_params = chord / chord[-1]
-        patches.append(
-            _ring_patch(u_params, np.swapaxes(neck_poles[:, run], 0, 1), v_neck, NECK, piece.tooth)
-        )
-        patches.append(
-            _ring_patch(u_params, np.swapaxes(shank[:, run], 0, 1), v_shank, SHANK, piece.tooth)
-        )
+    for piece, parts in zip(pieces, _runs(d, pieces, ring_tol), strict=True):
+        # chord-length parameters, averaged over the flute profile below and the circle above
+        run = np.concatenate([parts[0], *(p[1:] for p in parts[1:])])
+        chord = np.linalg.norm(np.diff(ends[:, run], axis=1), axis=-1)
+        chord = np.concatenate([[0.0], np.mean(np.cumsum(chord, 1) / chord.sum(1)[:, None], 0)])
+        sizes = np.cumsum([0] + [len(p) - 1 for p in parts])
+        u_params = [chord[a : b + 1] for a, b in zip(sizes[:-1], sizes[1:], strict=True)]
+        for region, rows, v in ((NECK, neck_poles, v_neck), (SHANK, shank, v_shank)):
+            values = [np.swapaxes(rows[:, p], 0, 1) for p in parts]
+            patches.append(_ring_patch(u_params, values, v, region, piece))
     return patches

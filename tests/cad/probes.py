@@ -1,48 +1,113 @@
-"""Independent probes of an OCC shape: its section by a plane z = const, sampled."""
+"""Independent probes for the CAD tests: OCC sections, ∫A dz, a seeded sweep of designs."""
 
 from __future__ import annotations
 
 import numpy as np
 from OCP.BRepAdaptor import BRepAdaptor_Curve
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Section
-from OCP.GCPnts import GCPnts_UniformAbscissa
+from OCP.GCPnts import GCPnts_AbscissaPoint
 from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
 from OCP.TopAbs import TopAbs_EDGE
 from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS
+from scipy.integrate import quad
+from scipy.spatial import cKDTree
+
+from endmill_gui.model import DesignError, ToolDesign, inertia
 
 
-def section_points(shape, z: float, spacing: float = 2e-3) -> np.ndarray:
-    """Points (N, 2) every ``spacing`` mm along the curves where the plane z cuts ``shape``."""
-    cut = BRepAlgoAPI_Section(shape, gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)))
+def section_curves(shape, z: float, spacing: float = 2e-3) -> list[np.ndarray]:
+    """Polylines (N_i, 2), points about ``spacing`` mm apart, of the edges where the plane z
+    cuts ``shape``."""
+    cut = BRepAlgoAPI_Section(shape, gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), False)
+    cut.Approximation(True)
     cut.Build()
     out = []
     explorer = TopExp_Explorer(cut.Shape(), TopAbs_EDGE)
     while explorer.More():
         curve = BRepAdaptor_Curve(TopoDS.Edge(explorer.Current()))
-        sampler = GCPnts_UniformAbscissa(curve, spacing)
-        for i in range(1, sampler.NbPoints() + 1):
-            p = curve.Value(sampler.Parameter(i))
-            out.append((p.X(), p.Y(), p.Z()))
+        count = max(2, int(GCPnts_AbscissaPoint.Length_s(curve) / spacing) + 1)
+        values = [
+            curve.Value(u)
+            for u in np.linspace(curve.FirstParameter(), curve.LastParameter(), count)
+        ]
+        pts = np.array([(p.X(), p.Y(), p.Z()) for p in values])
+        assert np.allclose(pts[:, 2], z, atol=1e-7)
+        out.append(pts[:, :2])
         explorer.Next()
-    pts = np.array(out).reshape(-1, 3)
-    return pts[:, :2]
+    return out
+
+
+def section_points(shape, z: float, spacing: float = 2e-3) -> np.ndarray:
+    """All points (N, 2) of `section_curves`."""
+    return np.vstack(section_curves(shape, z, spacing))
+
+
+def distance_to_segments(points: np.ndarray, a: np.ndarray, b: np.ndarray, near: int = 6):
+    """Distance (mm) of each point (N, 2) to the nearest of the segments a[i] → b[i].
+
+    Only the segments at the ``near`` nearest segment starts and ends of each point are
+    measured (a KD-tree finds them): exact where segments are short next to the curvature.
+    """
+    ends = np.vstack([a, b])
+    _, nearest = cKDTree(ends).query(points, k=min(near, len(ends)))
+    index = nearest % len(a)
+    sa, sb = a[index], b[index]
+    ab = sb - sa
+    p = points[:, None, :]
+    t = np.clip(((p - sa) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-300), 0.0, 1.0)
+    return np.linalg.norm(p - (sa + t[..., None] * ab), axis=-1).min(axis=1)
 
 
 def distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Distance (mm) of each point (N, 2) to the closed polygon (M, 2)."""
-    a = polygon
-    b = np.roll(polygon, -1, axis=0)
-    ab = b - a
-    out = np.empty(len(points))
-    for start in range(0, len(points), 2048):
-        p = points[start : start + 2048, None, :]
-        t = np.clip(((p - a) * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
-        out[start : start + 2048] = np.linalg.norm(p - (a + t[..., None] * ab), axis=-1).min(1)
-    return out
+    return distance_to_segments(points, polygon, np.roll(polygon, -1, axis=0))
+
+
+def distance_to_curves(points: np.ndarray, curves: list[np.ndarray]) -> np.ndarray:
+    """Distance (mm) of each point (N, 2) to the polylines of `section_curves`."""
+    a = np.vstack([c[:-1] for c in curves])
+    b = np.vstack([c[1:] for c in curves])
+    return distance_to_segments(points, a, b)
 
 
 def polygon_area(points: np.ndarray) -> float:
     """Shoelace area of a closed polygon (M, 2)."""
     x, y = points[:, 0], points[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def area_integral(d) -> float:
+    """∫A(z) dz (mm³) over the tool from the model's section areas (`inertia.along_z`)."""
+    zones = (d.tip_z, d.flute_end, d.neck_end, d.shank_end)
+    total = 0.0
+    for z0, z1 in zip(zones[:-1], zones[1:], strict=True):
+        total += quad(lambda z: float(inertia.along_z(d, [z]).area[0]), z0, z1, limit=200)[0]
+    return total
+
+
+def design_sweep(count: int, seed: int):
+    """Seeded random valid designs: presets of every end type with their stable fields varied."""
+    rng = np.random.default_rng(seed)
+    bases = ("default", "flat", "ball", "bull-nose", "tapered-ball", "thesis-table-2.1")
+    designs = []
+    while len(designs) < count:
+        base = ToolDesign.preset(bases[len(designs) % len(bases)])
+        changes = {
+            "flute_length": float(rng.uniform(0.5, 1.5)) * base.flute_length,
+            "helix_angle": float(rng.uniform(10.0, 45.0)),
+            "flutes": int(rng.integers(2, 7)),
+            "hand": str(rng.choice(["right", "left"])),
+            "core_contact_angle": float(rng.uniform(5.0, 20.0)),
+            "rake_angle": float(rng.uniform(-5.0, 15.0)),
+            "relief_angle": float(rng.uniform(5.0, 15.0)),
+            "clearance_angle": float(rng.uniform(20.0, 35.0)),
+            "shank_length": float(rng.uniform(5.0, 30.0)),
+        }
+        if base.edge_law == "constant-helix" and rng.random() < 0.3:
+            changes["edge_law"] = "constant-lead"
+        try:
+            designs.append(base.with_changes(**changes))
+        except DesignError:
+            continue
+    return designs

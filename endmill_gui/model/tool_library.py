@@ -1,0 +1,104 @@
+"""Tool-library data for CAM: ISO 13399 properties and a FreeCAD CAM tool bit (``.fctb``).
+
+Both come from the design's derived sizes (`ToolDesign` properties), in the tool frame: the
+tip of the corner at z = -R, the flutes end at L - Ls, the neck at its end, the shank's end
+face at the top. The end geometry (end teeth, gash, centre) is not modelled yet, so centre
+cutting (CCC) is reported as unknown.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import NamedTuple
+
+from .design import ToolDesign
+from .files import atomic_write_text
+
+
+class IsoProperty(NamedTuple):
+    """One ISO 13399 property: ``symbol``, ``meaning``, ``value`` (None: unknown), ``unit``."""
+
+    symbol: str
+    meaning: str
+    value: float | int | str | None
+    unit: str
+
+
+def iso13399(d: ToolDesign) -> list[IsoProperty]:
+    """The ISO 13399 properties of a solid end mill that the design determines (mm, deg).
+
+    DC is the nominal diameter 2·R_K, APMX the axial extent of the cutting edges from the tip
+    (L - Ls + R), LU the length from the tip to the end of the neck, LF = OAL the length from
+    the tip to the shank's end face, RE the corner radius (the ball radius of a ball end).
+    """
+    length = d.shank_end - d.tip_z
+    return [
+        IsoProperty("DC", "cutting diameter", d.diameter, "mm"),
+        IsoProperty("DCON", "connection (shank) diameter", 2.0 * d.shank_radius, "mm"),
+        IsoProperty("APMX", "maximum depth of cut (cutting edge length)", d.flute_end - d.tip_z, "mm"),
+        IsoProperty("LU", "usable length (tip to end of neck)", d.neck_end - d.tip_z, "mm"),
+        IsoProperty("LS", "shank length", d.shank_end - d.neck_end, "mm"),
+        IsoProperty("LF", "functional length", length, "mm"),
+        IsoProperty("OAL", "overall length", length, "mm"),
+        IsoProperty("RE", "corner radius", d.corner_radius, "mm"),
+        IsoProperty("NOF", "number of flutes", d.flutes, ""),
+        IsoProperty("FHA", "flute helix angle", d.helix_angle, "deg"),
+        IsoProperty("HAND", "hand of cut", "R" if d.hand == "right" else "L", ""),
+        IsoProperty("CCC", "centre cutting capability (end teeth not modelled yet)", None, ""),
+    ]  # fmt: skip
+
+
+def iso13399_dict(d: ToolDesign) -> dict[str, dict]:
+    """`iso13399` as plain JSON values: symbol → {meaning, value, unit}."""
+    return {p.symbol: {"meaning": p.meaning, "value": p.value, "unit": p.unit} for p in iso13399(d)}
+
+
+def fctb_shape(d: ToolDesign) -> tuple[str, str]:
+    """FreeCAD's tool shape file and shape type: ball end, flat end mill or bull nose."""
+    if d.is_ball:
+        return "ballend.fcstd", "Ballend"
+    if d.corner_radius == 0.0:
+        return "endmill.fcstd", "Endmill"
+    return "bullnose.fcstd", "Bullnose"
+
+
+def _mm(value: float) -> str:
+    return f"{value:.4f} mm"
+
+
+def fctb(d: ToolDesign, name: str) -> dict:
+    """A FreeCAD CAM tool bit (version 2) for the design, as a JSON-ready dict.
+
+    Parameters are FreeCAD's quantities in mm (strings like ``"12.0000 mm"``); a bull nose
+    carries CornerRadius and, for older FreeCAD releases, FlatRadius (the flat's radius Rs).
+    A tapered tool is written as its untapered shape at DC (FreeCAD's shapes have no taper).
+    """
+    iso = {p.symbol: p.value for p in iso13399(d)}
+    shape, shape_type = fctb_shape(d)
+    parameter = {
+        "CuttingEdgeHeight": _mm(iso["APMX"]),
+        "Diameter": _mm(iso["DC"]),
+        "Flutes": iso["NOF"],
+        "Length": _mm(iso["OAL"]),
+        "ShankDiameter": _mm(iso["DCON"]),
+    }
+    if shape_type == "Bullnose":
+        parameter["CornerRadius"] = _mm(iso["RE"])
+        parameter["FlatRadius"] = _mm(d.fillet_center_radius)
+    return {
+        "version": 2,
+        "name": name,
+        "shape": shape,
+        "shape-type": shape_type,
+        "parameter": dict(sorted(parameter.items())),
+        "attribute": {},
+    }
+
+
+def write_fctb(d: ToolDesign, path: str | os.PathLike, name: str | None = None) -> Path:
+    """Write `fctb` (named after the file unless ``name`` is given) atomically."""
+    path = Path(path)
+    text = json.dumps(fctb(d, name or path.stem), indent=2) + "\n"
+    return atomic_write_text(path, text)

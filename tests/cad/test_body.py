@@ -1,0 +1,171 @@
+"""The B-rep of the tool: one valid closed solid that agrees with the model's own sections."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+from OCP.BRep import BRep_Builder
+from OCP.BRepBuilderAPI import (
+    BRepBuilderAPI_MakeSolid,
+    BRepBuilderAPI_MakeVertex,
+    BRepBuilderAPI_Sewing,
+)
+from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+from OCP.gp import gp_Pnt
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_SHELL
+from OCP.TopoDS import TopoDS, TopoDS_Compound
+from probes import (
+    area_integral,
+    distance_to_curves,
+    distance_to_polygon,
+    section_curves,
+    section_points,
+)
+
+from endmill_gui.cad import body
+from endmill_gui.model import DesignError, ToolDesign, edges, section, solid
+from endmill_gui.model.solid import REGION_NAMES
+
+PRESETS = ToolDesign.preset_names()
+
+
+@functools.lru_cache(maxsize=8)
+def built(name: str) -> body.ToolSolid:
+    return body.tool_solid(ToolDesign.preset(name))
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_volume_matches_the_area_integral_and_the_mesh(name):
+    d = ToolDesign.preset(name)
+    brep = built(name)
+    reference = area_integral(d)
+    assert brep.volume == pytest.approx(reference, rel=1e-4)  # 0.1 % asked; 1e-5 reached
+    assert brep.volume == pytest.approx(solid.body_mesh(d, "full").volume, rel=1e-3)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_faces_per_region_and_tooth(name):
+    d = ToolDesign.preset(name)
+    brep = built(name)
+    n = d.flutes
+    counts = {r: brep.regions.count(i) for i, r in enumerate(REGION_NAMES)}
+    assert counts == {
+        "tip": 0 if d.is_ball else 1,
+        "rake face": n,
+        "flute": n,
+        "clearance": n,
+        "land": n,
+        "neck": 4 * n,
+        "shank": 4 * n,
+        "end face": 1,
+    }
+    assert len(set(brep.names)) == len(brep.names)
+    assert {f"rake face {k}" for k in range(1, n + 1)} <= set(brep.names)
+    assert "neck 1 (flute)" in brep.names
+
+
+def test_sewing_leaves_no_free_edge_and_ball_apex_is_degenerate():
+    brep = built("ball")
+    counts = body.edge_face_counts(brep.shape)
+    assert (counts == 2).all()
+    n_edges = len(body.shapes(brep.shape, TopAbs_EDGE))
+    assert n_edges > len(counts)  # the apex's degenerate edges are left out of the count
+
+
+def _distance(shape, point) -> float:
+    vertex = BRepBuilderAPI_MakeVertex(gp_Pnt(*point)).Vertex()
+    dist = BRepExtrema_DistShapeShape(vertex, shape)
+    return dist.Value()
+
+
+@pytest.mark.parametrize("name", ["default", "thesis-table-2.1", "ball"])
+def test_cutting_edges_are_brep_edges(name):
+    """Points of the exact cutting edge lie on the solid's edges, not merely on its faces."""
+    d = ToolDesign.preset(name)
+    brep = built(name)
+    compound = TopoDS_Compound()
+    builder = BRep_Builder()
+    builder.MakeCompound(compound)
+    for e in body.shapes(brep.shape, TopAbs_EDGE):
+        builder.Add(compound, e)
+    for edge in edges.cutting_edges(d, 7):
+        for point in edge[1:]:
+            assert _distance(compound, point) < 1e-4
+
+
+def _section_errors(d, shape, z) -> tuple[float, float]:
+    """(max distance of the B-rep's section from the model's, and of the model's from it)."""
+    fine = section.polygon_at(d, z, 1e-5)
+    curves = section_curves(shape, z, 2e-3)
+    pts = np.vstack(curves)
+    assert len(pts) > 100
+    to_model = distance_to_polygon(pts, fine).max()
+    from_model = distance_to_curves(fine, curves).max()
+    return float(to_model), float(from_model)
+
+
+def check_sections(d, shape, tol, rng) -> None:
+    heights = [
+        rng.uniform(d.tip_z + 0.05 * d.corner_radius + 1e-3, d.flute_end),
+        rng.uniform(d.flute_end, d.neck_end),
+        rng.uniform(d.tip_z + 1e-3, d.shank_end - 1e-3),
+    ]
+    for z in heights:
+        to_model, from_model = _section_errors(d, shape, z)
+        assert to_model < tol, f"z = {z:.4f}"
+        assert from_model < tol, f"z = {z:.4f}"
+
+
+@pytest.mark.parametrize("name", ["default", "tapered-ball", "bull-nose"])
+def test_sections_at_random_heights_lie_on_the_models(name):
+    d = ToolDesign.preset(name)
+    check_sections(d, built(name).shape, body.faces.DEFAULT_TOLERANCE, np.random.default_rng(3))
+
+
+def test_a_tighter_tolerance_is_met():
+    """2e-4 mm on the fluted part (against a 1e-5 mm polygon) and on the shank's circle."""
+    d = ToolDesign.preset("thesis-table-4.2")
+    tight = body.tool_solid(d, 2e-4)
+    for z in (d.tip_z + 0.3, 11.7):
+        to_model, _ = _section_errors(d, tight.shape, z)
+        assert to_model < 2e-4
+    shank = section_points(tight.shape, d.neck_end + 1.0)
+    assert np.abs(np.hypot(*shank.T) - d.shank_radius).max() < 2e-4
+
+
+def _shell(faces):
+    sewing = BRepBuilderAPI_Sewing(body.SEWING_TOLERANCE)
+    for f in faces:
+        sewing.Add(f)
+    sewing.Perform()
+    return sewing.SewedShape()
+
+
+def test_check_refuses_a_solid_from_an_open_shell():
+    brep = built("flat")
+    open_shell = _shell(brep.faces[1:])  # the first rake face left out
+    shell = TopoDS.Shell(body.shapes(open_shell, TopAbs_SHELL)[0])
+    leaky = BRepBuilderAPI_MakeSolid(shell).Solid()  # "succeeds"
+    with pytest.raises(DesignError, match="edges not shared by two faces"):
+        body.check(leaky)
+
+
+def test_check_refuses_two_solids_and_loose_faces():
+    flat, ball = built("flat"), built("ball")
+    both = TopoDS_Compound()
+    builder = BRep_Builder()
+    builder.MakeCompound(both)
+    builder.Add(both, flat.shape)
+    builder.Add(both, ball.shape)
+    with pytest.raises(DesignError, match="2 solids"):
+        body.check(both)
+    with pytest.raises(DesignError, match="faces instead of"):
+        body.check(flat.shape, expected_faces=len(flat.faces) + 1)
+
+
+@pytest.mark.parametrize("tol", [0.0, 1e-6, 0.5, float("nan")])
+def test_tolerance_out_of_range_is_a_design_error(tol):
+    with pytest.raises(DesignError, match="CAD tolerance"):
+        body.tool_solid(ToolDesign(), tol)

@@ -5,6 +5,8 @@ Examples::
     endmill report design.json --json
     endmill export --preset ball --mesh ball.stl --edges edges.json --inertia along_z.csv
     endmill screenshot design.json tool.png --view tip --size 800x600
+    endmill export design.json --step tool.step --fctb tool.fctb --tolerance 0.002
+    endmill report --preset ball --iso13399
 
 Bad input (unreadable or damaged file, invalid field) prints one line on stderr and exits
 with status 2; no output file is left behind.
@@ -22,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import edge_spline, edges, inertia, solid
+from .model import edge_spline, edges, inertia, solid, tool_library
 from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
 from .model.exports import write_inertia, write_versus
@@ -88,6 +90,7 @@ def report_data(d: ToolDesign) -> dict:
             "triangles": len(body.triangles),
             "volume": body.volume,
         },
+        "iso13399": {p.symbol: p.value for p in tool_library.iso13399(d)},
     }
 
 
@@ -104,10 +107,13 @@ REPORT_UNITS = {
     "rad": "rad",
     "deg": "°",
     "angle": "rad",
+    **{s: "°" if unit == "deg" else unit for s, (_, unit) in tool_library.ISO_SYMBOLS.items()},
 }  # fmt: skip
 
 
 def _with_unit(key: str, value: object) -> str:
+    if value is None:
+        return "unknown"
     text = f"{value:.6g}" if isinstance(value, float) else str(value)
     unit = REPORT_UNITS.get(key)
     return f"{text} {unit}" if unit else text
@@ -125,6 +131,9 @@ def _print_report(data: dict) -> None:
 
 
 def _report(args: argparse.Namespace) -> None:
+    if args.iso13399:
+        _report_iso13399(_load(args), args.json)
+        return
     data = report_data(_load(args))
     if args.json:
         print(json.dumps(data, indent=2))
@@ -132,24 +141,52 @@ def _report(args: argparse.Namespace) -> None:
         _print_report(data)
 
 
+def _report_iso13399(d: ToolDesign, as_json: bool) -> None:
+    """The ISO 13399 tool-library properties: symbol, value and meaning."""
+    properties = tool_library.iso13399(d)
+    if as_json:
+        print(json.dumps(tool_library.iso13399_dict(d), indent=2))
+        return
+    for p in properties:
+        print(f"  {p.symbol:<5} {_with_unit(p.symbol, p.value):<14} {p.meaning}")
+
+
 def _export(args: argparse.Namespace) -> None:
     d = _load(args)
-    if not any([args.mesh, args.edges, args.inertia, args.versus, args.design_out]):
+    outputs = [args.mesh, args.edges, args.inertia, args.versus, args.design_out]
+    if not any([*outputs, args.step, args.iges, args.fctb]):
         raise DesignError(
-            "nothing to export; give --mesh, --edges, --inertia, --versus or --design"
+            "nothing to export; give --mesh, --edges, --inertia, --versus, --design, "
+            "--step, --iges or --fctb"
         )
     # every argument is checked before the first file is written
     versus_values = _versus_values(d, args.field, args.values) if args.versus else None
-    from .render import export  # PyVista only when needed
-
+    if args.fctb and Path(args.fctb).suffix.lower() != ".fctb":
+        raise DesignError(f"a FreeCAD tool bit must end in .fctb, got {args.fctb!r}", ())
     jobs = [
-        (args.mesh, lambda: export.mesh(d, args.mesh, args.quality)),
-        (args.edges, lambda: export.edges(d, args.edges)),
+        (args.mesh, lambda: _render_export().mesh(d, args.mesh, args.quality)),
+        (args.edges, lambda: _render_export().edges(d, args.edges)),
         (args.inertia, lambda: write_inertia(d, args.inertia)),
         (args.versus, lambda: write_versus(d, args.versus, args.field, versus_values)),
         (args.design_out, lambda: d.to_json(args.design_out)),
+        (args.fctb, lambda: tool_library.write_fctb(d, args.fctb)),
     ]
+    if args.step or args.iges:
+        from .cad import body, exchange  # OpenCascade only when needed
+
+        exchange.check_suffixes(step=args.step, iges=args.iges)
+        cad = body.tool_solid(d, args.tolerance)
+        jobs += [
+            (args.step, lambda: exchange.write_step(cad, args.step)),
+            (args.iges, lambda: exchange.write_iges(cad, args.iges)),
+        ]
     _write_all([(path, write) for path, write in jobs if path])
+
+
+def _render_export():
+    from .render import export  # PyVista only when needed
+
+    return export
 
 
 def _write_all(jobs: list[tuple[str, Callable[[], object]]]) -> None:
@@ -193,6 +230,16 @@ def _around(value, info: FieldInfo) -> list[float]:
     if info.integer:
         values = np.unique(np.round(values))
     return [float(v) for v in values]
+
+
+def _tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"tolerance must be a number, got {text!r}") from None
+    if not 1e-5 <= value <= 0.1:
+        raise argparse.ArgumentTypeError(f"tolerance {text} must be 1e-05 .. 0.1 mm")
+    return value
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -255,6 +302,10 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("report", help="derived sizes, sections, inertia, edge spline")
     design_args(r)
     r.add_argument("--json", action="store_true", help="machine-readable output")
+    r.add_argument(
+        "--iso13399", action="store_true",
+        help="only the ISO 13399 tool-library properties (symbol, value, meaning)",
+    )  # fmt: skip
     r.set_defaults(run=_report)
 
     e = sub.add_parser("export", help="write meshes, edges, tables or the design")
@@ -267,6 +318,13 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--field", default="flutes", help="numeric field for --versus")
     e.add_argument("--values", help="comma-separated values for --versus")
     e.add_argument("--design", dest="design_out", help="the design as JSON")
+    e.add_argument("--step", help="B-rep solid as STEP AP214 (.step .stp), named faces")
+    e.add_argument("--iges", help="B-rep solid as IGES (.igs .iges)")
+    e.add_argument(
+        "--tolerance", type=_tolerance, default=0.005,
+        help="largest distance of the STEP/IGES faces from the model's sections, mm",
+    )  # fmt: skip
+    e.add_argument("--fctb", help="FreeCAD CAM tool bit (.fctb)")
     e.set_defaults(run=_export)
 
     s = sub.add_parser("screenshot", help="off-screen render to PNG")

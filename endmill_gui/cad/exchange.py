@@ -89,14 +89,26 @@ def document(solid: ToolSolid, name: str = "end mill") -> TDocStd_Document:
     return doc
 
 
+STEP_SUFFIXES = (".step", ".stp")
+IGES_SUFFIXES = (".igs", ".iges")
+
+
 def _check_suffix(path, suffixes: tuple[str, ...], kind: str) -> None:
     if Path(path).suffix.lower() not in suffixes:
-        raise DesignError(f"a {kind} file must end in {' or '.join(suffixes)}, got {path!s}", ())
+        raise DesignError(f"the {kind} file name must end in {' or '.join(suffixes)}, got {path!s}", ())
+
+
+def check_suffixes(step=None, iges=None) -> None:
+    """Raise `DesignError` for a STEP or IGES path (None: not given) with the wrong suffix."""
+    if step is not None:
+        _check_suffix(step, STEP_SUFFIXES, "STEP")
+    if iges is not None:
+        _check_suffix(iges, IGES_SUFFIXES, "IGES")
 
 
 def write_step(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
     """Write the solid as STEP AP214 in mm with face names and colours, atomically."""
-    _check_suffix(path, (".step", ".stp"), "STEP")
+    check_suffixes(step=path)
     doc = document(solid, name)
 
     def write(tmp: Path) -> None:
@@ -113,7 +125,7 @@ def write_step(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill"
 
 def write_iges(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
     """Write the solid as an IGES solid B-rep in mm with colours, atomically."""
-    _check_suffix(path, (".igs", ".iges"), "IGES")
+    check_suffixes(iges=path)
     doc = document(solid, name)
 
     def write(tmp: Path) -> None:

@@ -26,6 +26,23 @@ class IsoProperty(NamedTuple):
     unit: str
 
 
+# ISO 13399 symbol → (meaning, unit); `iso13399` gives the values in this order.
+ISO_SYMBOLS = {
+    "DC": ("cutting diameter", "mm"),
+    "DCON": ("connection (shank) diameter", "mm"),
+    "APMX": ("maximum depth of cut (cutting edge length)", "mm"),
+    "LU": ("usable length (tip to end of neck)", "mm"),
+    "LS": ("shank length", "mm"),
+    "LF": ("functional length", "mm"),
+    "OAL": ("overall length", "mm"),
+    "RE": ("corner radius", "mm"),
+    "NOF": ("number of flutes", ""),
+    "FHA": ("flute helix angle", "deg"),
+    "HAND": ("hand of cut (R or L)", ""),
+    "CCC": ("centre cutting capability (unknown: end teeth not modelled yet)", ""),
+}
+
+
 def iso13399(d: ToolDesign) -> list[IsoProperty]:
     """The ISO 13399 properties of a solid end mill that the design determines (mm, deg).
 
@@ -34,20 +51,21 @@ def iso13399(d: ToolDesign) -> list[IsoProperty]:
     the tip to the shank's end face, RE the corner radius (the ball radius of a ball end).
     """
     length = d.shank_end - d.tip_z
-    return [
-        IsoProperty("DC", "cutting diameter", d.diameter, "mm"),
-        IsoProperty("DCON", "connection (shank) diameter", 2.0 * d.shank_radius, "mm"),
-        IsoProperty("APMX", "maximum depth of cut (cutting edge length)", d.flute_end - d.tip_z, "mm"),
-        IsoProperty("LU", "usable length (tip to end of neck)", d.neck_end - d.tip_z, "mm"),
-        IsoProperty("LS", "shank length", d.shank_end - d.neck_end, "mm"),
-        IsoProperty("LF", "functional length", length, "mm"),
-        IsoProperty("OAL", "overall length", length, "mm"),
-        IsoProperty("RE", "corner radius", d.corner_radius, "mm"),
-        IsoProperty("NOF", "number of flutes", d.flutes, ""),
-        IsoProperty("FHA", "flute helix angle", d.helix_angle, "deg"),
-        IsoProperty("HAND", "hand of cut", "R" if d.hand == "right" else "L", ""),
-        IsoProperty("CCC", "centre cutting capability (end teeth not modelled yet)", None, ""),
-    ]  # fmt: skip
+    values = {
+        "DC": d.diameter,
+        "DCON": 2.0 * d.shank_radius,
+        "APMX": d.flute_end - d.tip_z,
+        "LU": d.neck_end - d.tip_z,
+        "LS": d.shank_end - d.neck_end,
+        "LF": length,
+        "OAL": length,
+        "RE": d.corner_radius,
+        "NOF": d.flutes,
+        "FHA": d.helix_angle,
+        "HAND": "R" if d.hand == "right" else "L",
+        "CCC": None,
+    }
+    return [IsoProperty(s, meaning, values[s], unit) for s, (meaning, unit) in ISO_SYMBOLS.items()]
 
 
 def iso13399_dict(d: ToolDesign) -> dict[str, dict]:

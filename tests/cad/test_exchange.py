@@ -103,7 +103,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize(("writer", "name"), [("write_step", "tool.igs"), ("write_iges", "a.step")])
 def test_wrong_suffix_is_refused(writer, name, tmp_path):
-    with pytest.raises(DesignError, match="must end in"):
+    with pytest.raises(DesignError, match="file name must end in"):
         getattr(exchange, writer)(_solid(ToolDesign.preset("flat")), tmp_path / name)
     assert os.listdir(tmp_path) == []
 

@@ -15,6 +15,8 @@ boolean's history (`Modified`).
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Generator
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,7 +72,7 @@ class ToolSolid:
     names: list[str]
     tolerance: float
 
-    @property
+    @functools.cached_property
     def volume(self) -> float:
         """Volume (mm³) by OCC's `BRepGProp`."""
         return volume(self.shape)
@@ -103,10 +105,13 @@ def shapes(shape, kind) -> list:
     return out
 
 
-def volume(shape) -> float:
-    """Volume (mm³) of a shape by `BRepGProp`."""
+def volume(shape, eps: float | None = _VOLUME_EPS) -> float:
+    """Volume (mm³) of a shape by `BRepGProp`, adaptive to ``eps`` (None: fixed Gauss rule)."""
     props = GProp_GProps()
-    BRepGProp.VolumeProperties_s(shape, props, _VOLUME_EPS)
+    if eps is None:
+        BRepGProp.VolumeProperties_s(shape, props)
+    else:
+        BRepGProp.VolumeProperties_s(shape, props, eps)
     return props.Mass()
 
 
@@ -124,17 +129,39 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
     DesignError
         For a tolerance out of range, or if OCC's checks fail (`check`).
     """
+    steps = build(d, tolerance)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
+
+
+def build(
+    d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE
+) -> Generator[tuple[float, str], None, ToolSolid]:
+    """`tool_solid` step by step: yields (fraction done, what comes next), returns the solid.
+
+    A caller that stops iterating (a cancelled export) leaves nothing behind.
+    """
     if not (1e-5 <= tolerance <= 0.1):
         raise DesignError(f"the CAD tolerance ({tolerance:g} mm) must be 1e-05 .. 0.1 mm", ())
     # 1. faces
+    yield 0.0, "Fitting the faces"
     fluted, pieces = faces.fluted_patches(d, tolerance)
     upper = faces.neck_and_shank_patches(d, pieces, tolerance)
-    built = [(nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.name) for p in fluted + upper]
+    patches = fluted + upper
+    built = []
+    for i, p in enumerate(patches):
+        if i % d.flutes == 0:
+            yield 0.1 + 0.3 * i / len(patches), f"Making face {i + 1} of {len(patches)}"
+        built.append((nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.name))
     if not d.is_ball:
         built.append((_planar_face(fluted, 0), TIP, REGION_NAMES[TIP]))
     shank = [p for p in upper if p.region == SHANK]
     built.append((_planar_face(shank, -1), END_FACE, REGION_NAMES[END_FACE]))
     # 2. sewing, solid
+    yield 0.4, f"Sewing {len(built)} faces"
     sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
     for face, _, _ in built:
         sewing.Add(face)
@@ -142,9 +169,8 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
     shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
     if len(shells) != 1:
         raise DesignError(f"OpenCascade sewed {len(shells)} shells, not one closed shell", ())
-    maker = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0]))
-    shape = maker.Solid()
-    if volume(shape) < 0:
+    shape = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
+    if volume(shape, eps=None) < 0:
         shape.Reverse()
     # 3. names follow the sewing
     sewn, regions, names = [], [], []
@@ -152,6 +178,7 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
         sewn.append(TopoDS.Face(sewing.Modified(face)))
         regions.append(region)
         names.append(name)
+    yield 0.6, "Checking the solid"
     result = ToolSolid(shape, sewn, regions, names, tolerance)
     check(result.shape, expected_faces=len(built))
     return result

@@ -95,7 +95,9 @@ IGES_SUFFIXES = (".igs", ".iges")
 
 def _check_suffix(path, suffixes: tuple[str, ...], kind: str) -> None:
     if Path(path).suffix.lower() not in suffixes:
-        raise DesignError(f"the {kind} file name must end in {' or '.join(suffixes)}, got {path!s}", ())
+        raise DesignError(
+            f"the {kind} file name must end in {' or '.join(suffixes)}, got {path!s}", ()
+        )
 
 
 def check_suffixes(step=None, iges=None) -> None:

@@ -176,3 +176,20 @@ def read_step(path: str | os.PathLike) -> tuple[object, list[str]]:
         else:
             names.append("")
     return shape, names
+
+
+def file_kind(path: str | os.PathLike) -> str:
+    """``"step"`` or ``"iges"`` by the file's suffix; `DesignError` for any other."""
+    suffix = Path(path).suffix.lower()
+    if suffix in STEP_SUFFIXES:
+        return "step"
+    if suffix in IGES_SUFFIXES:
+        return "iges"
+    ends = ", ".join(STEP_SUFFIXES + IGES_SUFFIXES)
+    raise DesignError(f"a CAD solid file name must end in {ends}, got {path!s}", ())
+
+
+def write(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
+    """`write_step` or `write_iges`, chosen by the file's suffix (`file_kind`)."""
+    writer = write_step if file_kind(path) == "step" else write_iges
+    return writer(solid, path, name)

@@ -11,7 +11,7 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QMenu
 
 from ..model import ToolDesign
-from . import dialogs, export, files
+from . import cad_export, dialogs, export, files
 from .viewport import CAMERA_PRESETS
 
 if TYPE_CHECKING:
@@ -121,6 +121,7 @@ def build_menus(w: MainWindow) -> WindowActions:
     _action(m, "&Mesh…", lambda: export.mesh_dialog(w), "Ctrl+Shift+M")
     _action(m, "Cutting &edges…", lambda: export.edges_dialog(w), "Ctrl+Shift+E")
     _action(m, "&Plots…", lambda: export.plots_dialog(w), "Ctrl+Shift+P")
+    _action(m, "CAD &solid…", lambda: cad_export.cad_solid_dialog(w), None, "STEP or IGES B-rep")
 
     m = bar.addMenu("&Help")
     _action(m, "&Parameter reference", w.parameter_reference, "F1")

@@ -1,0 +1,77 @@
+"""Export ▸ CAD solid… on the real window: worker thread, progress, cancel, the file read back."""
+
+import os
+
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QFileDialog, QPushButton
+
+from endmill_gui.cad import body, exchange
+from endmill_gui.gui import cad_export
+from endmill_gui.model import ToolDesign
+
+pytestmark = pytest.mark.gui
+
+
+def _trigger(w, monkeypatch, path):
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(path), ""))
+    started = []
+    real = cad_export.CadExport
+    monkeypatch.setattr(cad_export, "CadExport", lambda *a: started.append(real(*a)) or started[-1])
+    menu = next(a.menu() for a in w.menuBar().actions() if a.text() == "E&xport")
+    action = next(a for a in menu.actions() if a.text() == "CAD &solid…")
+    action.trigger()
+    assert len(started) == 1
+    return started[0]
+
+
+def test_cad_solid_export_runs_on_a_worker_while_the_window_edits(window, qtbot, tmp_path,
+                                                                  monkeypatch):  # fmt: skip
+    w = window
+    path = tmp_path / "tool.step"
+    snapshot = w.controller.design
+    job = _trigger(w, monkeypatch, path)
+    assert job.dialog.isVisible()
+    assert job.dialog.windowModality() == Qt.WindowModality.NonModal
+    # the window stays live: a typed value changes the design while the solid is built
+    spin = w.panel.editors["flutes"].spin
+    spin.setFocus()
+    qtbot.keyClick(spin, Qt.Key.Key_Up)
+    assert w.controller.design.flutes == snapshot.flutes + 1
+    assert job.worker.is_running  # the edit came while the export was still running
+    seen = []
+    job.worker.yielded.connect(lambda step: seen.append(step[0]))
+    qtbot.waitUntil(lambda: job.result is not None, timeout=60000)
+    assert job.result == "saved"
+    assert seen == sorted(seen)
+    assert seen[-1] >= 0.9
+    assert str(path) in w.statusBar().currentMessage()
+    shape, names = exchange.read_step(path)
+    body.check(shape)
+    # the file holds the design as it was when the export started (4 flutes), not the edit
+    assert names.count("rake face 1") == 1
+    assert sum(n.startswith("rake face") for n in names) == snapshot.flutes
+    assert body.volume(shape) == pytest.approx(body.tool_solid(snapshot).volume, rel=1e-6)
+    qtbot.waitUntil(lambda: job not in cad_export._RUNNING)
+
+
+def test_cancel_stops_the_export_and_writes_nothing(window, qtbot, tmp_path, monkeypatch):
+    w = window
+    job = _trigger(w, monkeypatch, tmp_path / "tool.igs")
+    button = job.dialog.findChild(QPushButton)
+    assert button.text() == "Cancel"
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: job.result is not None, timeout=60000)
+    assert job.result == "cancelled"
+    assert os.listdir(tmp_path) == []
+    assert "cancelled" in w.statusBar().currentMessage()
+
+
+def test_a_bad_suffix_is_reported_and_writes_nothing(window, qtbot, tmp_path, monkeypatch):
+    w = window
+    job = _trigger(w, monkeypatch, tmp_path / "tool.stl")
+    qtbot.waitUntil(lambda: job.result is not None, timeout=20000)
+    assert job.result == "failed"
+    assert "must end in" in w.statusBar().currentMessage()
+    assert os.listdir(tmp_path) == []
+    assert ToolDesign() == w.controller.design

@@ -71,13 +71,15 @@ def test_step_file_is_ap214_in_mm_with_colours(tmp_path):
     assert "AUTOMOTIVE_DESIGN" in text  # AP214
     assert "SI_UNIT(.MILLI.,.METRE.)" in text
     assert text.count("ADVANCED_FACE('rake face") == ToolDesign().flutes
-    rake = tuple(int(solid.REGION_COLORS["rake face"][i : i + 2], 16) / 255 for i in (1, 3, 5))
     colours = {
-        tuple(round(float(v), 3) for v in line.split("(")[-1].rstrip(");").split(",")[-3:])
-        for line in text.splitlines()
-        if "COLOUR_RGB" in line
+        tuple(round(float(v), 4) for v in line.split(",")[-3:])
+        for line in (t.rstrip(");") for t in text.splitlines() if "COLOUR_RGB" in t)
     }
-    assert tuple(round(c, 3) for c in rake) in colours or len(colours) == len(REGION_NAMES) - 1
+    expected = {
+        tuple(round(int(solid.REGION_COLORS[r][i : i + 2], 16) / 255, 4) for i in (1, 3, 5))
+        for r in REGION_NAMES
+    }
+    assert colours == expected  # every region of the default design, in the viewport's colours
 
 
 def test_iges_reads_back_as_one_solid(tmp_path):
@@ -113,3 +115,15 @@ def test_reading_a_file_that_is_no_step_is_a_design_error(tmp_path):
     bad.write_text("ISO-10303-21;\nnonsense\n")
     with pytest.raises(DesignError, match="STEP file"):
         exchange.read_step(bad)
+
+
+def test_a_step_file_without_face_names_reads_with_empty_names(tmp_path):
+    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+
+    brep = _solid(ToolDesign.preset("flat"))
+    writer = STEPControl_Writer()
+    writer.Transfer(brep.shape, STEPControl_AsIs)
+    writer.Write(str(tmp_path / "plain.step"))
+    shape, names = exchange.read_step(tmp_path / "plain.step")
+    assert names == [""] * len(brep.faces)
+    assert body.volume(shape) == pytest.approx(brep.volume, rel=1e-6)

@@ -34,9 +34,7 @@ def test_cad_solid_export_runs_on_a_worker_while_the_window_edits(window, qtbot,
     assert job.dialog.isVisible()
     assert job.dialog.windowModality() == Qt.WindowModality.NonModal
     # the window stays live: a typed value changes the design while the solid is built
-    spin = w.panel.editors["flutes"].spin
-    spin.setFocus()
-    qtbot.keyClick(spin, Qt.Key.Key_Up)
+    w.panel.editors["flutes"].spin.stepUp()  # as its up arrow does
     assert w.controller.design.flutes == snapshot.flutes + 1
     assert job.worker.is_running  # the edit came while the export was still running
     seen = []

@@ -171,7 +171,8 @@ def read_step(path: str | os.PathLike) -> tuple[object, list[str]]:
         sub = TDF_Label()
         attribute = TDataStd_Name()
         found = shapes_tool.FindSubShape(label, face, sub)
-        if found and sub.FindAttribute(TDataStd_Name.GetID_s(), attribute):
+        has_name = found and sub.IsAttribute(TDataStd_Name.GetID_s())  # FindAttribute crashes
+        if has_name and sub.FindAttribute(TDataStd_Name.GetID_s(), attribute):  # if it has none
             names.append(attribute.Get().ToExtString())
         else:
             names.append("")

@@ -117,13 +117,16 @@ def test_reading_a_file_that_is_no_step_is_a_design_error(tmp_path):
         exchange.read_step(bad)
 
 
-def test_a_step_file_without_face_names_reads_with_empty_names(tmp_path):
-    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+def test_a_step_file_with_coloured_but_unnamed_faces_reads_with_empty_names(tmp_path):
+    from OCP.Interface import Interface_Static
 
     brep = _solid(ToolDesign.preset("flat"))
-    writer = STEPControl_Writer()
-    writer.Transfer(brep.shape, STEPControl_AsIs)
-    writer.Write(str(tmp_path / "plain.step"))
-    shape, names = exchange.read_step(tmp_path / "plain.step")
+    exchange.document(brep)  # registers the parameters
+    Interface_Static.SetIVal_s("write.stepcaf.subshapes.name", 0)
+    try:
+        path = exchange.write_step(brep, tmp_path / "unnamed.step")
+    finally:
+        Interface_Static.SetIVal_s("write.stepcaf.subshapes.name", 1)
+    shape, names = exchange.read_step(path)  # the faces have colour labels, but no names
     assert names == [""] * len(brep.faces)
     assert body.volume(shape) == pytest.approx(brep.volume, rel=1e-6)

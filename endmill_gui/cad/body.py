@@ -8,9 +8,9 @@
 3. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
    degenerate edge at a ball's apex on one), positive volume.
 
-End cuts (issue 12: end teeth, gash) will be cut volumes applied to `ToolSolid.shape` with
-OCC booleans (`BRepAlgoAPI_Cut`); `ToolSolid.names` then follows the faces through the
-boolean's history (`Modified`).
+End cuts (issue 12: end teeth, gash) are cut volumes applied with OCC booleans: `cut`
+removes a volume from the solid, and the face names follow the boolean's history (trimmed
+faces keep theirs, the faces the volume leaves get its region's name).
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from OCP.BRep import BRep_Tool
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
 from OCP.BRepBuilderAPI import (
     BRepBuilderAPI_MakeEdge,
     BRepBuilderAPI_MakeFace,
@@ -182,6 +183,43 @@ def build(
     result = ToolSolid(shape, sewn, regions, names, tolerance)
     check(result.shape, expected_faces=len(built))
     return result
+
+
+def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
+    """The solid with ``volume_shape`` (a closed OCC solid, mm) cut away, checked and named.
+
+    Faces the cut trims keep their names (split ones get ``.1``, ``.2``, ...), faces it
+    removes are dropped, and the faces it leaves on the tool are named after ``region`` (an
+    index into `solid.REGION_NAMES`), numbered when there are several.
+
+    Raises
+    ------
+    DesignError
+        If OCC's boolean fails or its result is not one sound solid (`check`).
+    """
+    op = BRepAlgoAPI_Cut(solid.shape, volume_shape)
+    if not op.IsDone():
+        raise DesignError("OpenCascade could not cut the volume from the solid", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
+    shape = solids[0]
+    kept, regions, names = [], [], []
+    for face, face_region, name in zip(solid.faces, solid.regions, solid.names, strict=True):
+        if op.IsDeleted(face):
+            continue
+        pieces = list(op.Modified(face)) or [face]
+        for k, piece in enumerate(pieces, start=1):
+            kept.append(TopoDS.Face(piece))
+            regions.append(face_region)
+            names.append(name if len(pieces) == 1 else f"{name}.{k}")
+    new = [f for f in shapes(shape, TopAbs_FACE) if not any(f.IsSame(k) for k in kept)]
+    for k, face in enumerate(new, start=1):
+        kept.append(TopoDS.Face(face))
+        regions.append(region)
+        names.append(REGION_NAMES[region] if len(new) == 1 else f"{REGION_NAMES[region]} {k}")
+    check(shape, expected_faces=len(kept))
+    return ToolSolid(shape, kept, regions, names, solid.tolerance)
 
 
 def edge_face_counts(shape) -> np.ndarray:

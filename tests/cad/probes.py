@@ -77,12 +77,14 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
-def area_integral(d) -> float:
-    """∫A(z) dz (mm³) over the tool from the model's section areas (`inertia.along_z`)."""
-    zones = (d.tip_z, d.flute_end, d.neck_end, d.shank_end)
+def area_integral(d, z0=None, z1=None) -> float:
+    """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default."""
+    z0 = d.tip_z if z0 is None else z0
+    z1 = d.shank_end if z1 is None else z1
+    zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
     total = 0.0
-    for z0, z1 in zip(zones[:-1], zones[1:], strict=True):
-        total += quad(lambda z: float(inertia.along_z(d, [z]).area[0]), z0, z1, limit=200)[0]
+    for lo, hi in zip(zones[:-1], zones[1:], strict=True):
+        total += quad(lambda z: float(inertia.along_z(d, [z]).area[0]), lo, hi, limit=200)[0]
     return total
 
 

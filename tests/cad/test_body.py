@@ -169,3 +169,42 @@ def test_check_refuses_two_solids_and_loose_faces():
 def test_tolerance_out_of_range_is_a_design_error(tol):
     with pytest.raises(DesignError, match="CAD tolerance"):
         body.tool_solid(ToolDesign(), tol)
+
+
+def _box(x0, y0, z0, x1, y1, z1):
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox
+
+    return BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, z0), gp_Pnt(x1, y1, z1)).Shape()
+
+
+def test_a_cut_volume_trims_the_solid_and_names_follow():
+    """An end cut as OCC boolean: 5 mm off the shank's end; πr²·5 less, names kept."""
+    d = ToolDesign()
+    brep = built("default")
+    top = d.shank_end - 5.0
+    trimmed = body.cut(
+        brep, _box(-20, -20, top, 20, 20, d.shank_end + 1), REGION_NAMES.index("end face")
+    )
+    removed = np.pi * d.shank_radius**2 * 5.0
+    assert trimmed.volume == pytest.approx(brep.volume - removed, rel=1e-7)
+    assert trimmed.names.count("end face") == 1
+    assert sorted(n for n in trimmed.names if n.startswith("shank")) == sorted(
+        n for n in brep.names if n.startswith("shank")
+    )
+    end = trimmed.faces[trimmed.names.index("end face")]
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.Add_s(end, box)
+    assert box.CornerMin().Z() == pytest.approx(top, abs=1e-5)  # the new face, not the old one
+
+
+def test_a_cut_through_the_ball_apex_leaves_one_named_flat():
+    d = ToolDesign.preset("ball")
+    brep = built("ball")
+    flat = d.tip_z + 0.5
+    cut = body.cut(brep, _box(-20, -20, d.tip_z - 1, 20, 20, flat), REGION_NAMES.index("tip"))
+    assert cut.names.count("tip") == 1
+    cap = area_integral(d, d.tip_z, flat)
+    assert cut.volume == pytest.approx(brep.volume - cap, rel=1e-6)  # 0.15 % of the cap

@@ -110,33 +110,27 @@ def check_suffixes(step=None, iges=None) -> None:
 
 def write_step(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
     """Write the solid as STEP AP214 in mm with face names and colours, atomically."""
-    check_suffixes(step=path)
-    doc = document(solid, name)
-
-    def write(tmp: Path) -> None:
-        writer = STEPCAFControl_Writer()
-        writer.SetColorMode(True)
-        writer.SetNameMode(True)
-        if not writer.Transfer(doc, STEPControl_AsIs):
-            raise DesignError("OpenCascade could not translate the solid to STEP", ())
-        if writer.Write(str(tmp)) != IFSelect_ReturnStatus.IFSelect_RetDone:
-            raise OSError(f"OpenCascade could not write {path!s}")
-
-    return atomic_write(path, write)
+    return _write(solid, path, name, "step")
 
 
 def write_iges(solid: ToolSolid, path: str | os.PathLike, name: str = "end mill") -> Path:
     """Write the solid as an IGES solid B-rep in mm with colours, atomically."""
-    check_suffixes(iges=path)
+    return _write(solid, path, name, "iges")
+
+
+def _write(solid: ToolSolid, path, name: str, kind: str) -> Path:
+    """Write through the XCAF writer of ``kind`` ("step" or "iges") into a temporary file."""
+    check_suffixes(**{kind: path})
     doc = document(solid, name)
 
     def write(tmp: Path) -> None:
-        writer = IGESCAFControl_Writer()
+        writer = STEPCAFControl_Writer() if kind == "step" else IGESCAFControl_Writer()
+        args = (doc, STEPControl_AsIs) if kind == "step" else (doc,)
         writer.SetColorMode(True)
         writer.SetNameMode(True)
-        if not writer.Transfer(doc):
-            raise DesignError("OpenCascade could not translate the solid to IGES", ())
-        if not writer.Write(str(tmp)):
+        if not writer.Transfer(*args):
+            raise DesignError(f"OpenCascade could not translate the solid to {kind.upper()}", ())
+        if writer.Write(str(tmp)) not in (True, IFSelect_ReturnStatus.IFSelect_RetDone):
             raise OSError(f"OpenCascade could not write {path!s}")
 
     return atomic_write(path, write)

@@ -36,7 +36,7 @@ def test_cad_solid_export_runs_on_a_worker_while_the_window_edits(window, qtbot,
     # the window stays live: a typed value changes the design while the solid is built
     w.panel.editors["flutes"].spin.stepUp()  # as its up arrow does
     assert w.controller.design.flutes == snapshot.flutes + 1
-    assert job.worker.is_running  # the edit came while the export was still running
+    assert not path.exists()  # the menu returned at once; the edit came during the export
     seen = []
     job.worker.yielded.connect(lambda step: seen.append(step[0]))
     qtbot.waitUntil(lambda: job.result is not None, timeout=60000)

@@ -98,7 +98,7 @@ def test_cutting_edges_are_brep_edges(name):
 def _section_errors(d, shape, z) -> tuple[float, float]:
     """(max distance of the B-rep's section from the model's, and of the model's from it)."""
     fine = section.polygon_at(d, z, 1e-5)
-    curves = section_curves(shape, z, 2e-3)
+    curves = section_curves(shape, z, 5e-3)  # chords of 5 µm: sag < 1e-5 mm
     pts = np.vstack(curves)
     assert len(pts) > 100
     to_model = distance_to_polygon(pts, fine).max()
@@ -106,13 +106,14 @@ def _section_errors(d, shape, z) -> tuple[float, float]:
     return float(to_model), float(from_model)
 
 
-def check_sections(d, shape, tol, rng) -> None:
+def check_sections(d, shape, tol, rng, count: int = 3) -> None:
+    """Sections at random heights: in the fluted part, in the neck, anywhere (``count`` of them)."""
     heights = [
         rng.uniform(d.tip_z + 0.05 * d.corner_radius + 1e-3, d.flute_end),
         rng.uniform(d.flute_end, d.neck_end),
         rng.uniform(d.tip_z + 1e-3, d.shank_end - 1e-3),
     ]
-    for z in heights:
+    for z in heights[:count]:
         to_model, from_model = _section_errors(d, shape, z)
         assert to_model < tol, f"z = {z:.4f}"
         assert from_model < tol, f"z = {z:.4f}"

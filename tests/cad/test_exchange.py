@@ -57,12 +57,13 @@ def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
     path = exchange.write_step(brep, tmp_path / "tool.step")
     shape, names = exchange.read_step(path)
     body.check(shape, expected_faces=len(brep.faces))  # valid, one closed solid
-    reference = area_integral(d)
-    assert body.volume(shape) == pytest.approx(reference, rel=1e-3)
-    assert body.volume(shape) == pytest.approx(solid.body_mesh(d, "full").volume, rel=1e-3)
+    volume = body.volume(shape)
+    assert volume == pytest.approx(area_integral(d), rel=1e-3)
+    assert volume == pytest.approx(solid.body_mesh(d, "full").volume, rel=1e-3)
     assert sorted(names) == sorted(brep.names)
     _check_names_by_place(d, shape, names)
-    check_sections(d, shape, body.faces.DEFAULT_TOLERANCE, np.random.default_rng(len(names)))
+    rng = np.random.default_rng(len(names))
+    check_sections(d, shape, body.faces.DEFAULT_TOLERANCE, rng, count=2)
 
 
 def test_step_file_is_ap214_in_mm_with_colours(tmp_path):

@@ -44,7 +44,7 @@ from ..model.errors import DesignError
 from ..model.solid import END_FACE, REGION_NAMES, SHANK, TIP
 from . import faces, nurbs
 
-SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn (the neck joint is ~1e-7 off)
+SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn (the neck joint is ~2e-5 off)
 _VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
 # Gauss rule is 0.8 % off on the rational flute faces)
 

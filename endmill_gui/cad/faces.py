@@ -17,7 +17,8 @@ last ring swept straight up (degree 1 along z).
 
 All patches of one zone share their z-direction knots, so neighbouring faces have identical
 boundary curves (the cutting edge, the lines B, D, E, F); the fluted part and the neck meet
-within the ring interpolation's error (about 1e-7 mm), well inside the sewing tolerance.
+within the ring interpolation's error across the profile (2e-5 mm on the presets, the neck
+split at the flute's C where the curvature jumps), inside the sewing tolerance (1e-4 mm).
 """
 
 from __future__ import annotations
@@ -29,12 +30,15 @@ import numpy as np
 
 from ..model import edges, envelope, flute, section
 from ..model.design import ToolDesign
+from ..model.errors import DesignError
 from ..model.solid import CLEARANCE, FLUTE, LAND, NECK, RAKE_FACE, REGION_NAMES, SHANK
 from .nurbs import Spline, evaluate, interpolation, joined
 
 DEFAULT_TOLERANCE = 0.005  # mm: largest distance of the B-rep from the model's sections
 _FIT_SHARE = 0.1  # the z-direction interpolation may use this share of the tolerance
-_MAX_LEVELS = 4096
+_MAX_LEVELS = 4096  # more interpolation levels than this: the tolerance is out of reach
+_FLUTED_STEP = 0.2  # rad of lag plus meridian angle per level to start the fluted fit from
+_NECK_STEP = 0.1  # rad of lag plus wheel angle per level to start the neck fit from
 
 
 @dataclass(frozen=True)
@@ -127,15 +131,18 @@ def _sweep_functions(d: ToolDesign, s: np.ndarray) -> np.ndarray:
 
 
 def _fitted(x0: float, x1: float, count: int, f, error, tol: float):
-    """Interpolate ``f`` on ``count`` equal steps of [x0, x1], doubling until ``error`` <= tol."""
-    while True:
+    """Interpolate ``f`` on ``count`` equal steps of [x0, x1], doubling until ``error`` <= tol.
+
+    The error is measured halfway between the interpolation points, where it peaks.
+    """
+    while count <= _MAX_LEVELS:
         x = np.linspace(x0, x1, count + 1)
         fit = interpolation(x, f(x))
         mid = (x[:-1] + x[1:]) / 2
-        approx = evaluate(*fit, mid)
-        if error(approx, f(mid)) <= tol or count >= _MAX_LEVELS:
+        if error(evaluate(*fit, mid), f(mid)) <= tol:
             return fit
         count *= 2
+    raise DesignError(f"the CAD faces cannot meet {tol:g} mm; give a larger --tolerance", ())
 
 
 def fluted_sweep(d: ToolDesign, tol: float) -> tuple[Spline, np.ndarray]:
@@ -153,7 +160,7 @@ def fluted_sweep(d: ToolDesign, tol: float) -> tuple[Spline, np.ndarray]:
             continue
         turn = abs(float(np.diff(edges.lag_angle(d, envelope.z_at_meridian(d, [s0, s1])))[0]))
         bend = (s1 - s0) / d.corner_radius if s1 <= s_torus + 1e-12 else 0.0
-        count = max(4, math.ceil((turn + bend) / 0.2))
+        count = max(4, math.ceil((turn + bend) / _FLUTED_STEP))
         parts.append(
             _fitted(s0, s1, count, lambda x: _sweep_functions(d, x), error, _FIT_SHARE * tol)
         )
@@ -217,7 +224,7 @@ def neck_sweep(d: ToolDesign, ring_tol: float, tol: float) -> tuple[Spline, np.n
         return float(np.max(np.linalg.norm(approx - exact, axis=-1)))
 
     turn = abs(float(np.diff(edges.lag_angle(d, np.array([d.flute_end, d.neck_end])))[0]))
-    count = max(8, math.ceil((turn + beta_end) / 0.1))
+    count = max(8, math.ceil((turn + beta_end) / _NECK_STEP))
     v, values = _fitted(0.0, beta_end, count, rings, error, _FIT_SHARE * tol)
     return v, values
 

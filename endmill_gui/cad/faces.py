@@ -11,8 +11,8 @@ approximated, to well under the tolerance; the torus and the cone are interpolat
 joined (the meridian's curvature jumps at the tangency).
 
 The neck's sections (`section.rings`) are no similarity of the profile: there the faces
-interpolate the model's ring vertices, piece by piece, over the wheel angle β of the run-out
-(z = L - Ls + Rw·sin β is smooth in β where the depth's slope in z is not). The shank is the
+interpolate the model's ring vertices, piece by piece, over a parameter t of the run-out
+(z = L - Ls + l·sin t, smooth in t where the depth's slope in z may not be). The shank is the
 last ring swept straight up (degree 1 along z).
 
 All patches of one zone share their z-direction knots, so neighbouring faces have identical
@@ -38,7 +38,7 @@ DEFAULT_TOLERANCE = 0.005  # mm: largest distance of the B-rep from the model's 
 _FIT_SHARE = 0.1  # the z-direction interpolation may use this share of the tolerance
 _MAX_LEVELS = 4096  # more interpolation levels than this: the tolerance is out of reach
 _FLUTED_STEP = 0.2  # rad of lag plus meridian angle per level to start the fluted fit from
-_NECK_STEP = 0.1  # rad of lag plus wheel angle per level to start the neck fit from
+_NECK_STEP = 0.1  # rad of lag plus neck parameter t per level to start the neck fit from
 
 
 @dataclass(frozen=True)
@@ -205,18 +205,22 @@ def _runs(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[list[np
     return runs
 
 
-def _neck_z(d: ToolDesign, beta: np.ndarray) -> np.ndarray:
-    """z at wheel angle β of the run-out (mm)."""
-    return np.minimum(d.flute_end + section.wheel_radius(d) * np.sin(beta), d.neck_end)
+def _neck_z(d: ToolDesign, t: np.ndarray) -> np.ndarray:
+    """z at the neck parameter t in [0, π/2]: L - Ls + l·sin t (l the run-out length, mm)."""
+    return np.minimum(d.flute_end + d.neck_runout_length * np.sin(t), d.neck_end)
 
 
 def neck_sweep(d: ToolDesign, ring_tol: float, tol: float) -> tuple[Spline, np.ndarray]:
-    """Knots of the neck's z direction and the ring vertices (nv, M, 3) they interpolate."""
-    rw = section.wheel_radius(d)
-    beta_end = math.asin(min(1.0, d.neck_runout_length / rw))
+    """Knots of the neck's z direction and the ring vertices (nv, M, 3) they interpolate.
 
-    def rings(beta):
-        z = _neck_z(d, beta)
+    The parameter t (z = L - Ls + l·sin t) slows down toward the shank, where the wheel's
+    arc may meet the surface at a right angle (run-out length = flute depth): there the depth
+    falls like the square root of the distance to the shank, which is smooth in t.
+    """
+    t_end = math.pi / 2
+
+    def rings(t):
+        z = _neck_z(d, t)
         xy = section.rings(d, z, ring_tol)
         return np.concatenate([xy, np.broadcast_to(z[:, None, None], xy.shape[:2] + (1,))], -1)
 
@@ -224,8 +228,8 @@ def neck_sweep(d: ToolDesign, ring_tol: float, tol: float) -> tuple[Spline, np.n
         return float(np.max(np.linalg.norm(approx - exact, axis=-1)))
 
     turn = abs(float(np.diff(edges.lag_angle(d, np.array([d.flute_end, d.neck_end])))[0]))
-    count = max(8, math.ceil((turn + beta_end) / _NECK_STEP))
-    v, values = _fitted(0.0, beta_end, count, rings, error, _FIT_SHARE * tol)
+    count = max(8, math.ceil((turn + t_end) / _NECK_STEP))
+    v, values = _fitted(0.0, t_end, count, rings, error, _FIT_SHARE * tol)
     return v, values
 
 

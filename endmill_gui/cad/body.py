@@ -1,11 +1,13 @@
 """The whole tool as one OpenCascade solid with named faces (B-rep for STEP and IGES).
 
-1. Faces: the B-spline patches of `faces` (fluted part exact in the profile direction, neck
-   and shank through the model's rings), a planar tip face bounded by the fluted faces'
-   lowest rows (a ball's faces close at the apex instead) and a planar end face on the
-   shank's top rows.
-2. Sewing into one shell, then one solid, oriented outward.
-3. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
+1. Faces: the B-spline patches of `faces` (fluted part exact in the profile direction) and of
+   `neck` (the same sweep over the neck and a cap inside the shank), a planar tip face bounded
+   by the fluted faces' lowest rows (a ball's faces close at the apex instead) and a planar
+   face on the cap's top rows.
+2. Sewing into one shell, then one solid, oriented outward: the sweep.
+3. The solid of revolution of the neck's disk, the shank and the end face (`neck.meridian`),
+   fused on with an OCC boolean; the face names follow the boolean's history (`_follow`).
+4. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
    degenerate edge at a ball's apex on one), positive volume.
 
 End cuts (issue 12: end teeth, gash) are cut volumes applied with OCC booleans: `cut`
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from OCP.BRep import BRep_Tool
-from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
 from OCP.BRepBuilderAPI import (
     BRepBuilderAPI_MakeEdge,
     BRepBuilderAPI_MakeFace,
@@ -31,9 +33,11 @@ from OCP.BRepBuilderAPI import (
 )
 from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.BRepGProp import BRepGProp
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
 from OCP.collections import (
     IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
 )
+from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt
 from OCP.GProp import GProp_GProps
 from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
 from OCP.TopExp import TopExp, TopExp_Explorer
@@ -41,10 +45,10 @@ from OCP.TopoDS import TopoDS, TopoDS_Shape
 
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
-from ..model.solid import END_FACE, REGION_NAMES, SHANK, TIP
-from . import faces, nurbs
+from ..model.solid import END_FACE, NECK, REGION_NAMES, SHANK, TIP
+from . import faces, neck, nurbs
 
-SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn (the neck joint is ~2e-5 off)
+SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn
 _VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
 # Gauss rule is 0.8 % off on the rational flute faces)
 
@@ -150,7 +154,7 @@ def build(
     # 1. faces
     yield 0.0, "Fitting the faces"
     fluted, pieces = faces.fluted_patches(d, tolerance)
-    upper = faces.neck_and_shank_patches(d, pieces, tolerance)
+    upper = neck.sweep_patches_above(d, pieces, tolerance)
     patches = fluted + upper
     built = []
     for i, p in enumerate(patches):
@@ -159,8 +163,7 @@ def build(
         built.append((nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.name))
     if not d.is_ball:
         built.append((_planar_face(fluted, 0), TIP, REGION_NAMES[TIP]))
-    shank = [p for p in upper if p.region == SHANK]
-    built.append((_planar_face(shank, -1), END_FACE, REGION_NAMES[END_FACE]))
+    built.append((_planar_face(upper, -1), NECK, "neck cap"))
     # 2. sewing, solid
     yield 0.4, f"Sewing {len(built)} faces"
     sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
@@ -170,19 +173,84 @@ def build(
     shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
     if len(shells) != 1:
         raise DesignError(f"OpenCascade sewed {len(shells)} shells, not one closed shell", ())
-    shape = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
-    if volume(shape, eps=None) < 0:
-        shape.Reverse()
-    # 3. names follow the sewing
-    sewn, regions, names = [], [], []
-    for face, region, name in built:
-        sewn.append(TopoDS.Face(sewing.Modified(face)))
-        regions.append(region)
-        names.append(name)
-    yield 0.6, "Checking the solid"
-    result = ToolSolid(shape, sewn, regions, names, tolerance)
-    check(result.shape, expected_faces=len(built))
-    return result
+    sweep = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
+    if volume(sweep, eps=None) < 0:
+        sweep.Reverse()
+    named = [(TopoDS.Face(sewing.Modified(f)), region, name) for f, region, name in built]
+    # 3. the revolution of disk and shank, fused on; names follow the boolean
+    yield 0.5, "Fusing the neck's disk and the shank"
+    revolved, revolved_named = _revolution(d, tolerance)
+    op = BRepAlgoAPI_Fuse(sweep, revolved)
+    if not op.IsDone():
+        raise DesignError("OpenCascade could not fuse the neck's disk on the sweep", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"the neck's fuse leaves {len(solids)} solids, not one", ())
+    kept, regions, names = _follow(op, named + revolved_named)
+    yield 0.7, "Checking the solid"
+    check(solids[0], expected_faces=len(kept))
+    return ToolSolid(solids[0], kept, regions, names, tolerance)
+
+
+def _revolution(d: ToolDesign, tolerance: float) -> tuple[TopoDS_Shape, list]:
+    """The solid of revolution of the neck's disk, the shank and the end face, named.
+
+    Its meridian (x, z) runs from a point on the axis below the disk's start up the cone to
+    `neck.meridian`, along it, up the shank and back along the end face to the axis.
+    """
+    spline, rz = neck.meridian(d, tolerance)
+    poles = np.column_stack([rz[:, 0], np.zeros(len(rz)), rz[:, 1]])
+    r0, z0 = rz[0]
+
+    def line(a, b):
+        return BRepBuilderAPI_MakeEdge(gp_Pnt(a[0], 0, a[1]), gp_Pnt(b[0], 0, b[1])).Edge()
+
+    shank, top = (d.shank_radius, d.neck_end), (d.shank_radius, d.shank_end)
+    axis, start = (0.0, d.shank_end), (0.0, z0 - 0.5 * r0)  # a 63° cone into the core
+    meridian = [
+        (BRepBuilderAPI_MakeEdge(nurbs.curve(spline, poles)).Edge(), NECK, REGION_NAMES[NECK]),
+        (line(shank, top), SHANK, REGION_NAMES[SHANK]),
+        (line(top, axis), None, ""),  # the end face: OCC lists no face generated by it
+        (line(axis, start), None, ""),  # the axis sweeps no face
+        (line(start, (r0, z0)), NECK, "neck cone"),
+    ]
+    wire = BRepBuilderAPI_MakeWire()
+    for i, (edge, region, name) in enumerate(meridian):
+        wire.Add(edge)
+        meridian[i] = (wire.Edge(), region, name)  # as it went in (vertices shared)
+    face = BRepBuilderAPI_MakeFace(wire.Wire(), True).Face()
+    revol = BRepPrimAPI_MakeRevol(face, gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)))
+    named = []
+    for edge, region, name in meridian:
+        if region is not None:
+            found = revol.Generated(edge)
+            named.extend(
+                (TopoDS.Face(f), region, name) for f in found if f.ShapeType() == TopAbs_FACE
+            )
+    rest = [
+        f for f in shapes(revol.Shape(), TopAbs_FACE) if not any(f.IsSame(g) for g, _, _ in named)
+    ]
+    if len(rest) != 1:
+        raise DesignError(f"OpenCascade revolved {len(named) + len(rest)} faces, not 4", ())
+    named.append((TopoDS.Face(rest[0]), END_FACE, REGION_NAMES[END_FACE]))
+    return revol.Shape(), named
+
+
+def _follow(op, named: list) -> tuple[list, list[int], list[str]]:
+    """Faces, regions and names of a boolean's result, following ``named`` (face, region, name).
+
+    Deleted faces are dropped, a trimmed face keeps its name, a split one gets ``.1``, ``.2``...
+    """
+    kept, regions, names = [], [], []
+    for face, face_region, name in named:
+        if op.IsDeleted(face):
+            continue
+        pieces = list(op.Modified(face)) or [face]
+        for k, piece in enumerate(pieces, start=1):
+            kept.append(TopoDS.Face(piece))
+            regions.append(face_region)
+            names.append(name if len(pieces) == 1 else f"{name}.{k}")
+    return kept, regions, names
 
 
 def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
@@ -204,15 +272,8 @@ def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
     if len(solids) != 1:
         raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
     shape = solids[0]
-    kept, regions, names = [], [], []
-    for face, face_region, name in zip(solid.faces, solid.regions, solid.names, strict=True):
-        if op.IsDeleted(face):
-            continue
-        pieces = list(op.Modified(face)) or [face]
-        for k, piece in enumerate(pieces, start=1):
-            kept.append(TopoDS.Face(piece))
-            regions.append(face_region)
-            names.append(name if len(pieces) == 1 else f"{name}.{k}")
+    named = zip(solid.faces, solid.regions, solid.names, strict=True)
+    kept, regions, names = _follow(op, list(named))
     new = [f for f in shapes(shape, TopAbs_FACE) if not any(f.IsSame(k) for k in kept)]
     for k, face in enumerate(new, start=1):
         kept.append(TopoDS.Face(face))

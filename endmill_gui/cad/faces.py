@@ -10,15 +10,9 @@ a(s), b(s), z(s), its weights the profile's weights. Only those three functions 
 approximated, to well under the tolerance; the torus and the cone are interpolated apart and
 joined (the meridian's curvature jumps at the tangency).
 
-The neck's sections (`section.rings`) are no similarity of the profile: there the faces
-interpolate the model's ring vertices, piece by piece, over a parameter t of the run-out
-(z = L - Ls + l·sin t, smooth in t where the depth's slope in z may not be). The shank is the
-last ring swept straight up (degree 1 along z).
-
-All patches of one zone share their z-direction knots, so neighbouring faces have identical
-boundary curves (the cutting edge, the lines B, D, E, F); the fluted part and the neck meet
-within the ring interpolation's error across the profile (2e-5 mm on the presets, the neck
-split at the flute's C where the curvature jumps), inside the sewing tolerance (1e-4 mm).
+The neck carries the same sweep on (`cad.neck`). All patches of one zone share their
+z-direction knots, so neighbouring faces have identical boundary curves (the cutting edge, the
+lines B, D, E, F).
 """
 
 from __future__ import annotations
@@ -28,17 +22,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import edges, envelope, flute, section
+from ..model import edges, envelope, flute
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
-from ..model.solid import CLEARANCE, FLUTE, LAND, NECK, RAKE_FACE, REGION_NAMES, SHANK
+from ..model.solid import CLEARANCE, FLUTE, LAND, RAKE_FACE, REGION_NAMES
 from .nurbs import Spline, evaluate, interpolation, joined
 
 DEFAULT_TOLERANCE = 0.005  # mm: largest distance of the B-rep from the model's sections
-_FIT_SHARE = 0.1  # the z-direction interpolation may use this share of the tolerance
+FIT_SHARE = 0.1  # the z-direction interpolation may use this share of the tolerance
 _MAX_LEVELS = 4096  # more interpolation levels than this: the tolerance is out of reach
 _FLUTED_STEP = 0.2  # rad of lag plus meridian angle per level to start the fluted fit from
-_NECK_STEP = 0.1  # rad of lag plus neck parameter t per level to start the neck fit from
 
 
 @dataclass(frozen=True)
@@ -130,7 +123,7 @@ def _sweep_functions(d: ToolDesign, s: np.ndarray) -> np.ndarray:
     return np.column_stack([scale * np.cos(psi), scale * np.sin(psi), z])
 
 
-def _fitted(x0: float, x1: float, count: int, f, error, tol: float):
+def fitted(x0: float, x1: float, count: int, f, error, tol: float):
     """Interpolate ``f`` on ``count`` equal steps of [x0, x1], doubling until ``error`` <= tol.
 
     The error is measured halfway between the interpolation points, where it peaks.
@@ -162,16 +155,20 @@ def fluted_sweep(d: ToolDesign, tol: float) -> tuple[Spline, np.ndarray]:
         bend = (s1 - s0) / d.corner_radius if s1 <= s_torus + 1e-12 else 0.0
         count = max(4, math.ceil((turn + bend) / _FLUTED_STEP))
         parts.append(
-            _fitted(s0, s1, count, lambda x: _sweep_functions(d, x), error, _FIT_SHARE * tol)
+            fitted(s0, s1, count, lambda x: _sweep_functions(d, x), error, FIT_SHARE * tol)
         )
     return joined(parts)
 
 
-def fluted_patches(d: ToolDesign, tol: float) -> tuple[list[Patch], list[ProfilePiece]]:
-    """The faces of the fluted part, one per profile piece per tooth (module docstring)."""
-    v, abz = fluted_sweep(d, tol)
+def sweep_patches(
+    pieces: list[ProfilePiece], v: Spline, abz: np.ndarray, region: int | None = None
+) -> list[Patch]:
+    """The faces the profile pieces sweep with (a, b, z) poles ``abz`` (nv, 3) over ``v``.
+
+    ``region`` None: each face takes its piece's region and name; otherwise that region,
+    named for the piece below, e.g. ``"neck 2 (flute)"``.
+    """
     a, b, z = abz[:, 0], abz[:, 1], abz[:, 2]
-    pieces = profile_pieces(d)
     patches = []
     for piece in pieces:
         x, y = piece.poles[:, 0, None], piece.poles[:, 1, None]
@@ -179,90 +176,17 @@ def fluted_patches(d: ToolDesign, tol: float) -> tuple[list[Patch], list[Profile
         weights = None
         if piece.weights is not None:
             weights = np.repeat(piece.weights[:, None], len(z), axis=1)
+        name, face_region = piece.name, piece.region
+        if region is not None:
+            name = f"{REGION_NAMES[region]} {piece.tooth} ({REGION_NAMES[piece.region]})"
+            face_region = region
         patches.append(
-            Patch(piece.spline, v, np.moveaxis(poles, 0, -1), weights, piece.region, piece.name)
+            Patch(piece.spline, v, np.moveaxis(poles, 0, -1), weights, face_region, name)
         )
-    return patches, pieces
-
-
-def _runs(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[list[np.ndarray]]:
-    """Polygon vertex indices of each profile piece, split at its joints (ends included)."""
-    poly = flute.reference_polygon(d, tol)
-    m = len(poly)
-
-    def vertex(q):
-        return int(np.argmin(np.linalg.norm(poly - q, axis=1)))
-
-    runs = []
-    for piece in pieces:
-        i0, i1 = vertex(piece.poles[0]), vertex(piece.poles[-1])
-        if (i1 - i0) % m > (i0 - i1) % m:
-            i0, i1 = i1, i0
-        cuts = sorted((vertex(q) - i0) % m for q in piece.joints)
-        bounds = [0, *cuts, (i1 - i0) % m]
-        pairs = zip(bounds[:-1], bounds[1:], strict=True)
-        runs.append([(i0 + np.arange(a, b + 1)) % m for a, b in pairs])
-    return runs
-
-
-def _neck_z(d: ToolDesign, t: np.ndarray) -> np.ndarray:
-    """z at the neck parameter t in [0, π/2]: L - Ls + l·sin t (l the run-out length, mm)."""
-    return np.minimum(d.flute_end + d.neck_runout_length * np.sin(t), d.neck_end)
-
-
-def neck_sweep(d: ToolDesign, ring_tol: float, tol: float) -> tuple[Spline, np.ndarray]:
-    """Knots of the neck's z direction and the ring vertices (nv, M, 3) they interpolate.
-
-    The parameter t (z = L - Ls + l·sin t) slows down toward the shank, where the wheel's
-    arc may meet the surface at a right angle (run-out length = flute depth): there the depth
-    falls like the square root of the distance to the shank, which is smooth in t.
-    """
-    t_end = math.pi / 2
-
-    def rings(t):
-        z = _neck_z(d, t)
-        xy = section.rings(d, z, ring_tol)
-        return np.concatenate([xy, np.broadcast_to(z[:, None, None], xy.shape[:2] + (1,))], -1)
-
-    def error(approx, exact):
-        return float(np.max(np.linalg.norm(approx - exact, axis=-1)))
-
-    turn = abs(float(np.diff(edges.lag_angle(d, np.array([d.flute_end, d.neck_end])))[0]))
-    count = max(8, math.ceil((turn + t_end) / _NECK_STEP))
-    v, values = _fitted(0.0, t_end, count, rings, error, _FIT_SHARE * tol)
-    return v, values
-
-
-def _ring_patch(u_params, values, v: Spline, region: int, below: ProfilePiece) -> Patch:
-    """Tensor-product interpolant of ring vertices already interpolated along v.
-
-    ``u_params`` and ``values`` (nu_i, nv, 3) are lists, one per part between joints; the
-    parts are interpolated apart and joined (C0 in u, like the profile itself).
-    """
-    u, poles = joined([interpolation(x, y) for x, y in zip(u_params, values, strict=True)])
-    name = f"{REGION_NAMES[region]} {below.tooth} ({REGION_NAMES[below.region]})"
-    return Patch(u, v, poles, None, region, name)
-
-
-def neck_and_shank_patches(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -> list[Patch]:
-    """The neck faces (per profile piece) and the shank faces above them."""
-    ring_tol = flute.PROFILE_TOLERANCE
-    v_neck, neck_poles = neck_sweep(d, ring_tol, tol)  # (nv, M, 3): poles along v per vertex
-    shank_rings = section.rings(d, [d.neck_end, d.shank_end], ring_tol)
-    m = shank_rings.shape[1]
-    shank_z = np.broadcast_to(np.array([[d.neck_end], [d.shank_end]])[..., None], (2, m, 1))
-    shank = np.concatenate([shank_rings, shank_z], axis=-1)
-    v_shank = Spline.bezier(1)
-    ends = section.rings(d, [d.flute_end, d.neck_end], ring_tol)
-    patches = []
-    for piece, parts in zip(pieces, _runs(d, pieces, ring_tol), strict=True):
-        # chord-length parameters, averaged over the flute profile below and the circle above
-        run = np.concatenate([parts[0], *(p[1:] for p in parts[1:])])
-        chord = np.linalg.norm(np.diff(ends[:, run], axis=1), axis=-1)
-        chord = np.concatenate([[0.0], np.mean(np.cumsum(chord, 1) / chord.sum(1)[:, None], 0)])
-        sizes = np.cumsum([0] + [len(p) - 1 for p in parts])
-        u_params = [chord[a : b + 1] for a, b in zip(sizes[:-1], sizes[1:], strict=True)]
-        for region, rows, v in ((NECK, neck_poles, v_neck), (SHANK, shank, v_shank)):
-            values = [np.swapaxes(rows[:, p], 0, 1) for p in parts]
-            patches.append(_ring_patch(u_params, values, v, region, piece))
     return patches
+
+
+def fluted_patches(d: ToolDesign, tol: float) -> tuple[list[Patch], list[ProfilePiece]]:
+    """The faces of the fluted part, one per profile piece per tooth (module docstring)."""
+    pieces = profile_pieces(d)
+    return sweep_patches(pieces, *fluted_sweep(d, tol)), pieces

@@ -12,8 +12,9 @@ from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS
 from scipy.integrate import quad
 from scipy.spatial import cKDTree
+from shapely.geometry import Point, Polygon
 
-from endmill_gui.model import DesignError, ToolDesign, inertia
+from endmill_gui.model import DesignError, ToolDesign, edges, flute, inertia, neck, section
 
 
 def section_curves(shape, z: float, spacing: float = 2e-3) -> list[np.ndarray]:
@@ -71,6 +72,27 @@ def distance_to_curves(points: np.ndarray, curves: list[np.ndarray]) -> np.ndarr
     return distance_to_segments(points, a, b)
 
 
+def exact_section(d, z: float, tol: float = 1e-5) -> np.ndarray:
+    """The section at ``z`` (M, 2) as the model defines it, without its vertex form.
+
+    In the neck: shapely's union of the fluted section (the reference polygon at ``tol``
+    scaled to the outer radius and turned by ψ) with the disk's circle (sag < 1e-6 mm), its
+    edges split to 0.01 mm; elsewhere `section.polygon_at`.
+    """
+    if not d.flute_end < z < d.neck_end:
+        return section.polygon_at(d, z, tol)
+    outer = float(neck.outer_radius(d, z))
+    psi = float(edges.lag_angle(d, z))
+    c, s = np.cos(psi), np.sin(psi)
+    fluted = flute.reference_polygon(d, tol) @ np.array([[c, s], [-s, c]]) * outer
+    fluted = fluted / d.reference_radius
+    disk = Point(0.0, 0.0).buffer(float(neck.disk_radius(d, z)) * outer, quad_segs=4096)
+    union = Polygon(fluted).union(disk).segmentize(0.01)  # short edges for the KD-tree
+    assert union.geom_type == "Polygon"
+    assert not union.interiors
+    return np.asarray(union.exterior.coords)[:-1]
+
+
 def polygon_area(points: np.ndarray) -> float:
     """Shoelace area of a closed polygon (M, 2)."""
     x, y = points[:, 0], points[:, 1]
@@ -105,6 +127,10 @@ def design_sweep(count: int, seed: int):
             "relief_angle": float(rng.uniform(5.0, 15.0)),
             "clearance_angle": float(rng.uniform(20.0, 35.0)),
             "shank_length": float(rng.uniform(5.0, 30.0)),
+            "shank_diameter": float(rng.uniform(0.8, 1.1)) * base.diameter,
+            # from a wheel meeting the shank at a right angle (l = depth) to a long run-out
+            "neck_runout_length": float(rng.choice([1.0, rng.uniform(1.0, 3.0)]))
+            * base.flute_depth,
         }
         if base.edge_law == "constant-helix" and rng.random() < 0.3:
             changes["edge_law"] = "constant-lead"

@@ -6,7 +6,10 @@ import functools
 
 import numpy as np
 import pytest
+from OCP.Bnd import Bnd_Box
 from OCP.BRep import BRep_Builder
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
+from OCP.BRepBndLib import BRepBndLib
 from OCP.BRepBuilderAPI import (
     BRepBuilderAPI_MakeSolid,
     BRepBuilderAPI_MakeVertex,
@@ -20,12 +23,14 @@ from probes import (
     area_integral,
     distance_to_curves,
     distance_to_polygon,
+    exact_section,
     section_curves,
     section_points,
 )
 
 from endmill_gui.cad import body
-from endmill_gui.model import DesignError, ToolDesign, edges, section, solid
+from endmill_gui.cad import neck as cad_neck
+from endmill_gui.model import DesignError, ToolDesign, edges, solid
 from endmill_gui.model.solid import REGION_NAMES
 
 PRESETS = ToolDesign.preset_names()
@@ -57,8 +62,8 @@ def test_faces_per_region_and_tooth(name):
         "flute": n,
         "clearance": n,
         "land": n,
-        "neck": 4 * n,
-        "shank": 4 * n,
+        "neck": 4 * n + 1,  # the sweep's faces over the neck and the disk's
+        "shank": 1,
         "end face": 1,
     }
     assert len(set(brep.names)) == len(brep.names)
@@ -97,7 +102,7 @@ def test_cutting_edges_are_brep_edges(name):
 
 def _section_errors(d, shape, z) -> tuple[float, float]:
     """(max distance of the B-rep's section from the model's, and of the model's from it)."""
-    fine = section.polygon_at(d, z, 1e-5)
+    fine = exact_section(d, z)
     curves = section_curves(shape, z, 5e-3)  # chords of 5 µm: sag < 1e-5 mm
     pts = np.vstack(curves)
     assert len(pts) > 100
@@ -117,6 +122,68 @@ def check_sections(d, shape, tol, rng, count: int = 3) -> None:
         to_model, from_model = _section_errors(d, shape, z)
         assert to_model < tol, f"z = {z:.4f}"
         assert from_model < tol, f"z = {z:.4f}"
+
+
+def _neck_case(key: str) -> ToolDesign:
+    """Necks to probe: the default's, one whose wheel meets the shank at a right angle
+    (run-out length = flute depth, the disk's radius rising like a square root at the end),
+    a 3-flute one with a thinner shank."""
+    d = ToolDesign()
+    return {
+        "default": d,
+        "right-angle": d.with_changes(neck_runout_length=d.flute_depth),
+        "thin-shank": ToolDesign.preset("flat").with_changes(shank_diameter=8.0),
+    }[key]
+
+
+@functools.lru_cache(maxsize=4)
+def _neck_solid(key: str) -> body.ToolSolid:
+    return body.tool_solid(_neck_case(key))
+
+
+NECK_CASES = ["default", "right-angle", "thin-shank"]
+
+
+@pytest.mark.parametrize("key", NECK_CASES)
+def test_the_neck_slab_holds_the_area_integral(key):
+    """The solid between just above the flutes and the shank: ∫A dz over the exact union."""
+    d = _neck_case(key)
+    z0, z1 = d.flute_end + 0.01, d.neck_end + 0.5
+    slab = BRepAlgoAPI_Common(_neck_solid(key).shape, _box(-50, -50, z0, 50, 50, z1)).Shape()
+    assert body.volume(slab) == pytest.approx(area_integral(d, z0, z1), rel=2e-4)  # 8e-5
+
+
+@pytest.mark.parametrize("key", NECK_CASES)
+def test_neck_sections_near_its_ends_lie_on_the_exact_union(key):
+    """Where the disk leaves the core (its tangent start) and where the tips dive into it."""
+    d = _neck_case(key)
+    start = float(cad_neck._neck_z(d, cad_neck.tangent_start(d, body.faces.DEFAULT_TOLERANCE)))
+    heights = [
+        (d.flute_end + start) / 2,
+        start + 0.01,
+        (d.flute_end + d.neck_end) / 2,
+        d.neck_end - 0.01,
+        d.neck_end - 1e-4,
+    ]
+    for z in heights:
+        to_model, from_model = _section_errors(d, _neck_solid(key).shape, z)
+        assert to_model < body.faces.DEFAULT_TOLERANCE, f"z = {z:.4f}"
+        assert from_model < body.faces.DEFAULT_TOLERANCE, f"z = {z:.4f}"
+
+
+def test_the_disk_and_the_shank_are_one_face_each():
+    brep = _neck_solid("thin-shank")
+    d = _neck_case("thin-shank")
+    for name, (lo, hi) in {
+        "neck": (d.flute_end, d.neck_end),
+        "shank": (d.neck_end, d.shank_end),
+    }.items():
+        box = Bnd_Box()
+        BRepBndLib.Add_s(brep.faces[brep.names.index(name)], box)
+        assert lo - 1e-3 < box.CornerMin().Z(), name
+        assert box.CornerMax().Z() < hi + 1e-3, name
+    shank = section_points(brep.shape, d.neck_end + 0.3)
+    assert np.abs(np.hypot(*shank.T) - d.shank_radius).max() < 1e-6
 
 
 @pytest.mark.parametrize("name", ["default", "tapered-ball", "bull-nose"])
@@ -193,9 +260,6 @@ def test_a_cut_volume_trims_the_solid_and_names_follow():
         n for n in brep.names if n.startswith("shank")
     )
     end = trimmed.faces[trimmed.names.index("end face")]
-    from OCP.Bnd import Bnd_Box
-    from OCP.BRepBndLib import BRepBndLib
-
     box = Bnd_Box()
     BRepBndLib.Add_s(end, box)
     assert box.CornerMin().Z() == pytest.approx(top, abs=1e-5)  # the new face, not the old one

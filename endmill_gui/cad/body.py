@@ -66,7 +66,8 @@ class ToolSolid:
     regions : list of int
         Region of each face (index into `solid.REGION_NAMES`).
     names : list of str
-        Name of each face (`faces.Patch.name`, ``"tip"``, ``"end face"``), all different.
+        Name of each face (`faces.Patch.name`, ``"neck"`` (the disk), ``"shank"``, ``"tip"``,
+        ``"end face"``), all different.
     tolerance : float
         Largest distance from the model's sections the faces were built for (mm).
     """

@@ -30,7 +30,7 @@ def _solid(d):
 
 def _z_extent(face) -> tuple[float, float]:
     box = Bnd_Box()
-    BRepBndLib.Add_s(face, box)
+    BRepBndLib.AddOptimal_s(face, box, False, False)  # the trimmed face, not its surface's poles
     return box.CornerMin().Z(), box.CornerMax().Z()
 
 

@@ -53,23 +53,32 @@ def test_cad_solid_export_runs_on_a_worker_while_the_window_edits(window, qtbot,
     qtbot.waitUntil(lambda: job not in cad_export._RUNNING)
 
 
+def _folder(tmp_path):
+    """An empty folder for the export (``tmp_path`` also holds the test's settings)."""
+    folder = tmp_path / "export"
+    folder.mkdir()
+    return folder
+
+
 def test_cancel_stops_the_export_and_writes_nothing(window, qtbot, tmp_path, monkeypatch):
     w = window
-    job = _trigger(w, monkeypatch, tmp_path / "tool.igs")
+    folder = _folder(tmp_path)
+    job = _trigger(w, monkeypatch, folder / "tool.igs")
     button = job.dialog.findChild(QPushButton)
     assert button.text() == "Cancel"
     qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
     qtbot.waitUntil(lambda: job.result is not None, timeout=60000)
     assert job.result == "cancelled"
-    assert os.listdir(tmp_path) == []
+    assert os.listdir(folder) == []
     assert "cancelled" in w.statusBar().currentMessage()
 
 
 def test_a_bad_suffix_is_reported_and_writes_nothing(window, qtbot, tmp_path, monkeypatch):
     w = window
-    job = _trigger(w, monkeypatch, tmp_path / "tool.stl")
+    folder = _folder(tmp_path)
+    job = _trigger(w, monkeypatch, folder / "tool.stl")
     qtbot.waitUntil(lambda: job.result is not None, timeout=20000)
     assert job.result == "failed"
     assert "must end in" in w.statusBar().currentMessage()
-    assert os.listdir(tmp_path) == []
+    assert os.listdir(folder) == []
     assert ToolDesign() == w.controller.design

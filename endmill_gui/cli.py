@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import cad  # its constants only: OCP is imported with its modules
 from .model import edge_spline, edges, inertia, solid, tool_library
 from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
@@ -237,8 +238,9 @@ def _tolerance(text: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"tolerance must be a number, got {text!r}") from None
-    if not 1e-5 <= value <= 0.1:
-        raise argparse.ArgumentTypeError(f"tolerance {text} must be 1e-05 .. 0.1 mm")
+    lo, hi = cad.TOLERANCE_RANGE
+    if not lo <= value <= hi:
+        raise argparse.ArgumentTypeError(f"tolerance {text} must be {lo:g} .. {hi:g} mm")
     return value
 
 
@@ -324,7 +326,7 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--step", help="B-rep solid as STEP AP214 (.step .stp), named faces")
     e.add_argument("--iges", help="B-rep solid as IGES (.igs .iges)")
     e.add_argument(
-        "--tolerance", type=_tolerance, default=0.005,
+        "--tolerance", type=_tolerance, default=cad.DEFAULT_TOLERANCE,
         help="largest distance of the STEP/IGES faces from the model's sections, mm",
     )  # fmt: skip
     e.add_argument("--fctb", help="FreeCAD CAM tool bit (.fctb)")

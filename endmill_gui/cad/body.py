@@ -46,7 +46,7 @@ from OCP.TopoDS import TopoDS, TopoDS_Shape
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
 from ..model.solid import END_FACE, NECK, REGION_NAMES, SHANK, TIP
-from . import faces, neck, nurbs
+from . import DEFAULT_TOLERANCE, TOLERANCE_RANGE, faces, neck, nurbs
 
 SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn
 _VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
@@ -121,14 +121,14 @@ def volume(shape, eps: float | None = _VOLUME_EPS) -> float:
     return props.Mass()
 
 
-def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> ToolSolid:
+def tool_solid(d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE) -> ToolSolid:
     """The whole tool as one checked, named OCC solid (module docstring).
 
     Parameters
     ----------
     d : ToolDesign
     tolerance : float
-        Largest distance (mm) of the faces from the model's sections, 1e-5 .. 0.1.
+        Largest distance (mm) of the faces from the model's sections, `TOLERANCE_RANGE`.
 
     Raises
     ------
@@ -144,14 +144,15 @@ def tool_solid(d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE) -> Too
 
 
 def build(
-    d: ToolDesign, tolerance: float = faces.DEFAULT_TOLERANCE
+    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE
 ) -> Generator[tuple[float, str], None, ToolSolid]:
     """`tool_solid` step by step: yields (fraction done, what comes next), returns the solid.
 
     A caller that stops iterating (a cancelled export) leaves nothing behind.
     """
-    if not (1e-5 <= tolerance <= 0.1):
-        raise DesignError(f"the CAD tolerance ({tolerance:g} mm) must be 1e-05 .. 0.1 mm", ())
+    lo, hi = TOLERANCE_RANGE
+    if not (lo <= tolerance <= hi):
+        raise DesignError(f"the CAD tolerance ({tolerance:g} mm) must be {lo:g} .. {hi:g} mm", ())
     # 1. faces
     yield 0.0, "Fitting the faces"
     fluted, pieces = faces.fluted_patches(d, tolerance)

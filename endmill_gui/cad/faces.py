@@ -28,7 +28,6 @@ from ..model.errors import DesignError
 from ..model.solid import CLEARANCE, FLUTE, LAND, RAKE_FACE, REGION_NAMES
 from .nurbs import Spline, evaluate, interpolation, joined
 
-DEFAULT_TOLERANCE = 0.005  # mm: largest distance of the B-rep from the model's sections
 FIT_SHARE = 0.1  # the z-direction interpolation may use this share of the tolerance
 _MAX_LEVELS = 4096  # more interpolation levels than this: the tolerance is out of reach
 _FLUTED_STEP = 0.2  # rad of lag plus meridian angle per level to start the fluted fit from

@@ -15,8 +15,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFileDialog, QProgressDialog
 from superqt.utils import GeneratorWorker
 
-from ..cad import body, exchange
-from ..cad.faces import DEFAULT_TOLERANCE
+from ..cad import DEFAULT_TOLERANCE, body, exchange
 from ..model.design import ToolDesign
 from . import files
 

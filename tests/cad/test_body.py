@@ -46,7 +46,7 @@ def test_volume_matches_the_area_integral_and_the_mesh(name):
     d = ToolDesign.preset(name)
     brep = built(name)
     reference = area_integral(d)
-    assert brep.volume == pytest.approx(reference, rel=1e-4)  # 0.1 % asked; 1e-5 reached
+    assert brep.volume == pytest.approx(reference, rel=1e-4)  # 0.1 % asked; 4e-5 reached (ball)
     assert brep.volume == pytest.approx(solid.body_mesh(d, "full").volume, rel=1e-3)
 
 
@@ -157,7 +157,7 @@ def test_the_neck_slab_holds_the_area_integral(key):
 def test_neck_sections_near_its_ends_lie_on_the_exact_union(key):
     """Where the disk leaves the core (its tangent start) and where the tips dive into it."""
     d = _neck_case(key)
-    start = float(cad_neck._neck_z(d, cad_neck.tangent_start(d, body.faces.DEFAULT_TOLERANCE)))
+    start = float(cad_neck._neck_z(d, cad_neck.tangent_start(d, body.DEFAULT_TOLERANCE)))
     heights = [
         (d.flute_end + start) / 2,
         start + 0.01,
@@ -167,8 +167,8 @@ def test_neck_sections_near_its_ends_lie_on_the_exact_union(key):
     ]
     for z in heights:
         to_model, from_model = _section_errors(d, _neck_solid(key).shape, z)
-        assert to_model < body.faces.DEFAULT_TOLERANCE, f"z = {z:.4f}"
-        assert from_model < body.faces.DEFAULT_TOLERANCE, f"z = {z:.4f}"
+        assert to_model < body.DEFAULT_TOLERANCE, f"z = {z:.4f}"
+        assert from_model < body.DEFAULT_TOLERANCE, f"z = {z:.4f}"
 
 
 def test_the_disk_and_the_shank_are_one_face_each():
@@ -189,18 +189,21 @@ def test_the_disk_and_the_shank_are_one_face_each():
 @pytest.mark.parametrize("name", ["default", "tapered-ball", "bull-nose"])
 def test_sections_at_random_heights_lie_on_the_models(name):
     d = ToolDesign.preset(name)
-    check_sections(d, built(name).shape, body.faces.DEFAULT_TOLERANCE, np.random.default_rng(3))
+    check_sections(d, built(name).shape, body.DEFAULT_TOLERANCE, np.random.default_rng(3))
 
 
-def test_a_tighter_tolerance_is_met():
-    """2e-4 mm on the fluted part (against a 1e-5 mm polygon) and on the shank's circle."""
+def test_the_tightest_tolerance_is_met():
+    """The range's 1e-4 mm on the fluted part and the neck (against 1e-5 mm polygons, the
+    neck's exact union) and on the shank's circle."""
     d = ToolDesign.preset("thesis-table-4.2")
-    tight = body.tool_solid(d, 2e-4)
-    for z in (d.tip_z + 0.3, 11.7):
-        to_model, _ = _section_errors(d, tight.shape, z)
-        assert to_model < 2e-4
+    tol = body.TOLERANCE_RANGE[0]
+    tight = body.tool_solid(d, tol)
+    for z in (d.tip_z + 0.3, 11.7, (d.flute_end + d.neck_end) / 2, d.neck_end - 0.01):
+        to_model, from_model = _section_errors(d, tight.shape, z)
+        assert to_model < tol, f"z = {z:.4f}"
+        assert from_model < tol, f"z = {z:.4f}"
     shank = section_points(tight.shape, d.neck_end + 1.0)
-    assert np.abs(np.hypot(*shank.T) - d.shank_radius).max() < 2e-4
+    assert np.abs(np.hypot(*shank.T) - d.shank_radius).max() < tol
 
 
 def _shell(faces):
@@ -233,7 +236,7 @@ def test_check_refuses_two_solids_and_loose_faces():
         body.check(flat.shape, expected_faces=len(flat.faces) + 1)
 
 
-@pytest.mark.parametrize("tol", [0.0, 1e-6, 0.5, float("nan")])
+@pytest.mark.parametrize("tol", [0.0, 1e-6, 5e-5, 0.5, float("nan")])
 def test_tolerance_out_of_range_is_a_design_error(tol):
     with pytest.raises(DesignError, match="CAD tolerance"):
         body.tool_solid(ToolDesign(), tol)

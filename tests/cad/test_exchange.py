@@ -63,7 +63,7 @@ def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
     assert sorted(names) == sorted(brep.names)
     _check_names_by_place(d, shape, names)
     rng = np.random.default_rng(len(names))
-    check_sections(d, shape, body.faces.DEFAULT_TOLERANCE, rng, count=2)
+    check_sections(d, shape, body.DEFAULT_TOLERANCE, rng, count=2)
 
 
 def test_step_file_is_ap214_in_mm_with_colours(tmp_path):

@@ -97,7 +97,7 @@ def sweep_patches_above(d: ToolDesign, pieces: list[ProfilePiece], tol: float) -
     return sweep_patches(pieces, v, abz, NECK)
 
 
-def _neck_z(d: ToolDesign, t) -> np.ndarray:
+def neck_z(d: ToolDesign, t) -> np.ndarray:
     """z at the neck parameter t in [0, π/2]: L - Ls + l·sin t (l the run-out length, mm)."""
     return np.minimum(d.flute_end + d.neck_runout_length * np.sin(t), d.neck_end)
 
@@ -117,7 +117,7 @@ def tangent_start(d: ToolDesign, tol: float) -> float:
     rise = _BOTTOM_SHARE * tol
 
     def excess(t):
-        z = _neck_z(d, t)
+        z = neck_z(d, t)
         return float(disk_radius(d, z) - _core_radius(d, z)) - rise
 
     return brentq(excess, 1e-12, math.pi / 2, xtol=1e-12)
@@ -126,20 +126,21 @@ def tangent_start(d: ToolDesign, tol: float) -> float:
 def meridian(d: ToolDesign, tol: float) -> tuple[Spline, np.ndarray]:
     """The revolution's meridian from inside the fluted part to the neck's end: (r, z) poles.
 
-    A cubic: the tangent line at t1 = `tangent_start` (down to where it lies a quarter of
-    the way to the end of the flutes), then the interpolated c(z)·R(z) over t1 .. π/2.
+    A cubic: the tangent line at t1 = `tangent_start`, from a quarter of the way up from the
+    end of the flutes to t1's height (there it lies inside the core), then the interpolated
+    c(z)·R(z) over t1 .. π/2.
     """
     t1 = tangent_start(d, tol)
 
     def rz(t):
-        z = _neck_z(d, t)
+        z = neck_z(d, t)
         return np.column_stack([disk_radius(d, z), z])
 
     def error(approx, exact):
         return float(np.max(np.abs(approx - exact).sum(axis=1)))
 
     curve = fitted(t1, math.pi / 2, 8, rz, error, FIT_SHARE * tol)
-    z1 = float(_neck_z(d, t1))
+    z1 = float(neck_z(d, t1))
     h = 1e-6 * d.neck_runout_length
     r1 = float(disk_radius(d, z1))
     slope = float((disk_radius(d, z1 + h) - disk_radius(d, z1 - h)) / (2 * h))

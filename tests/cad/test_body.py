@@ -157,7 +157,7 @@ def test_the_neck_slab_holds_the_area_integral(key):
 def test_neck_sections_near_its_ends_lie_on_the_exact_union(key):
     """Where the disk leaves the core (its tangent start) and where the tips dive into it."""
     d = _neck_case(key)
-    start = float(cad_neck._neck_z(d, cad_neck.tangent_start(d, body.DEFAULT_TOLERANCE)))
+    start = float(cad_neck.neck_z(d, cad_neck.tangent_start(d, body.DEFAULT_TOLERANCE)))
     heights = [
         (d.flute_end + start) / 2,
         start + 0.01,

@@ -1,0 +1,321 @@
+"""The whole tool as one OpenCascade solid with named faces (B-rep for STEP and IGES).
+
+1. Faces: the B-spline patches of `faces` (fluted part exact in the profile direction) and of
+   `neck` (the same sweep over the neck and a cap inside the shank), a planar tip face bounded
+   by the fluted faces' lowest rows (a ball's faces close at the apex instead) and a planar
+   face on the cap's top rows.
+2. Sewing into one shell, then one solid, oriented outward: the sweep.
+3. The solid of revolution of the neck's disk, the shank and the end face (`neck.meridian`),
+   fused on with an OCC boolean; the face names follow the boolean's history (`_follow`).
+4. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
+   degenerate edge at a ball's apex on one), positive volume.
+
+End cuts (issue 12: end teeth, gash) are cut volumes applied with OCC booleans: `cut`
+removes a volume from the solid, and the face names follow the boolean's history (trimmed
+faces keep theirs, the faces the volume leaves get its region's name).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Generator
+from dataclasses import dataclass
+
+import numpy as np
+from OCP.BRep import BRep_Tool
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
+from OCP.BRepBuilderAPI import (
+    BRepBuilderAPI_MakeEdge,
+    BRepBuilderAPI_MakeFace,
+    BRepBuilderAPI_MakeSolid,
+    BRepBuilderAPI_MakeWire,
+    BRepBuilderAPI_Sewing,
+)
+from OCP.BRepCheck import BRepCheck_Analyzer
+from OCP.BRepGProp import BRepGProp
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
+from OCP.collections import (
+    IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
+)
+from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt
+from OCP.GProp import GProp_GProps
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
+from OCP.TopExp import TopExp, TopExp_Explorer
+from OCP.TopoDS import TopoDS, TopoDS_Shape
+
+from ..model.design import ToolDesign
+from ..model.errors import DesignError
+from ..model.solid import END_FACE, NECK, REGION_NAMES, SHANK, TIP
+from . import DEFAULT_TOLERANCE, TOLERANCE_RANGE, faces, neck, nurbs
+
+SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn
+_VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
+# Gauss rule is 0.8 % off on the rational flute faces)
+
+
+@dataclass(frozen=True)
+class ToolSolid:
+    """The tool's B-rep.
+
+    Attributes
+    ----------
+    shape : TopoDS_Solid
+        One closed solid, outward oriented, in mm.
+    faces : list of TopoDS_Face
+        Its faces.
+    regions : list of int
+        Region of each face (index into `solid.REGION_NAMES`).
+    names : list of str
+        Name of each face (`faces.Patch.name`, ``"neck"`` (the disk), ``"shank"``, ``"tip"``,
+        ``"end face"``), all different.
+    tolerance : float
+        Largest distance from the model's sections the faces were built for (mm).
+    """
+
+    shape: TopoDS_Shape
+    faces: list
+    regions: list[int]
+    names: list[str]
+    tolerance: float
+
+    @functools.cached_property
+    def volume(self) -> float:
+        """Volume (mm³) by OCC's `BRepGProp`."""
+        return volume(self.shape)
+
+
+def _row_curve(patch: faces.Patch, row: int):
+    weights = None if patch.weights is None else patch.weights[:, row]
+    return nurbs.curve(patch.u, patch.poles[:, row], weights)
+
+
+def _planar_face(patches: list[faces.Patch], row: int):
+    """A planar face bounded by the iso-curves ``row`` (0 or -1) of ``patches``, in order."""
+    wire = BRepBuilderAPI_MakeWire()
+    for patch in patches:
+        wire.Add(BRepBuilderAPI_MakeEdge(_row_curve(patch, row)).Edge())
+    if not wire.IsDone():
+        raise RuntimeError("OpenCascade could not close the wire of a planar face")
+    maker = BRepBuilderAPI_MakeFace(wire.Wire(), True)
+    if not maker.IsDone():
+        raise RuntimeError("OpenCascade could not make a planar face")
+    return maker.Face()
+
+
+def shapes(shape, kind) -> list:
+    """The sub-shapes of ``shape`` of one `TopAbs_ShapeEnum` kind, in explorer order."""
+    out, explorer = [], TopExp_Explorer(shape, kind)
+    while explorer.More():
+        out.append(explorer.Current())
+        explorer.Next()
+    return out
+
+
+def volume(shape, eps: float | None = _VOLUME_EPS) -> float:
+    """Volume (mm³) of a shape by `BRepGProp`, adaptive to ``eps`` (None: fixed Gauss rule)."""
+    props = GProp_GProps()
+    if eps is None:
+        BRepGProp.VolumeProperties_s(shape, props)
+    else:
+        BRepGProp.VolumeProperties_s(shape, props, eps)
+    return props.Mass()
+
+
+def tool_solid(d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE) -> ToolSolid:
+    """The whole tool as one checked, named OCC solid (module docstring).
+
+    Parameters
+    ----------
+    d : ToolDesign
+    tolerance : float
+        Largest distance (mm) of the faces from the model's sections, `TOLERANCE_RANGE`.
+
+    Raises
+    ------
+    DesignError
+        For a tolerance out of range, or if OCC's checks fail (`check`).
+    """
+    steps = build(d, tolerance)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
+
+
+def build(
+    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE
+) -> Generator[tuple[float, str], None, ToolSolid]:
+    """`tool_solid` step by step: yields (fraction done, what comes next), returns the solid.
+
+    A caller that stops iterating (a cancelled export) leaves nothing behind.
+    """
+    lo, hi = TOLERANCE_RANGE
+    if not (lo <= tolerance <= hi):
+        raise DesignError(f"the CAD tolerance ({tolerance:g} mm) must be {lo:g} .. {hi:g} mm", ())
+    # 1. faces
+    yield 0.0, "Fitting the faces"
+    fluted, pieces = faces.fluted_patches(d, tolerance)
+    upper = neck.sweep_patches_above(d, pieces, tolerance)
+    patches = fluted + upper
+    built = []
+    for i, p in enumerate(patches):
+        if i % d.flutes == 0:
+            yield 0.1 + 0.3 * i / len(patches), f"Making face {i + 1} of {len(patches)}"
+        built.append((nurbs.face(p.u, p.v, p.poles, p.weights), p.region, p.name))
+    if not d.is_ball:
+        built.append((_planar_face(fluted, 0), TIP, REGION_NAMES[TIP]))
+    built.append((_planar_face(upper, -1), NECK, "neck cap"))
+    # 2. sewing, solid
+    yield 0.4, f"Sewing {len(built)} faces"
+    sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
+    for face, _, _ in built:
+        sewing.Add(face)
+    sewing.Perform()
+    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
+    if len(shells) != 1:
+        raise DesignError(f"OpenCascade sewed {len(shells)} shells, not one closed shell", ())
+    sweep = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
+    if volume(sweep, eps=None) < 0:
+        sweep.Reverse()
+    named = [(TopoDS.Face(sewing.Modified(f)), region, name) for f, region, name in built]
+    # 3. the revolution of disk and shank, fused on; names follow the boolean
+    yield 0.5, "Fusing the neck's disk and the shank"
+    revolved, revolved_named = _revolution(d, tolerance)
+    op = BRepAlgoAPI_Fuse(sweep, revolved)
+    if not op.IsDone():
+        raise DesignError("OpenCascade could not fuse the neck's disk on the sweep", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"the neck's fuse leaves {len(solids)} solids, not one", ())
+    kept, regions, names = _follow(op, named + revolved_named)
+    yield 0.7, "Checking the solid"
+    check(solids[0], expected_faces=len(kept))
+    return ToolSolid(solids[0], kept, regions, names, tolerance)
+
+
+def _revolution(d: ToolDesign, tolerance: float) -> tuple[TopoDS_Shape, list]:
+    """The solid of revolution of the neck's disk, the shank and the end face, named.
+
+    Its meridian (x, z) runs from a point on the axis below the disk's start up the cone to
+    `neck.meridian`, along it, up the shank and back along the end face to the axis.
+    """
+    spline, rz = neck.meridian(d, tolerance)
+    poles = np.column_stack([rz[:, 0], np.zeros(len(rz)), rz[:, 1]])
+    r0, z0 = rz[0]
+
+    def line(a, b):
+        return BRepBuilderAPI_MakeEdge(gp_Pnt(a[0], 0, a[1]), gp_Pnt(b[0], 0, b[1])).Edge()
+
+    shank, top = (d.shank_radius, d.neck_end), (d.shank_radius, d.shank_end)
+    axis, start = (0.0, d.shank_end), (0.0, z0 - 0.5 * r0)  # a 63° cone into the core
+    meridian = [
+        (BRepBuilderAPI_MakeEdge(nurbs.curve(spline, poles)).Edge(), NECK, REGION_NAMES[NECK]),
+        (line(shank, top), SHANK, REGION_NAMES[SHANK]),
+        (line(top, axis), None, ""),  # the end face: OCC lists no face generated by it
+        (line(axis, start), None, ""),  # the axis sweeps no face
+        (line(start, (r0, z0)), NECK, "neck cone"),
+    ]
+    wire = BRepBuilderAPI_MakeWire()
+    for i, (edge, region, name) in enumerate(meridian):
+        wire.Add(edge)
+        meridian[i] = (wire.Edge(), region, name)  # as it went in (vertices shared)
+    face = BRepBuilderAPI_MakeFace(wire.Wire(), True).Face()
+    revol = BRepPrimAPI_MakeRevol(face, gp_Ax1(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)))
+    named = []
+    for edge, region, name in meridian:
+        if region is not None:
+            found = revol.Generated(edge)
+            named.extend(
+                (TopoDS.Face(f), region, name) for f in found if f.ShapeType() == TopAbs_FACE
+            )
+    rest = [
+        f for f in shapes(revol.Shape(), TopAbs_FACE) if not any(f.IsSame(g) for g, _, _ in named)
+    ]
+    if len(rest) != 1:
+        raise DesignError(f"OpenCascade revolved {len(named) + len(rest)} faces, not 4", ())
+    named.append((TopoDS.Face(rest[0]), END_FACE, REGION_NAMES[END_FACE]))
+    return revol.Shape(), named
+
+
+def _follow(op, named: list) -> tuple[list, list[int], list[str]]:
+    """Faces, regions and names of a boolean's result, following ``named`` (face, region, name).
+
+    Deleted faces are dropped, a trimmed face keeps its name, a split one gets ``.1``, ``.2``...
+    """
+    kept, regions, names = [], [], []
+    for face, face_region, name in named:
+        if op.IsDeleted(face):
+            continue
+        pieces = list(op.Modified(face)) or [face]
+        for k, piece in enumerate(pieces, start=1):
+            kept.append(TopoDS.Face(piece))
+            regions.append(face_region)
+            names.append(name if len(pieces) == 1 else f"{name}.{k}")
+    return kept, regions, names
+
+
+def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
+    """The solid with ``volume_shape`` (a closed OCC solid, mm) cut away, checked and named.
+
+    Faces the cut trims keep their names (split ones get ``.1``, ``.2``, ...), faces it
+    removes are dropped, and the faces it leaves on the tool are named after ``region`` (an
+    index into `solid.REGION_NAMES`), numbered when there are several.
+
+    Raises
+    ------
+    DesignError
+        If OCC's boolean fails or its result is not one sound solid (`check`).
+    """
+    op = BRepAlgoAPI_Cut(solid.shape, volume_shape)
+    if not op.IsDone():
+        raise DesignError("OpenCascade could not cut the volume from the solid", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
+    shape = solids[0]
+    named = zip(solid.faces, solid.regions, solid.names, strict=True)
+    kept, regions, names = _follow(op, list(named))
+    new = [f for f in shapes(shape, TopAbs_FACE) if not any(f.IsSame(k) for k in kept)]
+    for k, face in enumerate(new, start=1):
+        kept.append(TopoDS.Face(face))
+        regions.append(region)
+        names.append(REGION_NAMES[region] if len(new) == 1 else f"{REGION_NAMES[region]} {k}")
+    check(shape, expected_faces=len(kept))
+    return ToolSolid(shape, kept, regions, names, solid.tolerance)
+
+
+def edge_face_counts(shape) -> np.ndarray:
+    """Number of faces on each non-degenerate edge of ``shape`` (2 everywhere when closed)."""
+    edge_faces = EdgeFaceMap()
+    TopExp.MapShapesAndAncestors_s(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces)
+    counts = []
+    for i in range(1, edge_faces.Extent() + 1):
+        edge = TopoDS.Edge(edge_faces.FindKey(i))
+        if BRep_Tool.Degenerated_s(edge):
+            continue
+        counts.append(edge_faces.FindFromIndex(i).Size())
+    return np.array(counts, dtype=int)
+
+
+def check(shape, expected_faces: int | None = None) -> None:
+    """Raise `DesignError` unless ``shape`` is one valid closed solid (module docstring, 3)."""
+    problems = []
+    if not BRepCheck_Analyzer(shape).IsValid():
+        problems.append("BRepCheck finds it invalid")
+    solids = len(shapes(shape, TopAbs_SOLID))
+    if solids != 1:
+        problems.append(f"{solids} solids")
+    shells = len(shapes(shape, TopAbs_SHELL))
+    if shells != 1:
+        problems.append(f"{shells} shells")
+    counts = edge_face_counts(shape)
+    if (counts != 2).any():
+        problems.append(f"{int((counts != 2).sum())} edges not shared by two faces")
+    n_faces = len(shapes(shape, TopAbs_FACE))
+    if expected_faces is not None and n_faces != expected_faces:
+        problems.append(f"{n_faces} faces instead of {expected_faces}")
+    if volume(shape) <= 0:
+        problems.append("no positive volume")
+    if problems:
+        raise DesignError("the CAD solid is not sound: " + ", ".join(problems), ())

@@ -1,0 +1,141 @@
+"""Independent probes for the CAD tests: OCC sections, ∫A dz, a seeded sweep of designs."""
+
+from __future__ import annotations
+
+import numpy as np
+from OCP.BRepAdaptor import BRepAdaptor_Curve
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Section
+from OCP.GCPnts import GCPnts_AbscissaPoint
+from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
+from OCP.TopAbs import TopAbs_EDGE
+from OCP.TopExp import TopExp_Explorer
+from OCP.TopoDS import TopoDS
+from scipy.integrate import quad
+from scipy.spatial import cKDTree
+from shapely.geometry import Point, Polygon
+
+from endmill_gui.model import DesignError, ToolDesign, edges, flute, inertia, neck, section
+
+
+def section_curves(shape, z: float, spacing: float = 2e-3) -> list[np.ndarray]:
+    """Polylines (N_i, 2), points about ``spacing`` mm apart, of the edges where the plane z
+    cuts ``shape``."""
+    cut = BRepAlgoAPI_Section(shape, gp_Pln(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), False)
+    cut.Approximation(True)
+    cut.Build()
+    out = []
+    explorer = TopExp_Explorer(cut.Shape(), TopAbs_EDGE)
+    while explorer.More():
+        curve = BRepAdaptor_Curve(TopoDS.Edge(explorer.Current()))
+        count = max(2, int(GCPnts_AbscissaPoint.Length_s(curve) / spacing) + 1)
+        values = [
+            curve.Value(u)
+            for u in np.linspace(curve.FirstParameter(), curve.LastParameter(), count)
+        ]
+        pts = np.array([(p.X(), p.Y(), p.Z()) for p in values])
+        assert np.allclose(pts[:, 2], z, atol=1e-7)
+        out.append(pts[:, :2])
+        explorer.Next()
+    return out
+
+
+def section_points(shape, z: float, spacing: float = 2e-3) -> np.ndarray:
+    """All points (N, 2) of `section_curves`."""
+    return np.vstack(section_curves(shape, z, spacing))
+
+
+def distance_to_segments(points: np.ndarray, a: np.ndarray, b: np.ndarray, near: int = 6):
+    """Distance (mm) of each point (N, 2) to the nearest of the segments a[i] → b[i].
+
+    Only the segments at the ``near`` nearest segment starts and ends of each point are
+    measured (a KD-tree finds them): exact where segments are short next to the curvature.
+    """
+    ends = np.vstack([a, b])
+    _, nearest = cKDTree(ends).query(points, k=min(near, len(ends)))
+    index = nearest % len(a)
+    sa, sb = a[index], b[index]
+    ab = sb - sa
+    p = points[:, None, :]
+    t = np.clip(((p - sa) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-300), 0.0, 1.0)
+    return np.linalg.norm(p - (sa + t[..., None] * ab), axis=-1).min(axis=1)
+
+
+def distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Distance (mm) of each point (N, 2) to the closed polygon (M, 2)."""
+    return distance_to_segments(points, polygon, np.roll(polygon, -1, axis=0))
+
+
+def distance_to_curves(points: np.ndarray, curves: list[np.ndarray]) -> np.ndarray:
+    """Distance (mm) of each point (N, 2) to the polylines of `section_curves`."""
+    a = np.vstack([c[:-1] for c in curves])
+    b = np.vstack([c[1:] for c in curves])
+    return distance_to_segments(points, a, b)
+
+
+def exact_section(d, z: float, tol: float = 1e-5) -> np.ndarray:
+    """The section at ``z`` (M, 2) as the model defines it, without its vertex form.
+
+    In the neck: shapely's union of the fluted section (the reference polygon at ``tol``
+    scaled to the outer radius and turned by ψ) with the disk's circle (sag < 1e-6 mm), its
+    edges split to 0.01 mm; elsewhere `section.polygon_at`.
+    """
+    if not d.flute_end < z < d.neck_end:
+        return section.polygon_at(d, z, tol)
+    outer = float(neck.outer_radius(d, z))
+    psi = float(edges.lag_angle(d, z))
+    c, s = np.cos(psi), np.sin(psi)
+    fluted = flute.reference_polygon(d, tol) @ np.array([[c, s], [-s, c]]) * outer
+    fluted = fluted / d.reference_radius
+    disk = Point(0.0, 0.0).buffer(float(neck.disk_radius(d, z)) * outer, quad_segs=4096)
+    union = Polygon(fluted).union(disk).segmentize(0.01)  # short edges for the KD-tree
+    assert union.geom_type == "Polygon"
+    assert not union.interiors
+    return np.asarray(union.exterior.coords)[:-1]
+
+
+def polygon_area(points: np.ndarray) -> float:
+    """Shoelace area of a closed polygon (M, 2)."""
+    x, y = points[:, 0], points[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def area_integral(d, z0=None, z1=None) -> float:
+    """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default."""
+    z0 = d.tip_z if z0 is None else z0
+    z1 = d.shank_end if z1 is None else z1
+    zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
+    total = 0.0
+    for lo, hi in zip(zones[:-1], zones[1:], strict=True):
+        total += quad(lambda z: float(inertia.along_z(d, [z]).area[0]), lo, hi, limit=200)[0]
+    return total
+
+
+def design_sweep(count: int, seed: int):
+    """Seeded random valid designs: presets of every end type with their stable fields varied."""
+    rng = np.random.default_rng(seed)
+    bases = ("default", "flat", "ball", "bull-nose", "tapered-ball", "thesis-table-2.1")
+    designs = []
+    while len(designs) < count:
+        base = ToolDesign.preset(bases[len(designs) % len(bases)])
+        changes = {
+            "flute_length": float(rng.uniform(0.5, 1.5)) * base.flute_length,
+            "helix_angle": float(rng.uniform(10.0, 45.0)),
+            "flutes": int(rng.integers(2, 7)),
+            "hand": str(rng.choice(["right", "left"])),
+            "core_contact_angle": float(rng.uniform(5.0, 20.0)),
+            "rake_angle": float(rng.uniform(-5.0, 15.0)),
+            "relief_angle": float(rng.uniform(5.0, 15.0)),
+            "clearance_angle": float(rng.uniform(20.0, 35.0)),
+            "shank_length": float(rng.uniform(5.0, 30.0)),
+            "shank_diameter": float(rng.uniform(0.8, 1.1)) * base.diameter,
+            # from a wheel meeting the shank at a right angle (l = depth) to a long run-out
+            "neck_runout_length": float(rng.choice([1.0, rng.uniform(1.0, 3.0)]))
+            * base.flute_depth,
+        }
+        if base.edge_law == "constant-helix" and rng.random() < 0.3:
+            changes["edge_law"] = "constant-lead"
+        try:
+            designs.append(base.with_changes(**changes))
+        except DesignError:
+            continue
+    return designs

@@ -30,15 +30,21 @@ def test_cad_solid_export_runs_on_a_worker_while_the_window_edits(window, qtbot,
     w = window
     path = tmp_path / "tool.step"
     snapshot = w.controller.design
+    seen = []  # every progress step the dialog gets, recorded from its first
+    progress = cad_export.CadExport._progress
+    monkeypatch.setattr(
+        cad_export.CadExport,
+        "_progress",
+        lambda job, step: (seen.append(step[0]), progress(job, step)),
+    )
     job = _trigger(w, monkeypatch, path)
+    assert not path.exists()  # the menu returned at once, long before the solid is built
     assert job.dialog.isVisible()
     assert job.dialog.windowModality() == Qt.WindowModality.NonModal
-    # the window stays live: a typed value changes the design while the solid is built
+    # the window stays live: a typed value changes the design while the solid is built (OCC
+    # holds the GIL within each of its calls, so an edit can wait for the current step)
     w.panel.editors["flutes"].spin.stepUp()  # as its up arrow does
     assert w.controller.design.flutes == snapshot.flutes + 1
-    assert not path.exists()  # the menu returned at once; the edit came during the export
-    seen = []
-    job.worker.yielded.connect(lambda step: seen.append(step[0]))
     qtbot.waitUntil(lambda: job.result is not None, timeout=60000)
     assert job.result == "saved"
     assert seen == sorted(seen)

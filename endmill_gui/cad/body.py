@@ -183,15 +183,21 @@ def build(
     yield 0.5, "Fusing the neck's disk and the shank"
     revolved, revolved_named = _revolution(d, tolerance)
     op = BRepAlgoAPI_Fuse(sweep, revolved)
-    if not op.IsDone():
-        raise DesignError("OpenCascade could not fuse the neck's disk on the sweep", ())
-    solids = shapes(op.Shape(), TopAbs_SOLID)
-    if len(solids) != 1:
-        raise DesignError(f"the neck's fuse leaves {len(solids)} solids, not one", ())
+    fused = _one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
     kept, regions, names = _follow(op, named + revolved_named)
     yield 0.7, "Checking the solid"
-    check(solids[0], expected_faces=len(kept))
-    return ToolSolid(solids[0], kept, regions, names, tolerance)
+    check(fused, expected_faces=len(kept))
+    return ToolSolid(fused, kept, regions, names, tolerance)
+
+
+def _one_solid(op, doing: str, what: str):
+    """The one solid a boolean ``op`` made; `DesignError` if it failed or made several."""
+    if not op.IsDone():
+        raise DesignError(f"OpenCascade could not {doing}", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"{what} leaves {len(solids)} solids, not one", ())
+    return solids[0]
 
 
 def _revolution(d: ToolDesign, tolerance: float) -> tuple[TopoDS_Shape, list]:
@@ -268,12 +274,7 @@ def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
         If OCC's boolean fails or its result is not one sound solid (`check`).
     """
     op = BRepAlgoAPI_Cut(solid.shape, volume_shape)
-    if not op.IsDone():
-        raise DesignError("OpenCascade could not cut the volume from the solid", ())
-    solids = shapes(op.Shape(), TopAbs_SOLID)
-    if len(solids) != 1:
-        raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
-    shape = solids[0]
+    shape = _one_solid(op, "cut the volume from the solid", "the cut")
     named = zip(solid.faces, solid.regions, solid.names, strict=True)
     kept, regions, names = _follow(op, list(named))
     new = [f for f in shapes(shape, TopAbs_FACE) if not any(f.IsSame(k) for k in kept)]

@@ -33,10 +33,11 @@ from PySide6.QtWidgets import (
 from superqt import QCollapsible, QDoubleSlider
 from superqt.utils import signals_blocked
 
-from ..model import DesignError, FieldInfo, ToolDesign, flute, sizes
+from ..model import DesignError, FieldInfo, ToolDesign, sizes
 from ..model.end_type import with_end_type
 from ..model.errors import format_number, format_range
 from ..model.fields import GROUPS, UNIT_TEXT
+from ..model.flute import automatic_value
 from ..model.ranges import REFINED, field_range
 from .controller import DesignController
 from .wheel_guard import guard_wheel
@@ -104,13 +105,6 @@ def field_tooltip(
                 f"{unit} and says why a value is refused"
             )
     return f"<b>{info.label}</b> (<code>{name}</code>)<br>{info.tooltip}<br><i>Valid: {valid}</i>"
-
-
-def automatic_value(d: ToolDesign, name: str) -> float:
-    """The value the automatic rule gives an ``info.auto`` field (its unit: D or degrees)."""
-    point = "P" + name[1]
-    xy = flute.profile(d).control[point]
-    return flute.control_point_fields(d, point, xy)[name]
 
 
 class FieldEditor(QWidget):

@@ -223,15 +223,10 @@ class ToolDesign(FieldTable):
             object.__setattr__(self, "corner_radius", self.ball_radius)
         _check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
-        # module itself works on designs. Its messages speak of the sizes in mm; the fields
-        # they name are the inputs that set those sizes.
+        # module itself works on designs.
         from .flute import check_profile
 
-        try:
-            check_profile(self)
-        except DesignError as exc:
-            fields = dict.fromkeys(SIZES.get(n, (n,))[0] for n in exc.fields)
-            raise DesignError(str(exc), tuple(fields)) from None
+        check_profile(self)
 
     # --- derived sizes (thesis ch. 2.2) ----------------------------------------------------
     @property

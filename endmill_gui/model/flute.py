@@ -11,7 +11,8 @@ so that it is tangent to AB at B (P6 on the extension of AB), to the core circle
 P4 on the tangent at C) and to DE at D (P1 on the extension of ED); P2 and P3 are free
 (thesis eq. 3.8-3.13). B, C and D have weight 1; P_k has weight w_k (eq. 3.14).
 
-Automatic control points (a field left ``None``):
+Automatic control points (a field left ``None``; a free point P2 or P3 with one polar
+coordinate given keeps the automatic point's other coordinate):
 
 - the hook B → C: the tangents at B (along AB) and at C (along the core) meet at a corner K;
   P6 and P5 lie halfway from B and C to K and P3 = (B + 4K + C)/6, which is the quadratic
@@ -40,7 +41,7 @@ import numpy as np
 
 from .design import ToolDesign
 from .edges import turned
-from .errors import DesignError
+from .errors import DesignError, format_number
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
 _EPS = 1e-9
@@ -168,9 +169,12 @@ def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
         return auto if value is None else value
 
     def given_point(radius, angle_deg, auto):
-        if radius is None or angle_deg is None:
+        # a coordinate left automatic is the automatic point's
+        if radius is None and angle_deg is None:
             return auto
-        return _polar(radius, math.radians(angle_deg))
+        r = float(np.linalg.norm(auto)) if radius is None else radius
+        phi = math.atan2(auto[1], auto[0]) if angle_deg is None else math.radians(angle_deg)
+        return _polar(r, phi)
 
     control = {
         "P1": dd + given(d.p1_distance, h1) * u_ed,
@@ -332,10 +336,29 @@ def reference_polygon(
 
 # --- validity --------------------------------------------------------------------------------
 _PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
-# the fields that shape the flute NURBS (named by errors about its shape)
-CONTROL_FIELDS = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
-                  "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
-                  "w6", "core_contact_angle")  # fmt: skip
+# the input fields that shape the flute NURBS (named by errors about its shape)
+CONTROL_FIELDS = ("p1_distance_ratio", "p2_radius_ratio", "p2_angle", "p3_radius_ratio",
+                  "p3_angle", "p4_distance_ratio", "p5_distance_ratio", "p6_distance_ratio",
+                  "w1", "w2", "w3", "w4", "w5", "w6", "core_contact_angle")  # fmt: skip
+MOVE_CONTROL_POINTS = (
+    "move the flute control points P1-P6 (their distance, radius and angle fields, in the "
+    "Flute control points group), change their weights w1-w6 or the core contact angle (α0)"
+)
+
+
+def stated(d: ToolDesign, name: str) -> str:
+    """Input field ``name`` as the designer gives it, with its size in mm where it is a ratio.
+
+    E.g. ``"rake_length_ratio (l_AB) = 0.08333 × D = 1 mm"``; the core's mm value is its
+    diameter, ``core_ratio × D``.
+    """
+    info = ToolDesign.field_info(name)
+    value = getattr(d, name)
+    text = f"{name} ({info.symbol}) = {format_number(value, '.4g')}"
+    if info.unit == "D":
+        return f"{text} × D = {format_number(value * d.diameter, '.4g')} mm"
+    unit = {"deg": "°", "": ""}.get(info.unit, f" {info.unit}")
+    return f"{text}{unit}"
 
 
 def _segments_cross(p: np.ndarray, q: np.ndarray, skip_adjacent: bool) -> bool:
@@ -388,30 +411,36 @@ def check_profile(d: ToolDesign) -> None:
     rk, r0 = d.reference_radius, d.core_radius
     radius = {k: float(np.linalg.norm(v)) for k, v in points.items()}
 
+    def outside(point: str) -> str:
+        return (f"point {point} lies outside the tool circle (|O{point}| = "
+                f"{radius[point]:.3f} mm > R_K = D/2 = {rk:.3f} mm)")  # fmt: skip
+
     if radius["E"] > rk + _EPS:
         raise DesignError(
-            f"point E lies outside the tool circle (|OE| = {radius['E']:.3f} mm > R_K = "
-            f"{rk:.3f} mm); increase relief_angle (α2) or shorten land_length (l_EF)",
-            ("relief_angle", "land_length"),
+            f"{outside('E')}; increase relief_angle (α2) or shorten the land: "
+            f"{stated(d, 'land_length_ratio')}",
+            ("relief_angle", "land_length_ratio"),
         )
     if radius["D"] > rk + _EPS:
         raise DesignError(
-            f"point D lies outside the tool circle (|OD| = {radius['D']:.3f} mm > R_K = "
-            f"{rk:.3f} mm); increase clearance_angle (α3) or shorten clearance_length (l_ED)",
-            ("clearance_angle", "clearance_length"),
+            f"{outside('D')}; increase clearance_angle (α3) or shorten the clearance: "
+            f"{stated(d, 'clearance_length_ratio')}",
+            ("clearance_angle", "clearance_length_ratio"),
         )
     if radius["B"] >= rk:
         raise DesignError(
-            "point B lies outside the tool circle; decrease |rake_angle| (α1) or change "
-            "rake_length (l_AB)",
-            ("rake_angle", "rake_length"),
+            f"point B lies outside the tool circle; decrease |rake_angle| (α1) = "
+            f"{format_number(abs(d.rake_angle))}° or change the rake face: "
+            f"{stated(d, 'rake_length_ratio')}",
+            ("rake_angle", "rake_length_ratio"),
         )
-    for name, length_field in (("B", "rake_length"), ("D", "clearance_length")):
+    for name, length_field in (("B", "rake_length_ratio"), ("D", "clearance_length_ratio")):
         if r0 >= radius[name] - _EPS:
             raise DesignError(
-                f"core_radius (r0) = {r0:g} mm reaches point {name} (|O{name}| = "
-                f"{radius[name]:.3f} mm); make the core smaller or {length_field} shorter",
-                ("core_radius", length_field),
+                f"the core reaches point {name}: {stated(d, 'core_ratio')} (r0 = {r0:.3f} mm "
+                f"≥ |O{name}| = {radius[name]:.3f} mm); make the core smaller or "
+                f"{stated(d, length_field)} shorter",
+                ("core_ratio", length_field),
             )
     angle = {k: math.atan2(v[1], v[0]) for k, v in points.items()}
     spacing = 2 * math.pi / d.flutes
@@ -425,10 +454,11 @@ def check_profile(d: ToolDesign) -> None:
     if not angle["D"] <= angle["E"] + _EPS or not angle["E"] <= spacing + _EPS:
         raise DesignError(
             "the clearance DE and land EF run backwards; increase relief_angle (α2) and "
-            "clearance_angle (α3) or shorten land_length and clearance_length",
-            ("relief_angle", "clearance_angle", "land_length", "clearance_length"),
+            f"clearance_angle (α3) or shorten the land, {stated(d, 'land_length_ratio')}, "
+            f"and the clearance, {stated(d, 'clearance_length_ratio')}",
+            ("relief_angle", "clearance_angle", "land_length_ratio", "clearance_length_ratio"),
         )
-    ctrl_fields = CONTROL_FIELDS + ("core_radius",)
+    ctrl_fields = CONTROL_FIELDS + ("core_ratio",)
     # the checks below run on the polyline that `reference_polygon` is made of (the same
     # arguments as there, so that the cache serves both: lru_cache keys on the call's form)
     gap, labels = gap_polyline(d, PROFILE_TOLERANCE, None)
@@ -438,22 +468,24 @@ def check_profile(d: ToolDesign) -> None:
         where = "into the core" if r.min() < r0 * (1 - 1e-6) else "outside the tool circle"
         raise DesignError(
             f"the flute NURBS runs {where} (radius {r.min():.3f} .. {r.max():.3f} mm, allowed "
-            f"{r0:g} .. {rk:.3f} mm); move the flute control points P1-P6, change their "
-            "weights or the core contact angle (α0)",
+            f"{r0:.3f} .. {rk:.3f} mm: the core, {stated(d, 'core_ratio')}, up to D/2); "
+            f"{MOVE_CONTROL_POINTS}",
             ctrl_fields,
         )
     if _segments_cross(chain, chain, skip_adjacent=True):
         raise DesignError(
-            "the flute profile crosses itself; move the flute control points P1-P6 or change "
-            "the rake, clearance and land lengths",
-            ctrl_fields + ("rake_length", "clearance_length", "land_length"),
+            f"the flute profile crosses itself; {MOVE_CONTROL_POINTS}, or change the rake face "
+            f"({stated(d, 'rake_length_ratio')}), clearance "
+            f"({stated(d, 'clearance_length_ratio')}) or land ({stated(d, 'land_length_ratio')})",
+            ctrl_fields + ("rake_length_ratio", "clearance_length_ratio", "land_length_ratio"),
         )
     for k in _overlapping_gaps(chain, d.flutes):
         if _segments_cross(chain, turned(chain, k * spacing), skip_adjacent=False):
             raise DesignError(
                 f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a "
-                "smaller rake_length or land_length, or move the control points",
-                ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
+                f"shorter rake face ({stated(d, 'rake_length_ratio')}) or land "
+                f"({stated(d, 'land_length_ratio')}), or move the control points P1-P6",
+                ("flutes", "rake_length_ratio", "land_length_ratio") + _PROFILE_FIELDS,
             )
     from . import neck  # neck builds on this module's polygons
 
@@ -479,3 +511,12 @@ def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
         })  # fmt: skip
     origin, direction = line
     return d.fields_for(**{f"p{k}_distance": max(0.0, float((xy - origin) @ direction))})
+
+
+def automatic_value(d: ToolDesign, name: str) -> float:
+    """The value the automatic rule gives control-point field ``name`` (its unit: D or °).
+
+    E.g. ``automatic_value(d, "p1_distance_ratio")`` is P1's automatic distance from D / D.
+    """
+    point = "P" + name[1]
+    return control_point_fields(d, point, profile(d).control[point])[name]

@@ -216,7 +216,7 @@ def check(d: ToolDesign, tol: float = flute.PROFILE_TOLERANCE) -> None:
             raise DesignError(
                 "the flute curls back under a tooth: where the grinding wheel lifts out of it "
                 f"(at {share:.0f} % of the flute depth, in the neck) it would close a pocket "
-                "that the wheel cannot have left; move the flute control points P1-P6 "
-                "(shorter handles), change their weights or the core contact angle (α0)",
+                f"that the wheel cannot have left; {flute.MOVE_CONTROL_POINTS} (shorter "
+                "handles)",
                 flute.CONTROL_FIELDS,
             )

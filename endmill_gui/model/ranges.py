@@ -7,7 +7,9 @@ limits in closed form, from the same rules `ToolDesign` and `flute.check_profile
 limit (a value that is itself refused) is pulled in to the last slider step inside it. Checks that
 have no closed form (the flute NURBS, self-crossing) can refuse a value inside those limits; with
 ``refine=True`` the profile fields' limits are then found by bisection between the current
-value and the closed-form limit.
+value and the closed-form limit. The flute's control points and weights (P1-P6, w1-w6) are
+bounded by those checks alone: their ranges are found by bisection from the current value (the
+automatic rule's, for an automatic point) to the field's metadata limits.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import numpy as np
 
 from .design import ToolDesign
 from .errors import DesignError
-from .flute import profile
+from .flute import CONTROL_FIELDS, automatic_value, profile
 
 Limits = tuple[float, float, bool, bool]  # lo, hi, lo open, hi open
 _INF = math.inf
@@ -123,8 +125,11 @@ RULES: dict[str, Callable[[ToolDesign], Limits]] = {
     "neck_runout_length": _runout,
 }
 """Field -> its limits for a design, for the fields the rest of the design bounds."""
-REFINED = ("core_ratio", "rake_length_ratio", "clearance_length_ratio", "land_length_ratio")
-"""Fields whose closed-form limits the flute NURBS checks can undercut (see `field_range`)."""
+CONTROL_POINTS = tuple(n for n in CONTROL_FIELDS if n != "core_contact_angle")
+"""P1-P6 and w1-w6: only the flute NURBS checks bound them (no closed form)."""
+REFINED = ("core_ratio", "rake_length_ratio", "clearance_length_ratio", "land_length_ratio",
+           *CONTROL_POINTS)  # fmt: skip
+"""Fields whose limits the flute NURBS checks set or undercut (see `field_range`)."""
 _BISECTIONS = 10
 
 
@@ -136,9 +141,17 @@ def _valid(d: ToolDesign, name: str, value: float) -> bool:
     return True
 
 
+def current(d: ToolDesign, name: str) -> float | None:
+    """The field's value; for an automatic control point, the automatic rule's value."""
+    value = getattr(d, name)
+    if value is None and ToolDesign.field_info(name).auto:
+        return automatic_value(d, name)
+    return value
+
+
 def _last_valid(d: ToolDesign, name: str, limit: float, step: float) -> float:
     """The last slider step from the current value toward ``limit`` that gives a valid design."""
-    value = getattr(d, name)
+    value = current(d, name)
     if value == limit or _valid(d, name, limit):
         return limit
     good, bad = value, limit
@@ -146,7 +159,7 @@ def _last_valid(d: ToolDesign, name: str, limit: float, step: float) -> float:
         mid = (good + bad) / 2
         good, bad = (mid, bad) if _valid(d, name, mid) else (good, mid)
     inward = math.floor if limit > value else math.ceil
-    snapped = inward(good / step) * step
+    snapped = round(inward(good / step) * step, 12)
     return snapped if _valid(d, name, snapped) else good
 
 
@@ -155,8 +168,9 @@ def field_range(d: ToolDesign, name: str, refine: bool = False) -> tuple[float, 
 
     The field's metadata range, narrowed by the design's own limits (`RULES`); an open limit
     is pulled in to the last step of the field's slider inside it; the range always holds the
-    current value. ``refine`` narrows the `REFINED` fields further to the last valid step
-    (about 20 design checks per field, ~3 ms each: not for every step of a drag).
+    current value (an automatic point's `current`). ``refine`` narrows the `REFINED` fields
+    further to the last valid step (about 20 design checks per field, ~3 ms each: not for
+    every step of a drag); without it the control points keep their metadata range.
 
     Returns
     -------
@@ -174,7 +188,7 @@ def field_range(d: ToolDesign, name: str, refine: bool = False) -> tuple[float, 
         rule_lo += 1e-12 * abs(rule_lo)  # a closed limit holds to rounding only
         rule_hi -= 1e-12 * abs(rule_hi)
         lo, hi = max(lo, rule_lo), min(hi, rule_hi)
-    value = getattr(d, name)
+    value = current(d, name)
     if value is not None:
         lo, hi = min(lo, value), max(hi, value)
     if refine and name in REFINED:

@@ -180,17 +180,8 @@ def test_undo_text_names_the_field_as_the_panel_does(window, qtbot):
     assert w.actions.undo.text() == "&Undo Core diameter"
 
 
-def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
-    w = window
-    editor = w.panel.editors["core_ratio"]
-    d = w.controller.design
-    hi = field_range(d, "core_ratio", refine=True)[1]  # 0.81 for the default
-    qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=5000)
-    assert f"0.05 .. {hi:g} × D" in editor.toolTip()
-    assert f"({0.05 * 12:.3f} .. {hi * 12:.3f} mm)" in editor.toolTip()  # core diameter
-    w.panel.editors["helix_angle"].spin.setValue(36.0)  # another edit: the range does not jump
-    assert editor.slider.maximum() == pytest.approx(hi)  # to the closed form 0.835 meanwhile
-    slider = editor.slider  # drag the handle past the slider's right end: still a valid tool
+def drag_past_the_right_end(qtbot, slider):
+    """Press the slider's handle and drag it 40 px beyond the slider's right end."""
     option = QStyleOptionSlider()
     slider.initStyleOption(option)
     handle = slider.style().subControlRect(
@@ -202,6 +193,19 @@ def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
     for x in np.linspace(start, slider.width() + 40, 8):
         qtbot.mouseMove(slider, QPoint(int(x), y))
     qtbot.mouseRelease(slider, Qt.MouseButton.LeftButton, pos=QPoint(slider.width() + 40, y))
+
+
+def test_slider_end_is_the_last_valid_value_for_this_tool(window, qtbot):
+    w = window
+    editor = w.panel.editors["core_ratio"]
+    d = w.controller.design
+    hi = field_range(d, "core_ratio", refine=True)[1]  # 0.81 for the default
+    qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=5000)
+    assert f"0.05 .. {hi:g} × D" in editor.toolTip()
+    assert f"({0.05 * 12:.3f} .. {hi * 12:.3f} mm)" in editor.toolTip()  # core diameter
+    w.panel.editors["helix_angle"].spin.setValue(36.0)  # another edit: the range does not jump
+    assert editor.slider.maximum() == pytest.approx(hi)  # to the closed form 0.835 meanwhile
+    drag_past_the_right_end(qtbot, editor.slider)  # still a valid tool
     assert w.controller.design.core_ratio == pytest.approx(hi)
     assert w.controller.error is None
     assert not w.banner.isVisible()
@@ -246,3 +250,26 @@ def test_derived_sizes_show_the_model_s_numbers(window):
     assert shown["wheel_radius"] == "8.7 mm"  # (6² + 2.4²) / (2 · 2.4)
     assert shown["chip_space"] == f"{sizes.chip_space_area(d):.4g} mm²"
     assert shown["Rs"] == "5.5 mm"
+
+
+def test_control_point_slider_follows_what_can_be_valid(window, qtbot):
+    # P6 off "auto" by a click: its slider spans the refined valid range (not 0 .. 1 × D)
+    # from the automatic value, and dragging it past the right end still gives a valid tool
+    w = window
+    editor = w.panel.editors["p6_distance_ratio"]
+    w.panel.groups[ToolDesign.field_info("p6_distance_ratio").group].expand(animate=False)
+    qtbot.waitUntil(editor.auto.isVisible, timeout=3000)
+    qtbot.mouseClick(
+        editor.auto, Qt.MouseButton.LeftButton, pos=QPoint(4, editor.auto.height() // 2)
+    )
+    d = w.controller.design
+    assert d.p6_distance_ratio == pytest.approx(
+        flute.automatic_value(ToolDesign(), "p6_distance_ratio"), abs=1e-3
+    )
+    lo, hi = field_range(d, "p6_distance_ratio", refine=True)
+    assert hi < 0.5  # the metadata range ends at 1 × D
+    qtbot.waitUntil(lambda: editor.slider.maximum() == pytest.approx(hi), timeout=8000)
+    assert editor.slider.minimum() == pytest.approx(lo)
+    drag_past_the_right_end(qtbot, editor.slider)
+    assert w.controller.design.p6_distance_ratio == pytest.approx(hi)
+    assert w.controller.error is None

@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -92,10 +93,31 @@ RULES = [
 
 
 @pytest.mark.parametrize(("changes", "message", "fields"), RULES)
-def test_validity_rules_name_the_fields(changes, message, fields):
+def test_validity_rules_name_the_input_fields(changes, message, fields):
     with pytest.raises(DesignError, match=message) as info:
         ToolDesign.from_sizes(**changes)
-    assert {SIZES.get(f, (f,))[0] for f in fields} <= set(info.value.fields)
+    named = set(info.value.fields)
+    assert {SIZES.get(f, (f,))[0] for f in fields} <= named
+    assert named <= set(ToolDesign.field_names())
+    text = str(info.value)
+    assert not re.search(r"\b(" + "|".join(SIZES) + r")\b", text), text  # sizes, not inputs
+    d = unchecked(**changes)
+    for name in named:  # a ratio the message names comes with its mm value
+        if f"{name} (" in text and ToolDesign.field_info(name).unit == "D":
+            ratio = getattr(d, name)
+            assert f"{name} ({ToolDesign.field_info(name).symbol}) = {ratio:.4g} × D" in text
+            assert f"= {ratio * d.diameter:.4g} mm" in text, text
+
+
+def test_core_message_in_the_designers_terms():
+    # D 12, core 0.85 D: r0 = 5.1 mm reaches B at |OB| ≈ 5.01 mm (rake face 1 mm at 8°); the
+    # designer reads the core diameter ratio and its mm, and the rake face's ratio and mm
+    with pytest.raises(DesignError) as info:
+        ToolDesign(core_ratio=0.85)
+    text = str(info.value)
+    assert "core_ratio (2r0/D) = 0.85 × D = 10.2 mm" in text
+    assert "rake_length_ratio (l_AB) = 0.08333 × D = 1 mm" in text
+    assert info.value.fields == ("core_ratio", "rake_length_ratio")
 
 
 def unchecked(**changes):
@@ -243,3 +265,4 @@ def test_validation_and_reference_polygon_share_one_gap_polyline():
     before = flute.gap_polyline.cache_info().misses
     flute.reference_polygon(d)
     assert flute.gap_polyline.cache_info().misses == before
+

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from endmill_gui.model import DesignError, ToolDesign
-from endmill_gui.model.ranges import REFINED, RULES, field_range
+from endmill_gui.model import DesignError, ToolDesign, flute
+from endmill_gui.model.ranges import CONTROL_POINTS, REFINED, RULES, current, field_range
 
 DESIGNS = {name: ToolDesign.preset(name) for name in ToolDesign.preset_names()}
 DESIGNS["tapered default"] = ToolDesign(taper_angle=3.0, neck_runout_length=8.0)
@@ -84,7 +84,7 @@ def test_slider_range_is_on_the_step_grid_inside_open_limits():
 @pytest.mark.parametrize("case", ["default", "ball", "thesis-table-4.3", "negative rake"])
 def test_refined_profile_ranges_end_at_the_last_valid_step(case):
     d = DESIGNS[case]
-    for name in REFINED:
+    for name in set(REFINED) - set(CONTROL_POINTS):
         lo, hi = field_range(d, name, refine=True)
         assert refusal(d, name, lo) is None
         assert refusal(d, name, hi) is None
@@ -125,3 +125,47 @@ def test_every_diameter_and_corner_radius_in_range_is_valid(
         hi = min(hi, 3 * getattr(d, name) + 1.0)  # an unbounded run-out or flute length
         for value in (lo, lo + where * (hi - lo), hi):
             assert refusal(d, name, value) is None, (name, value, lo, hi)
+
+
+def test_one_coordinate_of_a_free_point_moves_it_along_the_other():
+    d = ToolDesign()
+    auto = flute.profile(d).control["P2"]
+    moved = flute.profile(d.with_changes(p2_radius_ratio=0.45)).control["P2"]
+    assert np.linalg.norm(moved) == pytest.approx(0.45 * 12)  # the radius given, × D
+    assert math.atan2(moved[1], moved[0]) == pytest.approx(math.atan2(auto[1], auto[0]))
+    turned = flute.profile(d.with_changes(p3_angle=20.0)).control["P3"]
+    auto3 = flute.profile(d).control["P3"]
+    assert np.linalg.norm(turned) == pytest.approx(np.linalg.norm(auto3))
+    assert abs(math.degrees(math.atan2(turned[1], turned[0]))) == pytest.approx(20.0)
+
+
+@pytest.mark.parametrize("case", ["default", "ball", "thesis-table-4.3", "flat"])
+def test_control_point_sliders_end_at_the_last_valid_step(case):
+    # P1-P6 and w1-w6 have no closed form: the refined range is valid at both ends, holds the
+    # current (automatic) value, and a step or two beyond an end inside the metadata range is
+    # refused naming the field
+    d = DESIGNS[case]
+    narrowed = 0
+    for name in CONTROL_POINTS:
+        info = ToolDesign.field_info(name)
+        lo, hi = field_range(d, name, refine=True)
+        value = current(d, name)
+        assert lo - 1e-9 <= value <= hi + 1e-9, name
+        if value == getattr(d, name) is None:
+            assert value == pytest.approx(flute.automatic_value(d, name))
+        for end, outward in ((lo, -1.0), (hi, 1.0)):
+            assert refusal(d, name, end) is None, (name, end)
+            limit = info.minimum if outward < 0 else info.maximum
+            if abs(end - limit) > 1e-9:
+                narrowed += 1
+                beyond = [end + outward * k * info.step for k in (2, 3)]
+                beyond = [v for v in beyond if info.minimum <= v <= info.maximum]
+                assert beyond
+                assert all(name in (refusal(d, name, v) or ()) for v in beyond), (name, end)
+    assert narrowed >= 6  # the distances' upper ends, both ends of P2 and P3 at least
+
+
+def test_control_points_keep_their_metadata_range_until_refined():
+    d = ToolDesign()
+    assert field_range(d, "p1_distance_ratio") == (0.0, 1.0)
+    assert field_range(d, "p1_distance_ratio", refine=True)[1] < 0.7

@@ -6,15 +6,18 @@
 - 30 of them as meshes: closed, consistently oriented, and not self-intersecting (every band
   between two rings sliced halfway is a simple polygon; the bands lie in disjoint slabs).
 - Any field values at all: a design (whose edges, splines and file round trip work) or a
-  `DesignError` naming real fields, nothing else.
+  `DesignError` naming real fields, nothing else; any numeric values in their metadata ranges:
+  every geometric refusal names input fields, never a derived size in mm.
 
 A failure shrinks to a minimal failing design (hypothesis prints it).
 """
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
-from hypothesis import HealthCheck, given, seed, settings
+from hypothesis import HealthCheck, event, given, seed, settings
 from hypothesis import strategies as st
 from shapely.geometry import LinearRing
 from strategies import NAMES, any_value, designs, valid_fields
@@ -22,6 +25,10 @@ from test_design import check_valid
 from test_solid import check_closed_manifold
 
 from endmill_gui.model import DesignError, ToolDesign, flute, section, solid
+from endmill_gui.model.fields import SIZES
+
+NUMERIC = ToolDesign.numeric_field_names()
+SIZE_WORDS = re.compile(r"\b(" + "|".join(SIZES) + r")\b")  # derived sizes, not inputs
 
 SWEEP = settings(
     max_examples=1000, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow]
@@ -73,9 +80,34 @@ def test_any_field_values_give_a_design_or_a_design_error_naming_fields(fields, 
     except DesignError as caught:
         err = caught
     if err is not None:
-        assert err.fields, str(err)
-        assert set(err.fields) <= set(NAMES)
-        assert "\n" not in str(err)
+        check_refusal(err)
     else:
         assert ToolDesign.from_json_text(d.to_json_text()) == d
         check_valid(d)
+
+
+def check_refusal(err: DesignError) -> None:
+    """A one-line message naming input fields (never a derived size such as core_radius)."""
+    assert err.fields, str(err)
+    assert set(err.fields) <= set(NAMES), err.fields
+    assert "\n" not in str(err)
+    assert not SIZE_WORDS.search(str(err)), str(err)
+
+
+@seed(20104)
+@settings(max_examples=150, deadline=None, database=None)
+@given(valid_fields(), st.data())
+def test_every_geometric_refusal_names_input_fields(fields, data):
+    # one or two numeric fields anywhere in their metadata range: the combination, profile and
+    # neck rules refuse most of these, each naming fields a designer can change
+    for name in data.draw(st.lists(st.sampled_from(NUMERIC), min_size=1, max_size=2)):
+        info = ToolDesign.field_info(name)
+        if info.integer:
+            fields[name] = data.draw(st.integers(int(info.minimum), int(info.maximum)))
+        else:
+            fields[name] = data.draw(st.floats(info.minimum, info.maximum))
+    try:
+        ToolDesign(**fields)
+    except DesignError as err:
+        event(", ".join(err.fields[:2]))
+        check_refusal(err)

@@ -199,6 +199,27 @@ def fit_camera(
     camera.reset_clipping_range()
 
 
+TRIAD_FONT_SIZE = 14  # points of the triad's X, Y, Z at scale 1
+
+
+def add_triad(plotter: pv.Plotter) -> None:
+    """The x-y-z axis triad in the lower left corner, drawn alike at every screenshot scale.
+
+    VTK fits a caption's text to its box and a scaled screenshot (tiles) scales that font once
+    more, so at x2 the letters came out twice as large against the triad; line shafts keep
+    their pixel width. Fixed-size text and cylinder shafts scale with the image instead.
+    """
+    plotter.add_axes(color="#303030", viewport=(0.0, 0.0, 0.16, 0.2))
+    triad = plotter.renderer.axes_actor
+    triad.SetShaftTypeToCylinder()
+    triad.SetCylinderRadius(0.03)
+    triad.SetConeRadius(0.3)
+    for caption in (triad.GetXAxisCaptionActor2D(), triad.GetYAxisCaptionActor2D(),
+                    triad.GetZAxisCaptionActor2D()):  # fmt: skip
+        caption.GetTextActor().SetTextScaleModeToNone()
+        caption.GetCaptionTextProperty().SetFontSize(TRIAD_FONT_SIZE)
+
+
 class ToolScene:
     """The body, its cutting edges, the envelope and one section outline on a plotter.
 
@@ -247,7 +268,7 @@ class ToolScene:
         if anti_aliasing:
             plotter.enable_anti_aliasing(anti_aliasing)
         if axes:
-            plotter.add_axes(line_width=2, color="#303030", viewport=(0.0, 0.0, 0.16, 0.2))
+            add_triad(plotter)
 
     def _light(self) -> None:
         """Replace the plotter's lights by camera-fixed three-point lighting (`_LIGHTS`)."""

@@ -56,6 +56,40 @@ def test_viewport_png_scale_and_transparency(window, tmp_path, scale):
     assert (alpha == 255).mean() > 0.01  # the tool is opaque
 
 
+def _triad_pixels(img, scale):
+    """Letter pixels (#303030) and axis pixels (saturated) in the triad's corner, per scale²."""
+    h, w = img.shape[:2]
+    corner = img[h - int(0.2 * h) :, : int(0.16 * w), :3].astype(int)
+    letters = (corner.max(axis=2) < 90) & (np.ptp(corner, axis=2) < 30)
+    axes = np.ptp(corner, axis=2) > 60
+    return letters.sum() / scale**2, axes.sum() / scale**2
+
+
+def test_viewport_triad_scales_with_the_screenshot(window, tmp_path, monkeypatch):
+    # Export ▸ Viewport screenshot at x1 and x2 (the dialog's scale box): the triad's letters
+    # and axes cover the same share of the image; VTK's fitted captions came out twice as
+    # large at x2 (4x the letter pixels per scale²) and line shafts half as thick
+    w = window
+    shares = {}
+    for scale in (1, 2):
+
+        def options(dialog, scale=scale):
+            dialog.scale.setValue(scale)
+            return True
+
+        monkeypatch.setattr(export.ScreenshotOptions, "exec", options)
+        _save_as(monkeypatch, tmp_path / f"x{scale}.png")
+        export.viewport_dialog(w)
+        img = _pixels(tmp_path / f"x{scale}.png")
+        assert img.shape[0] == scale * w.viewport.plotter.interactor.height()
+        shares[scale] = _triad_pixels(img, scale)
+    (letters1, axes1), (letters2, axes2) = shares[1], shares[2]
+    assert letters1 > 20  # the triad is there
+    assert axes1 > 20
+    assert letters2 == pytest.approx(letters1, rel=0.35)
+    assert axes2 == pytest.approx(axes1, rel=0.35)
+
+
 def test_viewport_jpeg_is_opaque_and_not_blank(window, tmp_path):
     path = export.save_viewport(window, tmp_path / "v.jpg", 2)
     assert path.read_bytes()[:2] == b"\xff\xd8"

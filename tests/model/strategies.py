@@ -77,8 +77,8 @@ def valid_fields(draw) -> dict:
                 auto = AUTOMATIC[name]
                 if info.unit == "deg":
                     value = auto + draw(st.floats(-15.0, 15.0))
-                else:
-                    value = size * auto * draw(st.floats(0.5, 1.5))
+                else:  # a multiple of D: the tool's size does not change it
+                    value = auto * draw(st.floats(0.7, 1.3))
             else:
                 value = None
         elif info.unit == "mm":

@@ -265,4 +265,3 @@ def test_validation_and_reference_polygon_share_one_gap_polyline():
     before = flute.gap_polyline.cache_info().misses
     flute.reference_polygon(d)
     assert flute.gap_polyline.cache_info().misses == before
-

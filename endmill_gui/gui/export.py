@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QBuffer, QByteArray, QIODevice, QRectF
-from PySide6.QtGui import QImage, QPainter
+from PySide6.QtGui import QColor, QImage, QPainter
 from PySide6.QtSvg import QSvgGenerator
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -31,6 +31,7 @@ from ..model import solid
 from ..model.exports import RULE, column
 from ..model.files import atomic_write_bytes, atomic_write_text
 from . import files
+from .plots.style import BACKGROUND
 
 if TYPE_CHECKING:
     from .main_window import MainWindow
@@ -239,10 +240,8 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
 def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
     """One plot (``section``, ``along_z``, ``versus``) as PNG or SVG, or its data as CSV.
 
-    Images include the legend; PNG is `PLOT_WIDTH` pixels wide.
+    Images include the legend; PNG is `PLOT_WIDTH` pixels wide (`plot_image`).
     """
-    import pyqtgraph.exporters as pgx
-
     if key not in PLOTS:
         raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
     path = Path(path)
@@ -258,12 +257,51 @@ def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
     frame = getattr(w, PLOTS[key]).plot
     if suffix == ".svg":
         return atomic_write_bytes(path, svg_bytes(frame))
-    scene_item = frame.ci  # the plot and its legend
     if suffix not in (".png", ".jpg", ".jpeg"):
         raise ValueError(f"plot format {suffix or '(none)'!r}: use .png, .svg or .csv")
-    exporter = pgx.ImageExporter(scene_item)
-    exporter.parameters()["width"] = PLOT_WIDTH
-    return save_image(exporter.export(toBytes=True), path)
+    return save_image(plot_image(frame), path)
+
+
+def _render_plot(frame, device, size) -> None:
+    """Paint a `PlotFrame`'s plot and legend onto ``device`` over ``size`` (logical pixels).
+
+    pyqtgraph's export mode draws markers as paths, not as cached screen-sized pixmaps.
+    """
+    from pyqtgraph.exporters import Exporter
+
+    painter = QPainter(device)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+    exporting = Exporter(frame.ci)
+    exporting.setExportMode(True, {"antialias": True, "background": BACKGROUND,
+                                   "painter": painter, "resolutionScale": 1.0})  # fmt: skip
+    try:
+        frame.scene().render(painter, QRectF(0, 0, size.width(), size.height()), _plot_rect(frame))
+    finally:
+        exporting.setExportMode(False)
+        painter.end()
+
+
+def _plot_rect(frame) -> QRectF:
+    return frame.ci.sceneBoundingRect()
+
+
+def plot_image(frame, width: int = PLOT_WIDTH) -> QImage:
+    """A `PlotFrame` (plot and legend) as an image ``width`` pixels wide, as it looks on screen.
+
+    The image's device pixel ratio is its width over the plot's, so every font and marker
+    grows with the image alike (cosmetic pens keep a few pixels): the legend is as readable
+    against the plot as on screen, whatever the plot's size (pyqtgraph's image exporter
+    scaled the plot but left the legend at its screen size, a quarter of it at 1600 px).
+    """
+    rect = _plot_rect(frame)
+    ratio = width / rect.width()
+    image = QImage(width, round(rect.height() * ratio), QImage.Format.Format_ARGB32)
+    image.fill(QColor(BACKGROUND))
+    image.setDevicePixelRatio(ratio)
+    _render_plot(frame, image, rect.size())
+    image.setDevicePixelRatio(1.0)
+    return image
 
 
 def _cell(value):
@@ -283,16 +321,14 @@ def svg_bytes(frame) -> bytes:
     data = QByteArray()
     buffer = QBuffer(data)
     buffer.open(QIODevice.OpenModeFlag.WriteOnly)
-    rect = frame.ci.sceneBoundingRect()
+    rect = _plot_rect(frame)
     generator = QSvgGenerator()
     generator.setOutputDevice(buffer)
     generator.setResolution(frame.logicalDpiX())
     generator.setSize(rect.size().toSize())
     generator.setViewBox(QRectF(0, 0, rect.width(), rect.height()))
     generator.setTitle(frame.getPlotItem().titleLabel.text)
-    painter = QPainter(generator)
-    frame.scene().render(painter, QRectF(0, 0, rect.width(), rect.height()), rect)
-    painter.end()
+    _render_plot(frame, generator, rect.size())
     buffer.close()
     return bytes(data)
 

@@ -187,6 +187,49 @@ def test_plot_png_and_svg(window, tmp_path, key):
     assert "mm" in text  # axis labels with units
 
 
+def _ink_bands(mask):
+    """(first, last) rows of each run of rows that hold ink."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    breaks = np.flatnonzero(np.diff(rows) > 1)
+    return list(zip(rows[np.r_[0, breaks + 1]], rows[np.r_[breaks, len(rows) - 1]], strict=True))
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1920, 1080)])
+def test_plot_legends_grow_with_the_export(window, qtbot, tmp_path, monkeypatch, size):
+    # Export ▸ Plots as PNG at two window sizes (plots of different sizes, so different
+    # scales to PLOT_WIDTH): the legend's text fills the legend's place in the image, as big
+    # against the plot as on screen (the old exporter drew it at screen size, a quarter)
+    w = window
+    w.resize(*size)
+    qtbot.wait(300)
+    for key in export.PLOTS:
+        frame = getattr(w, export.PLOTS[key]).plot
+        qtbot.waitUntil(lambda frame=frame: len(frame.legend.items) > 0, timeout=10000)
+
+        def choose(dialog, key=key):
+            dialog.which.setCurrentIndex(dialog.which.findData(key))
+            return True
+
+        monkeypatch.setattr(export.PlotChoice, "exec", choose)
+        _save_as(monkeypatch, tmp_path / f"{key}.png")
+        export.plots_dialog(w)
+        img = _pixels(tmp_path / f"{key}.png")[..., :3].astype(int)
+        plot = frame.ci.sceneBoundingRect()
+        ratio = img.shape[1] / plot.width()
+        legend = frame.legend.sceneBoundingRect().translated(-plot.topLeft())
+        top, bottom = int(legend.top() * ratio), int(legend.bottom() * ratio)
+        left, right = int(legend.left() * ratio), int(legend.right() * ratio)
+        crop = img[top:bottom, left:right]
+        ink = (crop.max(axis=2) < 110) & (np.ptp(crop, axis=2) < 30)  # text, #303030
+        cols = np.flatnonzero(ink.any(axis=0))
+        bands = _ink_bands(ink)
+        assert bands, key
+        assert bands[-1][1] - bands[0][0] > 0.5 * ink.shape[0], (key, bands, ink.shape)
+        assert cols[-1] - cols[0] > 0.4 * ink.shape[1], (key, cols[[0, -1]], ink.shape)
+        heights = [b - a + 1 for a, b in bands]
+        assert min(heights) >= 14, (key, heights)  # letters of >= 14 px in a 1600 px image
+
+
 def test_plot_csv_columns_and_rows(window, tmp_path):
     f = window.frame
     rows = list(csv.reader(export.save_plot(window, "section", tmp_path / "s.csv").open()))

@@ -1,9 +1,12 @@
 """The default dock layout at 1280x800, 1600x1000 and 1920x1080: nothing clipped or squeezed."""
 
 import itertools
+import math
 
 import pytest
+from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QFontMetrics
+from PySide6.QtWidgets import QCheckBox, QLabel, QTabBar
 
 from endmill_gui.gui import docks, menus
 
@@ -75,3 +78,67 @@ def test_a_new_dock_is_one_row(window):
         assert dock.windowTitle() == spec.title
         assert spec.title in toggles
         assert spec.beside is None or spec.beside in w.docks
+
+
+@pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+def test_each_point_label_is_paired_with_its_own_point(window, qtbot, settle, size):
+    # in the crowd around B and C a reader pairs a label with the nearest marker: that is its
+    # own, or a leader line runs from its own point to the label (P3, P5 and P6 were each
+    # read for another)
+    w = window
+    _laid_out(w, qtbot, settle, size)
+    view = w.section_view
+    vb = view.plot.getPlotItem().getViewBox()
+    anchors = {n: vb.mapViewToScene(QPointF(*a)) for n, a in view._anchors.items()}
+    x, y = view.leaders.getData()
+    leaders = [] if x is None else [
+        (vb.mapViewToScene(QPointF(x[i], y[i])), vb.mapViewToScene(QPointF(x[i + 1], y[i + 1])))
+        for i in range(0, len(x), 2)
+    ]  # fmt: skip
+    wrong = []
+    for name, label in view.point_labels.items():
+        box = label.sceneBoundingRect()
+        centre = box.center()
+        distance = {
+            n: math.hypot(p.x() - centre.x(), p.y() - centre.y()) for n, p in anchors.items()
+        }
+        if min(distance, key=distance.get) == name:
+            continue
+        own = anchors[name]
+        joined = any(
+            math.hypot(a.x() - own.x(), a.y() - own.y()) < 1.5
+            and box.adjusted(-1.5, -1.5, 1.5, 1.5).contains(b)
+            for a, b in leaders
+        )
+        if not joined:
+            wrong.append(f"{name} nearest to {min(distance, key=distance.get)}")
+    assert not wrong, f"{wrong} at {size}"
+
+
+@pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+def test_no_label_or_button_text_is_clipped(window, qtbot, settle, size):
+    # every one-line label, check box and tab in the window shows its whole text
+    w = window
+    _laid_out(w, qtbot, settle, size)
+    clipped = []
+    for label in w.findChildren(QLabel):
+        text = label.text()
+        if not label.isVisible() or not text or label.wordWrap() or Qt.mightBeRichText(text):
+            continue
+        seen = label.visibleRegion().boundingRect()  # the part not scrolled out of view
+        if seen.isEmpty() or seen.height() < label.height():  # (partly) scrolled off vertically
+            continue
+        needed = QFontMetrics(label.font()).horizontalAdvance(text)
+        room = min(label.contentsRect().width(), seen.width())
+        if needed > room + 1:
+            clipped.append(f"{text!r} {needed} > {room}")
+    for box in w.findChildren(QCheckBox):
+        if box.isVisible() and box.width() < box.sizeHint().width():
+            clipped.append(f"check box {box.text()!r}")
+    for bar in w.findChildren(QTabBar):
+        for i in range(bar.count()):
+            if bar.isVisible() and bar.tabRect(i).width() < QFontMetrics(
+                bar.font()
+            ).horizontalAdvance(bar.tabText(i)):
+                clipped.append(f"tab {bar.tabText(i)!r}")
+    assert not clipped, f"clipped at {size}: {clipped}"

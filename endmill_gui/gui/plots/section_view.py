@@ -34,6 +34,8 @@ _RING = tuple(
     for gap in (5, 16, 30, 46)
     for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
 )
+_ADJACENT = 12.0  # px: a label farther from its point than this gets a leader line
+_MISLEADING = 2.0  # px²: a label nearer to another point costs as much as a sliver of overlap
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
 
 
@@ -42,6 +44,12 @@ def _overlap(a: tuple, b: tuple) -> float:
     w = min(a[2], b[2]) - max(a[0], b[0])
     h = min(a[3], b[3]) - max(a[1], b[1])
     return w * h if w > 0 and h > 0 else 0.0
+
+
+def _nearer_to_another(c: np.ndarray, name: str, screen: dict[str, np.ndarray]) -> bool:
+    """Whether a label centred at ``c`` (pixels) is nearer to another point than to its own."""
+    own = np.hypot(*(c - screen[name]))
+    return any(np.hypot(*(c - p)) < own for n, p in screen.items() if n != name)
 
 
 def _circle(radius: float, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
@@ -97,6 +105,8 @@ class SectionView(QWidget):
             label.setFont(label_font)
             item.addItem(label)
             self.point_labels[name] = label
+        # thin lines from a point to a label a reader could pair with another point
+        self.leaders = item.plot(pen=style.pen("#9a9a9a", 1))
         self.handles: dict[str, pg.TargetItem] = {}
         for name in CONTROL_NAMES:
             handle = pg.TargetItem(
@@ -158,6 +168,7 @@ class SectionView(QWidget):
             thing.setVisible(visible)
         for label in self.point_labels.values():
             label.setVisible(labelled)
+        self.leaders.setVisible(labelled)
         for handle in self.handles.values():
             handle.setVisible(visible)
         if not visible:
@@ -189,8 +200,10 @@ class SectionView(QWidget):
 
         Greedy, in screen pixels: for every point the first of sixteen positions on a near
         ring around it, then on a far one (`_RING`, starting away from the gap's centre), that
-        covers no marker and no placed label and stays inside the plot; failing that the one
-        that covers and sticks out least.
+        covers no marker and no placed label, stays inside the plot and is nearer to its own
+        point than to any other (so that a reader pairs them right); failing that the one
+        that covers, sticks out and misleads least. A label that ends up away from its point
+        or nearer to another is joined to its own by a thin leader line (`leaders`).
         """
         if not self._anchors:
             return
@@ -205,6 +218,7 @@ class SectionView(QWidget):
         taken = [(*(p - 6), *(p + 6)) for p in screen.values()]
         r = view.viewRect()
         inside = (r.left() / px, -r.bottom() / py, r.right() / px, -r.top() / py)
+        placed = {}
         for name in names:
             p = screen[name]
             size = self.point_labels[name].boundingRect()  # pixels: the text ignores zoom
@@ -218,6 +232,8 @@ class SectionView(QWidget):
                 box = (c[0] - w / 2, c[1] - h / 2, c[0] + w / 2, c[1] + h / 2)
                 overlap = sum(_overlap(box, other) for other in taken)
                 overlap += w * h - _overlap(box, inside)  # the part outside the plot
+                if _nearer_to_another(c, name, screen):  # a reader would pair it wrongly
+                    overlap += _MISLEADING
                 if overlap < best_overlap:
                     best, best_overlap = (c, box), overlap
                 if overlap == 0:
@@ -226,6 +242,16 @@ class SectionView(QWidget):
             c, box = best
             taken.append(box)
             self.point_labels[name].setPos(c[0] * px, -c[1] * py)
+            placed[name] = (c, box)
+        # 4. a label away from its point, or nearer to another, gets a leader line to its own
+        ends = []
+        for name, (c, box) in placed.items():
+            p = screen[name]
+            edge = np.clip(p, box[:2], box[2:])  # the box's point nearest to the anchor
+            if np.hypot(*(edge - p)) > _ADJACENT or _nearer_to_another(c, name, screen):
+                ends += [p, edge]
+        pairs = np.array(ends).reshape(-1, 2) * np.array([px, -py])
+        self.leaders.setData(pairs[:, 0], pairs[:, 1], connect="pairs")
 
     # --- dragging ------------------------------------------------------------------------
     def _handle_moved(self, name: str, handle: pg.TargetItem) -> None:

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from PySide6.QtCore import QPoint, Qt
 
 from endmill_gui.model import ToolDesign, edges, flute
 
@@ -63,3 +64,28 @@ def test_open_refuses_a_deeply_nested_file_and_accepts_a_byte_order_mark(window,
     bom.write_bytes(b"\xef\xbb\xbf" + ToolDesign.preset("flat").to_json_text().encode())
     assert w.open_path(bom)
     assert w.controller.design == ToolDesign.preset("flat")
+
+
+def test_a_free_point_follows_its_one_given_coordinate(window, qtbot, settle):
+    # P2's radius off "auto" (a click), then ten arrow-key steps of 0.001 D: the handle moves
+    # out by 0.12 mm on its polar angle (the angle stays automatic); it used to stay put until
+    # the angle too was given
+    w = window
+    editor = w.panel.editors["p2_radius_ratio"]
+    w.panel.groups[ToolDesign.field_info("p2_radius_ratio").group].expand(animate=False)
+    qtbot.waitUntil(editor.auto.isVisible, timeout=3000)
+    before = w.section_view.handles["P2"].pos()
+    qtbot.mouseClick(
+        editor.auto, Qt.MouseButton.LeftButton, pos=QPoint(4, editor.auto.height() // 2)
+    )
+    editor.spin.setFocus()
+    for _ in range(10):
+        qtbot.keyClick(editor.spin, Qt.Key.Key_Up)
+    frame = settle(w)
+    assert w.controller.design.p2_angle is None
+    after = w.section_view.handles["P2"].pos()
+    scale = frame.placement[0]
+    r0, r1 = math.hypot(before.x(), before.y()), math.hypot(after.x(), after.y())
+    assert r1 - r0 == pytest.approx(10 * 0.001 * 12.0 * scale, abs=2e-3)
+    turn = math.atan2(after.y(), after.x()) - math.atan2(before.y(), before.x())
+    assert math.remainder(turn, 2 * math.pi) == pytest.approx(0.0, abs=1e-3)

@@ -307,6 +307,7 @@ class ParameterPanel(QScrollArea):
                 box.expand(animate=False)
             column.addWidget(box)
             self.groups[group] = box
+            box.toggled.connect(lambda opened: opened and self._schedule_refinement())
         column.addStretch(1)
         self.setWidget(body)
         self.setMinimumWidth(330)
@@ -355,8 +356,14 @@ class ParameterPanel(QScrollArea):
         return accepted
 
     def _schedule_refinement(self) -> None:
-        """Refine the profile fields' slider ranges once the edits pause (`ranges.REFINED`)."""
-        self._to_refine = list(REFINED)
+        """Refine the profile fields' slider ranges once the edits pause (`ranges.REFINED`).
+
+        Only the fields of open groups: the control points' bisections cost up to ~0.1 s
+        each; opening a group refines its fields then.
+        """
+        self._to_refine = [
+            n for n in REFINED if self.groups[ToolDesign.field_info(n).group].isExpanded()
+        ]
         self._refine_timer.start()
 
     def _refine_next(self) -> None:

@@ -73,7 +73,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, kind, command):
     assert len(err.strip().splitlines()) == 1
     assert err.startswith("endmill: error:")
     if kind == "invalid":
-        assert "core_ratio (2r0/D) = 0.9 × D = 10.8 mm" in err  # the input, ratio and mm
+        assert "Core diameter 2r0/D (core_ratio) = 0.9 × D = 10.8 mm" in err  # input, mm
     produced = {p.name for p in tmp_path.iterdir()} - {"corrupt.json", "invalid.json"}
     assert produced == set()
 

@@ -347,14 +347,15 @@ MOVE_CONTROL_POINTS = (
 
 
 def stated(d: ToolDesign, name: str) -> str:
-    """Input field ``name`` as the designer gives it, with its size in mm where it is a ratio.
+    """Input field ``name`` as the panel shows it, with its size in mm where it is a ratio.
 
-    E.g. ``"rake_length_ratio (l_AB) = 0.08333 × D = 1 mm"``; the core's mm value is its
-    diameter, ``core_ratio × D``.
+    E.g. ``"Rake face length l_AB (rake_length_ratio) = 0.08333 × D = 1 mm"``: the panel's
+    label and symbol, the field's name in files and the API, the value; the core's mm value
+    is its diameter, ``core_ratio × D``.
     """
     info = ToolDesign.field_info(name)
     value = getattr(d, name)
-    text = f"{name} ({info.symbol}) = {format_number(value, '.4g')}"
+    text = f"{info.label} {info.symbol} ({name}) = {format_number(value, '.4g')}"
     if info.unit == "D":
         return f"{text} × D = {format_number(value * d.diameter, '.4g')} mm"
     unit = {"deg": "°", "": ""}.get(info.unit, f" {info.unit}")

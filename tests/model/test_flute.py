@@ -102,10 +102,11 @@ def test_validity_rules_name_the_input_fields(changes, message, fields):
     text = str(info.value)
     assert not re.search(r"\b(" + "|".join(SIZES) + r")\b", text), text  # sizes, not inputs
     d = unchecked(**changes)
-    for name in named:  # a ratio the message names comes with its mm value
-        if f"{name} (" in text and ToolDesign.field_info(name).unit == "D":
+    for name in named:  # a ratio the message names comes with the panel's label and its mm
+        info = ToolDesign.field_info(name)
+        if f"({name})" in text and info.unit == "D":
             ratio = getattr(d, name)
-            assert f"{name} ({ToolDesign.field_info(name).symbol}) = {ratio:.4g} × D" in text
+            assert f"{info.label} {info.symbol} ({name}) = {ratio:.4g} × D" in text
             assert f"= {ratio * d.diameter:.4g} mm" in text, text
 
 
@@ -115,8 +116,8 @@ def test_core_message_in_the_designers_terms():
     with pytest.raises(DesignError) as info:
         ToolDesign(core_ratio=0.85)
     text = str(info.value)
-    assert "core_ratio (2r0/D) = 0.85 × D = 10.2 mm" in text
-    assert "rake_length_ratio (l_AB) = 0.08333 × D = 1 mm" in text
+    assert "Core diameter 2r0/D (core_ratio) = 0.85 × D = 10.2 mm" in text
+    assert "Rake face length l_AB (rake_length_ratio) = 0.08333 × D = 1 mm" in text
     assert info.value.fields == ("core_ratio", "rake_length_ratio")
 
 

@@ -224,7 +224,7 @@ class ToolDesign(FieldTable):
         _check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
         # module itself works on designs.
-        from .flute import check_profile
+        from .flute_check import check_profile
 
         check_profile(self)
 

@@ -231,7 +231,7 @@ def summary(d: ToolDesign, n_levels: int = 400) -> Summary:
 # --- the thesis's differential method (ch. 4.3-4.4) ----------------------------------------
 def _gap_pieces(d: ToolDesign) -> list[tuple[str, np.ndarray, np.ndarray | None]]:
     """The gap curve A → F in the thesis frame as (kind, control points, weights) pieces."""
-    points, control, weights, _ = flute._thesis_profile(d)
+    points, control, weights, _ = flute.thesis_profile(d)
     p, c, w = points, control, weights
     return [
         ("line", np.array([p["A"], p["B"]]), None),

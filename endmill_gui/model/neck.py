@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from . import edges, envelope, flute
+from . import edges, envelope, flute, flute_check
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -216,7 +216,7 @@ def check(d: ToolDesign, tol: float = flute.PROFILE_TOLERANCE) -> None:
             raise DesignError(
                 "the flute curls back under a tooth: where the grinding wheel lifts out of it "
                 f"(at {share:.0f} % of the flute depth, in the neck) it would close a pocket "
-                f"that the wheel cannot have left; {flute.MOVE_CONTROL_POINTS} (shorter "
+                f"that the wheel cannot have left; {flute_check.MOVE_CONTROL_POINTS} (shorter "
                 "handles)",
-                flute.CONTROL_FIELDS,
+                flute_check.CONTROL_FIELDS,
             )

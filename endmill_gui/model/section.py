@@ -11,7 +11,7 @@ Three zones along z (all in mm, tool frame):
 
 Every section of one design has the same vertices in the same order (the mesh sweeps them).
 A similar copy of a simple polygon is simple, so the fluted sections are simple when the
-reference section is (`flute.check_profile`); `neck.check` proves the neck's.
+reference section is (`flute_check.check_profile`); `neck.check` proves the neck's.
 
 `properties` gives the area, centroid and second moments of a polygon exactly by Green's
 theorem (DESIGN.md); `properties_stack` does the same for many polygons with one vertex count

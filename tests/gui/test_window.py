@@ -183,7 +183,7 @@ def test_invalid_combination_keeps_last_mesh_and_valid_value_clears(window, qtbo
     editor = w.panel.editors["core_ratio"]
     editor.spin.setValue(0.9)  # r0 = 5.4 mm reaches point B: invalid, though in the spin range
     assert w.banner.isVisible()
-    assert "core_radius" in w.banner.text()  # the message speaks of the size in mm
+    assert "Core diameter 2r0/D (core_ratio) = 0.9 × D = 10.8 mm" in w.banner.text()  # input, mm
     assert "border" in editor.spin.styleSheet()
     assert editor.spin.value() == pytest.approx(0.9)  # the bad value stays editable
     assert w.controller.design.core_radius == pytest.approx(3.6)

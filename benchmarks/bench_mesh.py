@@ -1,7 +1,9 @@
 """Benchmark: body meshes of the default design (medians of repeated runs).
 
-The model's meshes (`solid.body_mesh`, preview and full) and the display meshes the viewport
-draws (`render.mesh.display_mesh` + `display_polydata`: split by region, with normals).
+The model's meshes (`solid.body_mesh`, preview and full), the same with the end ground
+(`end_mesh.tool_mesh`: the tip zone minus the end's cut volumes) and the display meshes the
+viewport draws (`render.mesh.display_mesh` + `display_polydata`: split by region, with
+normals, end ground).
 """
 
 from __future__ import annotations
@@ -9,7 +11,7 @@ from __future__ import annotations
 import statistics
 import time
 
-from endmill_gui.model import ToolDesign, solid
+from endmill_gui.model import ToolDesign, end_mesh, solid
 from endmill_gui.render import mesh
 
 
@@ -31,6 +33,13 @@ def main(repeats: int = 21) -> None:
         print(
             f"body_mesh default {quality:8s} median {ms:6.2f} ms  {len(body.points)} vertices  "
             f"{len(body.triangles)} triangles  {len(body.ring_z)} rings"
+        )
+    for quality in ("preview", "full"):
+        body = end_mesh.tool_mesh(d, quality)
+        ms = _median_ms(lambda q=quality: end_mesh.tool_mesh(d, q), repeats)
+        print(
+            f"tool_mesh default {quality:8s} median {ms:6.2f} ms  {len(body.points)} vertices  "
+            f"{len(body.triangles)} triangles  (body_mesh + end cuts)"
         )
     for quality in ("preview", "full"):
         body = mesh.display_mesh(d, quality)

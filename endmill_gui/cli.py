@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import edge_spline, edges, inertia, solid
+from .model import edge_spline, edges, end_geometry, end_mesh, inertia, solid
 from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
 from .model.exports import write_inertia, write_versus
@@ -54,7 +54,7 @@ def report_data(d: ToolDesign) -> dict:
             else {"error": point.error}
         )
     fit = edge_spline.fit(d, d.spline_tolerance, d.spline_method)
-    body = solid.body_mesh(d, "full")
+    body = end_mesh.tool_mesh(d, "full")
     lag_end = float(edges.lag_angle(d, d.flute_end))
     return {
         "sizes": {
@@ -83,6 +83,7 @@ def report_data(d: ToolDesign) -> dict:
             "n_control_points": fit.n_control_points,
             "max_error": fit.max_error,
         },
+        "end_geometry": _end_report(d),
         "mesh": {
             "points": len(body.points),
             "triangles": len(body.triangles),
@@ -91,11 +92,27 @@ def report_data(d: ToolDesign) -> dict:
     }
 
 
+def _end_report(d) -> dict:
+    """The end teeth and gash of the report (`end_geometry`), in mm and degrees."""
+    if not end_geometry.has_end(d):
+        return {"end_teeth": "none (the corner is the end)"}
+    e = end_geometry.sizes(d)
+    return {
+        "centre_cutting_teeth": int(end_geometry.centre_cutting(d).sum()),
+        "dish_angle_deg": d.dish_angle,
+        "end_land_width": e.land,
+        "centre_gap_radius": e.gap,
+        "gash_depth": e.gash_depth,
+        "tip_zone_top": end_geometry.zone_top(d),
+    }
+
+
 # Units of the report's values, by key (the JSON report carries the same keys, in these units).
 REPORT_UNITS = {
     **dict.fromkeys(
         ("reference_radius", "diameter", "top_radius", "tangency_offset", "flute_end",
-         "neck_end", "overall_length", "z_weakest", "tolerance", "max_error"),
+         "neck_end", "overall_length", "z_weakest", "tolerance", "max_error",
+         "end_land_width", "centre_gap_radius", "gash_depth", "tip_zone_top"),
         "mm",
     ),
     **dict.fromkeys(("ix", "iy", "ixy", "i1", "i2", "i2_min", "i2_max", "shank"), "mm⁴"),
@@ -103,6 +120,7 @@ REPORT_UNITS = {
     "volume": "mm³",
     "rad": "rad",
     "deg": "°",
+    "dish_angle_deg": "°",
     "angle": "rad",
 }  # fmt: skip
 

@@ -36,7 +36,7 @@ from .migrations import SCHEMA_VERSION, fields_from_sizes, upgrade
 
 SCHEMA = "endmill-studio/design"
 
-_ENV, _HELIX, _PROFILE, _CTRL, _NECK, _SPLINE = GROUPS
+_ENV, _HELIX, _PROFILE, _CTRL, _NECK, _END, _SPLINE = GROUPS
 
 
 class _Size:
@@ -177,6 +177,52 @@ class ToolDesign:
         45.0, "Shank length", "", "mm", 0.5, 400.0, 0.5, _NECK,
         "Axial length of the cylindrical shank.",
     )  # fmt: skip
+    # --- end teeth, end flanks and gash (`end_geometry`) -----------------------------------
+    dish_angle: float = num(
+        2.0, "Dish angle", "δ", "deg", 0.0, 6.0, 0.1, _END,
+        "Concavity of the end: each end cutting edge rises from the corner toward the centre "
+        "at this angle to the plane normal to the axis (catalogues: 0.5-3°).",
+    )  # fmt: skip
+    centre_teeth: int = num(
+        2, "Centre-cutting teeth", "", "", 0, 2, 1, _END,
+        "How many end cutting edges run to the axis (evenly spaced teeth); the others stop "
+        "at the centre-gap radius, and the end inside it is set back. 0 = not centre cutting.",
+        integer=True,
+    )  # fmt: skip
+    centre_gap_ratio: float = num(
+        0.02, "Centre gap radius", "", "D", 0.0, 0.2, 0.001, _END,
+        "Radius, as a multiple of D, at which the end edges that do not cut to the centre "
+        "stop; inside it their end is set back axially.",
+    )  # fmt: skip
+    end_relief_angle: float = num(
+        8.0, "End relief angle", "β1", "deg", 1.0, 25.0, 0.5, _END,
+        "Primary relief of the end flank: the land behind each end edge falls away from "
+        "the cutting plane at this angle (seen along the edge).",
+    )  # fmt: skip
+    end_land_ratio: float = num(
+        0.03, "End land width", "b1", "D", 0.002, 0.2, 0.001, _END,
+        "Width of the primary end land behind the edge, measured square to the edge in the "
+        "end view, as a multiple of D.",
+    )  # fmt: skip
+    end_clearance_angle: float = num(
+        20.0, "End clearance angle", "β2", "deg", 2.0, 45.0, 0.5, _END,
+        "Secondary clearance of the end flank behind the land; at least the relief angle.",
+    )  # fmt: skip
+    gash_angle: float = num(
+        50.0, "Gash angle", "φ", "deg", 20.0, 80.0, 0.5, _END,
+        "Angle between the gash floor and the tool axis, seen in the tooth's radial plane: "
+        "the floor falls from the gash depth at the core toward the centre.",
+    )  # fmt: skip
+    gash_depth_ratio: float = num(
+        0.275, "Gash depth", "h_g", "D", 0.02, 1.5, 0.005, _END,
+        "Axial reach of the gash up the flute (at the core), above the end of the tool, as "
+        "a multiple of D.",
+    )  # fmt: skip
+    gash_rake_angle: float = num(
+        5.0, "Gash rake angle", "γ", "deg", -10.0, 20.0, 0.5, _END,
+        "Axial rake of the end cutting edge: the gash face leans back from the plane "
+        "through the axis and the edge by this angle (positive = sharper edge).",
+    )  # fmt: skip
     # --- cutting-edge B-spline conversion (thesis ch. 2.5) ---------------------------------
     spline_method: str = choice(
         "lsq", "Fit method", ("lsq", "taylor", "interpolate"), _SPLINE,
@@ -231,6 +277,9 @@ class ToolDesign:
         except DesignError as exc:
             fields = dict.fromkeys(SIZES.get(n, (n,))[0] for n in exc.fields)
             raise DesignError(str(exc), tuple(fields)) from None
+        from .end_geometry import check as check_end
+
+        check_end(self)
 
     # --- derived sizes (thesis ch. 2.2) ----------------------------------------------------
     @property

@@ -161,7 +161,12 @@ def cutting_edges(d: ToolDesign, n_points: int = 400) -> list[np.ndarray]:
     Points run from the tip (z = -R) to the end of the flutes, evenly spaced along the meridian.
     """
     tooth0 = edge_points(d, edge_z(d, n_points))
-    return [turned(tooth0, 2.0 * math.pi * k / d.flutes) for k in range(d.flutes)]
+    return [turned(tooth0, float(a)) for a in tooth_angles(d)]
+
+
+def tooth_angles(d: ToolDesign) -> np.ndarray:
+    """Polar angle (rad) of each tooth's tip at the end of the tool, 2πk/n (ψ(-R) = 0)."""
+    return 2.0 * np.pi * np.arange(d.flutes) / d.flutes
 
 
 def turned(points: np.ndarray, angle: float) -> np.ndarray:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import edge_spline, edges, inertia, section
+from . import edge_spline, edges, end_geometry, inertia, section
 from .design import ToolDesign
 from .files import atomic_write_text
 
@@ -40,7 +40,8 @@ def edges_json_text(d: ToolDesign) -> str:
     """The cutting edges as B-splines (thesis ch. 2.5): degree, knots, control points.
 
     Tooth 0's spline is fitted with the design's method and tolerance; tooth k's control
-    points are tooth 0's turned by 2πk/n (the same knots and degree).
+    points are tooth 0's turned by 2πk/n (the same knots and degree). The end cutting edges
+    follow as polylines (``end_edges``, empty without end teeth).
     """
     fit = edge_spline.fit(d, d.spline_tolerance, d.spline_method)
     control = np.asarray(fit.spline.c, dtype=float)
@@ -58,6 +59,9 @@ def edges_json_text(d: ToolDesign) -> str:
         "max_error": fit.max_error,
         "n_control_points": fit.n_control_points,
         "teeth": teeth,
+        "end_edges": [  # polylines from the corner inward (`end_geometry.end_edges`)
+            {"tooth": k, "points": e.tolist()} for k, e in enumerate(end_geometry.end_edges(d))
+        ],
     }
     return json.dumps(doc, indent=2) + "\n"
 

@@ -20,6 +20,7 @@ GROUPS = (
     "Flute profile",
     "Flute control points & weights",
     "Neck & shank",
+    "End teeth & gash",
     "Spline conversion",
 )
 END_TYPES = ("flat", "corner-radius", "ball")

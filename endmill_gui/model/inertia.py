@@ -5,7 +5,8 @@
   S² for the area, S for the centroid, S⁴ and the rotation law for Ix, Iy, Ixy); in the neck and
   on the shank each section is computed (`section.rings_properties`: Green's theorem with the
   disk's circle arcs exact), so the shank is the exact circle π r⁴/4 and the neck meets it
-  without a jump.
+  without a jump. In the tip zone the end's cut volumes clip the fluted sections
+  (`end_section.properties_at`, Green's theorem over every piece).
 - `versus`: the reference section while one numeric field varies (Table 4.1 for the flute
   count, Table 5.1 for the rake angle); an infeasible value is reported, not raised.
 - `thesis_differential`: the thesis's own portion A / portion B element sums (eq. 4.1-4.26),
@@ -23,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from . import edges, envelope, flute, section
+from . import edges, end_geometry, end_section, envelope, flute, section
 from .design import ToolDesign
 from .errors import DesignError, check_count, format_range
 from .section import PROPERTY_FIELDS, SectionProperties
@@ -82,7 +83,7 @@ def _fluted(ref: SectionProperties, scale: np.ndarray, psi: np.ndarray) -> list[
     ]
 
 
-def along_z(d: ToolDesign, z) -> np.recarray:
+def along_z(d: ToolDesign, z, end_cuts: bool = True) -> np.recarray:
     """Section properties at each height ``z`` along the whole tool.
 
     Parameters
@@ -90,6 +91,8 @@ def along_z(d: ToolDesign, z) -> np.recarray:
     d : ToolDesign
     z : (K,) array_like
         Heights in mm within ``[-R, shank end]`` (tip of the corner at -R).
+    end_cuts : bool
+        ``False``: the fluted sections without the end's cuts (the thesis's sections).
 
     Returns
     -------
@@ -99,7 +102,8 @@ def along_z(d: ToolDesign, z) -> np.recarray:
         4.27-4.39 from the reference section; neck and shank: `section.rings_properties`
         (the shank is the exact circle). At a ball tip (S = 0) every property is 0. The
         neck's moments rise toward the shank's when the shank is at least as wide as the end
-        of the flutes.
+        of the flutes. Below `end_geometry.zone_top` the sections are clipped by the end's
+        cuts (`end_section`); where nothing is left (the end plane itself) all are 0.
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     if z.ndim != 1:
@@ -114,10 +118,21 @@ def along_z(d: ToolDesign, z) -> np.recarray:
         zf = z[fluted]
         scale = envelope.radius(d, zf) / d.reference_radius
         columns[:, fluted] = _fluted(reference_properties(d), scale, edges.lag_angle(d, zf))
+        if end_cuts and end_geometry.cuts(d):
+            for i in np.flatnonzero(fluted & (z < end_geometry.zone_top(d))):
+                columns[:, i] = _clipped(d, float(z[i]))
     if not fluted.all():
         rec = section.rings_properties(d, z[~fluted])
         columns[:, ~fluted] = [rec[name] for name in PROPERTY_FIELDS]
     return np.rec.fromarrays([z, *columns, zone.astype(np.int8)], names=ALONG_Z_FIELDS)
+
+
+def _clipped(d: ToolDesign, z: float) -> tuple:
+    """`end_section.properties_at`, all 0 where nothing of the tool is left."""
+    try:
+        return tuple(end_section.properties_at(d, z))
+    except DesignError:
+        return (0.0,) * len(PROPERTY_FIELDS)
 
 
 def effective_radius_approximation(d: ToolDesign, z, factor: float = 0.8) -> np.ndarray:
@@ -214,10 +229,14 @@ class Summary:
 
 
 def summary(d: ToolDesign, n_levels: int = 400) -> Summary:
-    """`Summary` of `along_z` at ``n_levels`` (>= 2) heights from the tip to the neck's end."""
+    """`Summary` of `along_z` at ``n_levels`` (>= 2) heights from the tip to the neck's end.
+
+    The sections are those without the end's cuts: the tip zone carries no bending moment
+    (it is where the load is applied), and its cut sections shrink to nothing at the end.
+    """
     check_count(n_levels, 2, "n_levels")
     z = np.linspace(d.tip_z, d.neck_end, n_levels)
-    rec = along_z(d, z)
+    rec = along_z(d, z, end_cuts=False)
     weakest = int(np.argmin(rec.i2))
     return Summary(
         i2_min=float(rec.i2[weakest]),

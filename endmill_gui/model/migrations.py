@@ -4,7 +4,8 @@ Version 1 gave the envelope the thesis's way (Rs = ``fillet_center_radius``, R, 
 profile in mm. Version 2 adds an optional top-level ``"operation"`` object (cutting
 conditions); its design fields are version 1's. Version 3 makes the cutting diameter D and the
 end type inputs and gives the profile's radial sizes as multiples of D (`fields.SIZES`).
-`fields_from_sizes` is the conversion, also offered as `ToolDesign.fields_for`.
+`fields_from_sizes` is the conversion, also offered as `ToolDesign.fields_for`. Version 4 adds
+the end teeth and gash (`end_geometry`); older files get the default end.
 """
 
 from __future__ import annotations
@@ -17,7 +18,19 @@ from typing import Any
 from .errors import DesignError
 from .fields import SIZES
 
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
+# version 4's new fields and their defaults (those of `ToolDesign`)
+END_DEFAULTS = {
+    "dish_angle": 2.0,
+    "centre_teeth": 2,
+    "centre_gap_ratio": 0.02,
+    "end_relief_angle": 8.0,
+    "end_land_ratio": 0.03,
+    "end_clearance_angle": 20.0,
+    "gash_angle": 50.0,
+    "gash_depth_ratio": 0.275,
+    "gash_rake_angle": 5.0,
+}
 _THESIS_ENVELOPE = ("fillet_center_radius", "corner_radius", "taper_angle")
 
 
@@ -93,7 +106,15 @@ def _v2_to_v3(doc: dict) -> dict:
     return {**doc, "version": 3, "design": design}
 
 
-MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2, 2: _v2_to_v3}
+def _v3_to_v4(doc: dict) -> dict:
+    """The end teeth and gash fields (`END_FIELDS`) at their defaults where a file lacks them."""
+    design = doc.get("design")
+    if isinstance(design, dict):
+        design = {**END_DEFAULTS, **design}
+    return {**doc, "version": 4, "design": design}
+
+
+MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2, 2: _v2_to_v3, 3: _v3_to_v4}
 """Version k -> the function that turns a version-k document into a version k+1 one."""
 
 

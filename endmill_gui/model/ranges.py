@@ -17,6 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from . import end_geometry
 from .design import ToolDesign
 from .errors import DesignError
 from .flute import profile
@@ -34,7 +35,9 @@ def _corner_radius(d: ToolDesign) -> Limits:
     hi, hi_open = (
         (d.ball_radius, True) if d.ball_radius <= d.flute_length else (d.flute_length, False)
     )
-    return 0.0, hi, True, hi_open
+    # the gash below the end of the flutes: h_g < L + R·(1 - sin α), where the end has teeth
+    lo = (d.gash_depth_ratio * d.diameter - d.flute_length) / (1.0 - math.sin(d.taper_rad))
+    return max(lo, 0.0), hi, True, hi_open
 
 
 def _runout_radius(d: ToolDesign) -> float:
@@ -48,9 +51,14 @@ def _diameter(d: ToolDesign) -> Limits:
     hi = 2.0 * _runout_radius(d)
     if d.is_ball:
         return 0.0, min(hi, 2.0 * d.flute_length * cos_a), False, False
+    # the gash below the end of the flutes, h_g < L + R - Ls, unless the corner is the end
+    fluted = d.flute_length + d.corner_radius - d.tangency_offset
+    no_end = d.corner_radius / end_geometry.MAX_CORNER
+    gash_hi = max(fluted / d.gash_depth_ratio, no_end)
+    hi, hi_open = (gash_hi, True) if gash_hi < hi else (hi, False)
     if d.end_type == "corner-radius":
-        return 2.0 * d.corner_radius * cos_a, hi, True, False
-    return 0.0, hi, False, False
+        return 2.0 * d.corner_radius * cos_a, hi, True, hi_open
+    return 0.0, hi, False, hi_open
 
 
 def _core_ratio(d: ToolDesign) -> Limits:
@@ -62,13 +70,19 @@ def _core_ratio(d: ToolDesign) -> Limits:
 
 
 def _flute_length(d: ToolDesign) -> Limits:
-    """L >= R; with a taper the flute depth grows with L: L <= (l / (1 - c) - R_K) / tan α."""
+    """L >= R; with a taper the flute depth grows with L: L <= (l / (1 - c) - R_K) / tan α.
+
+    Where the end has teeth, the gash stays below the end of the flutes: L > h_g - R + Ls.
+    """
     tan_a = math.tan(d.taper_rad)
     hi = (
         _INF
         if tan_a == 0.0
         else (_runout_radius(d) + d.flute_length * tan_a - d.reference_radius) / tan_a
     )
+    gash = d.gash_depth_ratio * d.diameter - d.corner_radius + d.tangency_offset
+    if end_geometry.has_end(d) and gash >= d.corner_radius:
+        return gash, hi, True, False
     return d.corner_radius, hi, False, False
 
 

@@ -312,6 +312,33 @@ def _properties(polygon, n: int) -> SectionProperties:
     )
 
 
+def rings_properties_sum(rings) -> SectionProperties:
+    """`properties` of a region bounded by several rings: Green's sums added ring by ring.
+
+    Parameters
+    ----------
+    rings : sequence of (M, 2) array_like
+        Closed boundaries (not repeated at the end), in mm: outer boundaries
+        counter-clockwise, holes clockwise (e.g. the pieces of a gash-zone section).
+
+    Raises
+    ------
+    DesignError
+        For no rings, a non-positive total area or non-finite coordinates.
+    """
+    if len(rings) == 0:
+        raise DesignError("a section needs at least one ring", ())
+    total = [0j, 0j, 0j, 0j]
+    with np.errstate(all="ignore"):
+        for ring in rings:
+            poly = _as_polygons(ring)
+            total = [t + complex(v) for t, v in zip(total, _green_sums(poly), strict=True)]
+    finite = all(math.isfinite(abs(v)) for v in total)
+    if not (finite and total[3].real > 0.0):
+        _refuse(finite)
+    return SectionProperties(*_principal(*total, math))
+
+
 def properties_stack(polygons) -> np.recarray:
     """`properties` of K polygons with the same vertex count at once (e.g. `rings` output).
 

@@ -33,8 +33,12 @@ from . import edges, envelope, flute, neck, section
 from .design import ToolDesign
 from .errors import DesignError
 
-REGION_NAMES = ("tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face")
-TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(len(REGION_NAMES))
+REGION_NAMES = (
+    "tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face",
+    "end land", "end clearance", "gash",
+)  # fmt: skip
+TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(8)
+END_LAND, END_CLEARANCE, GASH = range(8, len(REGION_NAMES))  # `end_mesh`
 
 
 @dataclass(frozen=True)
@@ -176,6 +180,22 @@ def _fan(chain: np.ndarray, apex: int) -> np.ndarray:
     return np.column_stack([chain[:-1], chain[1:], np.full(len(chain) - 1, apex)])
 
 
+def cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
+    """Triangulation (T, 3) of the reference section (vertex indices), counter-clockwise."""
+    return _cap_triangles(d, tol)
+
+
+def quality_of(quality: str | Quality) -> Quality:
+    """The `Quality` named ``quality`` (or ``quality`` itself); raises `DesignError`."""
+    if isinstance(quality, Quality):
+        return quality
+    if quality in QUALITIES:
+        return QUALITIES[quality]
+    raise DesignError(
+        f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
+    )
+
+
 @functools.lru_cache(maxsize=64)
 def _cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
     """Triangulation (T, 3) of the reference section, counter-clockwise, without slivers.
@@ -224,14 +244,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     -------
     BodyMesh
     """
-    if isinstance(quality, Quality):
-        q = quality
-    elif quality in QUALITIES:
-        q = QUALITIES[quality]
-    else:
-        raise DesignError(
-            f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
-        )
+    q = quality_of(quality)
     # 1. levels and rings
     fluted = fluted_levels(d, q)
     ball = d.is_ball

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from ..model import edges, envelope, section, solid
+from ..model import edges, end_geometry, end_mesh, envelope, section, solid
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
 
@@ -39,12 +39,12 @@ def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 
 def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:
-    """The closed body mesh (`solid.body_mesh`) as PolyData.
+    """The closed body mesh with its end ground (`end_mesh.tool_mesh`) as PolyData.
 
     Point data ``Normals`` (outward, area-weighted), cell data ``region`` (indices into
     `solid.REGION_NAMES`).
     """
-    mesh = solid.body_mesh(d, quality)
+    mesh = end_mesh.tool_mesh(d, quality)
     poly = pv.PolyData.from_regular_faces(mesh.points, mesh.triangles)
     poly.point_data["Normals"] = point_normals(mesh.points, mesh.triangles)
     poly.point_data.active_normals_name = "Normals"
@@ -58,7 +58,7 @@ def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
         raise DesignError(
             f"display quality {quality!r} is unknown; choose one of {', '.join(DISPLAY)}", ()
         )
-    return solid.body_mesh(d, DISPLAY[quality])
+    return end_mesh.tool_mesh(d, DISPLAY[quality])
 
 
 def display_polydata(mesh: solid.BodyMesh) -> pv.PolyData:
@@ -85,11 +85,15 @@ def display_polydata(mesh: solid.BodyMesh) -> pv.PolyData:
 
 
 def edges_polydata(d: ToolDesign, n_points: int = EDGE_POINTS) -> pv.PolyData:
-    """The cutting edges (eq. 2.4) as one polyline per tooth."""
-    curves = edges.cutting_edges(d, n_points)
+    """The cutting edges (eq. 2.4), then the end cutting edges, one polyline each."""
+    curves = edges.cutting_edges(d, n_points) + end_geometry.end_edges(d)
     points = np.vstack(curves)
+    starts = np.cumsum([0] + [len(c) for c in curves])
     lines = np.concatenate(
-        [np.concatenate([[n_points], k * n_points + np.arange(n_points)]) for k in range(d.flutes)]
+        [
+            np.concatenate([[len(c)], s + np.arange(len(c))])
+            for c, s in zip(curves, starts, strict=False)
+        ]
     )
     return pv.PolyData(points, lines=lines)
 

@@ -45,6 +45,9 @@ REGION_COLORS = {
     "neck": "#8a929b",
     "shank": "#b4bbc2",
     "end face": "#c6cbd1",
+    "end land": "#f7d98a",
+    "end clearance": "#98b2cc",
+    "gash": "#4f6078",
 }
 EDGE_COLOR = "#ff8000"
 SECTION_COLOR = "#1f8fff"

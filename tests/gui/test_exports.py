@@ -13,17 +13,20 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, section
+from endmill_gui.model import ToolDesign, end_section, section
 
 pytestmark = pytest.mark.gui
 
 
 @pytest.fixture(scope="module")
 def default_volume():
-    """∫ A(z) dz (mm³) of the default design over the whole tool, from the section areas."""
+    """∫ A(z) dz (mm³) of the default design over the whole tool, from the section areas.
+
+    In the tip zone the sections are clipped by the end's cuts (`end_section`).
+    """
     d = ToolDesign()
     z = np.linspace(d.tip_z + 1e-6, d.shank_end, 3001)
-    areas = [section.properties(section.polygon_at(d, zz)).area for zz in z]
+    areas = [end_section.properties_at(d, zz).area for zz in z]
     return simpson(areas, x=z)
 
 

@@ -8,7 +8,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QImage
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, edges, envelope
+from endmill_gui.model import ToolDesign, edges, end_geometry, envelope
 from endmill_gui.model import section as model_section
 
 pytestmark = pytest.mark.gui
@@ -39,7 +39,8 @@ def test_window_opens_with_everything_populated(window):
     assert f.design == ToolDesign()
     assert len(f.body.triangles) > 1000
     assert w.viewport.body.n_cells == len(f.body.triangles)
-    assert w.viewport.edges.n_points == 4 * len(f.edges[0])
+    ends = end_geometry.end_edges(f.design)  # drawn after the side edges
+    assert w.viewport.edges.n_points == 4 * len(f.edges[0]) + sum(len(e) for e in ends)
     assert _tooth_tips(w.section_view) == 4
     x, y = w.along_z.curves["ix"].getData()
     assert len(x) > 100

@@ -229,7 +229,7 @@ def test_piece_counts_split_at_the_tangency(t21):
     lsq = edge_spline.fit(t21, 0.001)
     spans = np.unique(lsq.spline.t).size - 1
     assert lsq.pieces_torus + lsq.pieces_cone == spans
-    short = ToolDesign().with_changes(flute_length=0.5, corner_radius=0.5)
+    short = ToolDesign().with_changes(diameter=2.0, flute_length=0.5, corner_radius=0.5)
     interp = edge_spline.fit(short, 0.01, "interpolate")
     spans = np.unique(interp.spline.t).size - 1
     # a span across the tangency counts on both surfaces

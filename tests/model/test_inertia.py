@@ -22,7 +22,7 @@ DESIGNS = {
 def test_fast_law_matches_direct_sections(name):
     d = DESIGNS[name]
     z = np.linspace(d.tip_z + 0.01, d.flute_end, 23)
-    rec = inertia.along_z(d, z)
+    rec = inertia.along_z(d, z, end_cuts=False)  # the thesis's sections, uncut
     assert (rec.zone == inertia.FLUTED).all()
     for k, zk in enumerate(z):
         direct = section.properties(section.polygon_at(d, zk))
@@ -42,7 +42,7 @@ def test_fast_law_matches_direct_sections(name):
 def test_fluted_part_follows_s4_and_lag_angle():
     d = ToolDesign.preset("thesis-table-4.2")
     z = np.array([-3.0, -1.0, 5.0, 37.0])
-    rec = inertia.along_z(d, z)
+    rec = inertia.along_z(d, z, end_cuts=False)
     ref = inertia.reference_properties(d)
     s = envelope.radius(d, z) / d.reference_radius
     np.testing.assert_allclose(rec.ix, s**4 * ref.ix, rtol=1e-12)  # isotropic: no turn

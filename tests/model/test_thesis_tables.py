@@ -81,7 +81,7 @@ def test_table_4_2_lag_angles_with_the_documented_offset(t42):
 def test_table_4_2_inertia_is_4_3_times_below_its_stated_radius(t42):
     # not sound: the table's Ix sits a constant factor 4.315 below the section its own
     # parameters give at Rs = 5 (README "Where we differ"); the S⁴ growth along z is sound
-    rec = inertia.along_z(t42, list(TABLE_4_2_IX))
+    rec = inertia.along_z(t42, list(TABLE_4_2_IX), end_cuts=False)
     ratio = rec.ix / np.array(list(TABLE_4_2_IX.values()))
     np.testing.assert_allclose(ratio, 4.315, rtol=2e-3)
     assert np.all(rec.ix == pytest.approx(rec.iy, rel=1e-12))

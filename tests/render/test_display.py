@@ -7,7 +7,15 @@ import pytest
 import pyvista as pv
 from scipy.integrate import simpson
 
-from endmill_gui.model import DesignError, ToolDesign, section, solid
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    end_geometry,
+    end_mesh,
+    end_section,
+    section,
+    solid,
+)
 from endmill_gui.render import mesh
 from endmill_gui.render.scene import ToolScene, scene_data
 
@@ -15,14 +23,31 @@ PRESETS = ToolDesign.preset_names()
 
 
 def integrated_volume(d: ToolDesign, n: int = 801) -> float:
-    """∫A(z)dz by Simpson over the fluted part and the neck, plus the shank prism."""
+    """∫A(z)dz by Simpson over the fluted part and the neck, plus the shank prism.
+
+    In the tip zone A(z) is the section clipped by the end's cuts (`end_section`).
+    """
     z = np.linspace(d.tip_z, d.neck_end, n)
     ring = section.rings(d, z)
     x, y = ring[..., 0], ring[..., 1]
     areas = 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
+    if end_geometry.has_end(d):
+        tip = np.linspace(d.tip_z, end_geometry.zone_top(d), n)
+        clipped = []
+        for h in tip:
+            try:
+                clipped.append(end_section.properties_at(d, h).area)
+            except DesignError:
+                clipped.append(0.0)
+        uncut = section.rings(d, tip)
+        xu, yu = uncut[..., 0], uncut[..., 1]
+        full = 0.5 * np.sum(xu * np.roll(yu, -1, axis=1) - np.roll(xu, -1, axis=1) * yu, axis=1)
+        removed = float(simpson(full - np.array(clipped), x=tip))
+    else:
+        removed = 0.0
     top = section.polygon_at(d, d.shank_end)
     shank = 0.5 * np.sum(top[:, 0] * np.roll(top[:, 1], -1) - np.roll(top[:, 0], -1) * top[:, 1])
-    return float(simpson(areas, x=z)) + float(shank) * d.shank_length
+    return float(simpson(areas, x=z)) + float(shank) * d.shank_length - removed
 
 
 def closed_and_oriented(triangles: np.ndarray, n_points: int) -> bool:
@@ -51,7 +76,7 @@ def test_display_meshes_are_closed_coarse_and_hold_the_sections_volume(name):
         assert closed_and_oriented(body.triangles, len(body.points))
         assert body.volume == pytest.approx(reference, rel=rel)
         # at most half the triangles of the model's own mesh of the same name
-        assert len(body.triangles) <= 0.5 * len(solid.body_mesh(d, quality).triangles)
+        assert len(body.triangles) <= 0.5 * len(end_mesh.tool_mesh(d, quality).triangles)
 
 
 def test_display_polydata_keeps_triangles_regions_and_sharp_tooth_tips():
@@ -80,7 +105,9 @@ def test_scene_data_clips_the_section_and_counts_edge_points():
     data = scene_data(d, "preview", section_z=1e3, edge_points=50)
     assert data.section_z == pytest.approx(d.shank_end)
     assert np.allclose(data.section.points[:, 2], d.shank_end)
-    assert data.edges.n_points == 50 * d.flutes
+    ends = end_geometry.end_edges(d)
+    assert data.edges.n_points == 50 * d.flutes + sum(len(e) for e in ends)
+    assert data.edges.n_cells == d.flutes + len(ends)
     assert data.body.n_cells == len(data.mesh.triangles)
     with pytest.raises(DesignError, match="display quality"):
         scene_data(d, "draft")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from endmill_gui.model import ToolDesign, edges, solid
+from endmill_gui.model import ToolDesign, edges, end_geometry, end_mesh, solid
 from endmill_gui.render import export, mesh
 from endmill_gui.render.scene import ToolScene
 from endmill_gui.render.screenshot import screenshot
@@ -38,8 +38,9 @@ def test_body_polydata_is_closed_with_outward_normals(name):
 def test_edges_envelope_and_section_polydata():
     d = ToolDesign()
     lines = mesh.edges_polydata(d, 50)
-    assert lines.n_cells == d.flutes
+    assert lines.n_cells == 2 * d.flutes  # the side edges, then the end edges
     assert np.allclose(lines.points[:50], edges.cutting_edges(d, 50)[0])
+    assert np.allclose(lines.points[50 * d.flutes :][:40], end_geometry.end_edges(d)[0])
     env = mesh.envelope_polydata(d)
     r = np.hypot(env.points[:, 0], env.points[:, 1])
     assert r.max() == pytest.approx(d.reference_radius)
@@ -50,7 +51,7 @@ def test_edges_envelope_and_section_polydata():
 @pytest.mark.parametrize("suffix", [".stl", ".ply", ".obj", ".vtp"])
 def test_mesh_files_read_back_with_the_same_volume(tmp_path, suffix):
     d = ToolDesign.preset("bull-nose")
-    volume = solid.body_mesh(d, "preview").volume
+    volume = end_mesh.tool_mesh(d, "preview").volume
     path = export.mesh(d, tmp_path / f"tool{suffix}", "preview")
     assert [p.name for p in tmp_path.iterdir()] == [path.name]  # no temporary left
     back = pv.read(path).triangulate()
@@ -68,13 +69,13 @@ def test_stl_is_binary(tmp_path):
     data = path.read_bytes()
     (count,) = struct.unpack("<I", data[80:84])
     assert len(data) == 84 + 50 * count
-    assert count == len(solid.body_mesh(ToolDesign.preset("flat"), "preview").triangles)
+    assert count == len(end_mesh.tool_mesh(ToolDesign.preset("flat"), "preview").triangles)
 
 
 @pytest.mark.parametrize("suffix", [".gltf", ".glb"])
 def test_gltf_parses_with_the_right_counts(tmp_path, suffix):
     d = ToolDesign.preset("ball")
-    body = solid.body_mesh(d, "preview")
+    body = end_mesh.tool_mesh(d, "preview")
     path = export.mesh(d, tmp_path / f"tool{suffix}", "preview")
     data = path.read_bytes()
     if suffix == ".glb":

@@ -1,0 +1,360 @@
+"""The end of the tool: end cutting edges, their flank faces, the gash and the centre.
+
+Every end feature is what a grinding wheel removes, a `Cut`: a bounded convex polyhedron
+given as the planes a·p <= b (tool frame, mm) it lies inside. The mesh (`solid`), the
+sections (`clipped_section`) and the B-rep export all apply the same `cuts(d)`.
+
+Per tooth k at the tooth angle θ_k (`edges.tooth_angles`) a radial frame: u toward the
+tooth tip A at the end of the tool, v the cutting direction (the rake face's side:
+clockwise seen from +z for a right-hand tool), x' = p·u, y' = p·v. With x_A = |A| (Rs),
+z0 = -R the end of the tool and δ the dish angle, the end cutting edge is "on centre": the
+line y' = 0, z = z_e(x') = z0 + (x_A - x')·tan δ, from A to the axis (centre-cutting teeth)
+or to the centre-gap radius; near A, where the side rake face (radial rake α1) leans
+behind that line, the edge follows the rake face (`end_edges`). The wedges "behind" and
+"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k. Cuts of tooth k:
+
+- ``land``: below the primary relief plane z = z_e(x') - y'·tan β1, behind the edge
+  (-π/n <= angle <= 0 from the tooth, toward the mid-gap);
+- ``clearance``: below the secondary plane z = z_e + b1·tan β1 + (-y' - b1)·tan β2 there,
+  so the land is b1 wide, measured square to the edge;
+- ``gash``: ahead of the gash face y' = -(z - z_e)·tan γ (axial rake γ), behind the mid-gap
+  plane at π/n ahead, below z0 + h_g and below the floor z = z0 + h_g - (r0 - x')/tan φ
+  (φ from the axis, r0 the core radius at the end), and not beyond x' = x_A: the gash
+  wheel enters from the flute, reaching h_g up it at the core, and its floor runs down
+  toward the centre;
+- ``front``: ahead of the edge within the core radius below the plane
+  z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
+  floor has run out;
+- ``centre``: for the teeth that do not cut to the centre, behind the edge within the
+  centre-gap radius (a 16-sided polygon) up to the gash depth: a centre hole there, so that
+  only the centre-cutting teeth reach the axis.
+
+Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
+end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
+the end (the ball's S-shaped end edges and the gash of large corners are not modelled yet;
+with a large torus the planar gash tunnels under the corner).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import edges, envelope
+from .design import ToolDesign
+from .errors import DesignError
+
+KINDS = ("land", "clearance", "gash", "front", "centre")
+_SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
+_BISECTIONS = 24  # bisection steps placing it on the rake face
+_CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
+_MARGIN = 0.05  # box margin, a fraction of D
+MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
+
+
+@dataclass(frozen=True)
+class Cut:
+    """A convex volume a grinding wheel removes: the points p with ``normals @ p <= offsets``.
+
+    Attributes
+    ----------
+    kind : str
+        One of `KINDS`.
+    tooth : int
+        The tooth it belongs to.
+    normals : (P, 3) ndarray of float
+        Outward unit normals of its planes.
+    offsets : (P,) ndarray of float
+        Plane offsets (mm).
+    """
+
+    kind: str
+    tooth: int
+    normals: np.ndarray
+    offsets: np.ndarray
+
+    def contains(self, points: np.ndarray, tol: float = 0.0) -> np.ndarray:
+        """Whether each point (N, 3) lies inside the cut (within ``tol`` mm)."""
+        return (np.asarray(points) @ self.normals.T <= self.offsets + tol).all(axis=1)
+
+    def slice_at(self, z: float) -> np.ndarray | None:
+        """The cut's section at height ``z``: a convex polygon (M, 2), counter-clockwise.
+
+        ``None`` when the plane z misses the cut.
+        """
+        a = self.normals[:, :2]
+        b = self.offsets - self.normals[:, 2] * z
+        return _halfplane_polygon(a, b)
+
+
+def _halfplane_polygon(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """The convex polygon {x : a x <= b} (bounded), counter-clockwise, or ``None`` if empty."""
+    scale = float(np.abs(b).max()) + 1.0
+    poly = scale * 4.0 * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    for normal, offset in zip(a, b, strict=True):
+        norm = math.hypot(*normal)
+        if norm < 1e-12:
+            if offset < 0.0:
+                return None
+            continue
+        side = poly @ normal - offset
+        inside = side <= 0.0
+        if inside.all():
+            continue
+        if not inside.any():
+            return None
+        out = []
+        count = len(poly)
+        for i in range(count):
+            j = (i + 1) % count
+            if inside[i]:
+                out.append(poly[i])
+            if inside[i] != inside[j]:
+                t = side[i] / (side[i] - side[j])
+                out.append(poly[i] + t * (poly[j] - poly[i]))
+        poly = np.array(out)
+        if len(poly) < 3:
+            return None
+    return poly
+
+
+@dataclass(frozen=True)
+class EndSizes:
+    """The end geometry's sizes in mm and radians (from the design's fields)."""
+
+    outer: float  # Rs: the edge's outer end (mm)
+    z0: float  # end of the tool, -R (mm)
+    dish: float  # tan δ
+    relief: float  # tan β1
+    clearance: float  # tan β2
+    land: float  # b1 (mm)
+    gap: float  # centre-gap radius (mm)
+    gash_depth: float  # h_g (mm)
+    gash_slope: float  # 1 / tan φ
+    rake: float  # tan γ
+
+
+def sizes(d: ToolDesign) -> EndSizes:
+    """The `EndSizes` of a design."""
+    t = math.tan
+    return EndSizes(
+        outer=d.fillet_center_radius,
+        z0=d.tip_z,
+        dish=t(math.radians(d.dish_angle)),
+        relief=t(math.radians(d.end_relief_angle)),
+        clearance=t(math.radians(d.end_clearance_angle)),
+        land=d.end_land_ratio * d.diameter,
+        gap=d.centre_gap_ratio * d.diameter,
+        gash_depth=d.gash_depth_ratio * d.diameter,
+        gash_slope=1.0 / t(math.radians(d.gash_angle)),
+        rake=t(math.radians(d.gash_rake_angle)),
+    )
+
+
+def cutting_side(d: ToolDesign) -> float:
+    """+1 when the rake faces look counter-clockwise (seen from +z, left hand), else -1."""
+    return 1.0 if d.hand == "left" else -1.0
+
+
+def centre_cutting(d: ToolDesign) -> np.ndarray:
+    """Whether each tooth's end edge runs to the axis: ``centre_teeth`` evenly spaced teeth."""
+    k = np.arange(d.flutes)
+    return (k * d.centre_teeth) % d.flutes < d.centre_teeth
+
+
+def zone_top(d: ToolDesign) -> float:
+    """Top of the tip zone (mm): no cut reaches above it."""
+    e = sizes(d)
+    rise = e.outer * e.dish + e.land * e.relief + d.top_radius * 2.0 * e.clearance
+    return e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+
+
+def _box(d: ToolDesign) -> tuple[np.ndarray, np.ndarray]:
+    """Planes of the tip zone's box, outside the tool's radius and below its end."""
+    r = max(d.top_radius, d.reference_radius) * (1.0 + _MARGIN) + _MARGIN * d.diameter
+    bottom = d.tip_z - _MARGIN * d.diameter
+    normals = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1.0]])
+    return normals, np.array([r, r, r, r, zone_top(d), -bottom])
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """A tooth's frame: x' = p·u, y' = p·v (module docstring)."""
+
+    u: np.ndarray
+    v: np.ndarray
+
+    def plane(self, cu: float, cv: float, cz: float, b: float) -> tuple[np.ndarray, float]:
+        """The half-space cu·x' + cv·y' + cz·z <= b as a unit normal and offset."""
+        n = cu * self.u + cv * self.v + np.array([0.0, 0.0, cz])
+        length = float(np.linalg.norm(n))
+        return n / length, b / length
+
+
+def edge_frame(d: ToolDesign, theta: float) -> tuple[_Frame, float]:
+    """The radial frame of the tooth at ``theta`` and x_A = |A| (mm), the edge's outer end."""
+    u = np.array([math.cos(theta), math.sin(theta), 0.0])
+    v = cutting_side(d) * np.array([-math.sin(theta), math.cos(theta), 0.0])
+    return _Frame(u, v), float(envelope.radius(d, d.tip_z))
+
+
+def _behind(d: ToolDesign, f: _Frame) -> list:
+    """The wedge from the edge's plane (y' <= 0) back to the mid-gap plane at π/n."""
+    c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
+    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, 0.0)]
+
+
+def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut]:
+    """The cuts of tooth ``k`` at tooth angle ``theta`` (module docstring)."""
+    e = sizes(d)
+    f, x_a = edge_frame(d, theta)
+    edge_height = e.z0 + x_a * e.dish  # z_e(x') = edge_height - x'·tan δ
+    behind = _behind(d, f)
+    c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
+    ahead = f.plane(-s, c, 0.0, 0.0)  # behind the mid-gap plane at π/n ahead
+    core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
+    planes = {
+        "land": [f.plane(e.dish, e.relief, 1.0, edge_height), *behind],
+        "clearance": [
+            f.plane(e.dish, e.clearance, 1.0, edge_height + e.land * (e.relief - e.clearance)),
+            *behind,
+        ],
+        "gash": [  # ahead of the face: -y' - tanγ·(z - z_e(x')) <= 0
+            f.plane(e.rake * e.dish, -1.0, -e.rake, -e.rake * edge_height),
+            f.plane(-e.gash_slope, 0.0, 1.0, e.z0 + e.gash_depth - core * e.gash_slope),
+            f.plane(0.0, 0.0, 1.0, e.z0 + e.gash_depth),
+            f.plane(1.0, 0.0, 0.0, x_a),  # not beyond the edge's outer end
+            ahead,
+        ],
+        "front": [  # nothing ahead of the edge below it: z <= z_e(x') + y'·tan β2
+            f.plane(e.dish, -e.clearance, 1.0, edge_height),
+            f.plane(0.0, -1.0, 0.0, 0.0),
+            f.plane(1.0, 0.0, 0.0, core),  # within the core, where the flute is not
+            ahead,
+        ],
+    }
+    if not to_centre and e.gap > 0.0:
+        sides = []
+        for a in np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1):
+            sides.append(f.plane(math.cos(a), -math.sin(a), 0.0, e.gap))
+        top = e.z0 + e.gash_depth
+        planes["centre"] = [*sides, f.plane(0.0, 0.0, 1.0, top), *behind]
+    box_n, box_b = _box(d)
+    out = []
+    for kind, pl in planes.items():
+        normals = np.vstack([np.array([n for n, _ in pl]), box_n])
+        offsets = np.concatenate([[b for _, b in pl], box_b])
+        out.append(Cut(kind, k, normals, offsets))
+    return out
+
+
+def has_end(d: ToolDesign) -> bool:
+    """Whether the tool has end teeth: not a ball, and R <= `MAX_CORNER` · D."""
+    return not d.is_ball and d.corner_radius <= MAX_CORNER * d.diameter
+
+
+def cuts(d: ToolDesign) -> list[Cut]:
+    """All cut volumes of the end (module docstring); empty without `has_end`."""
+    if not has_end(d):
+        return []
+    centre = centre_cutting(d)
+    return [
+        cut
+        for k, theta in enumerate(edges.tooth_angles(d))
+        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]))
+    ]
+
+
+def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: float) -> np.ndarray:
+    """``p`` moved behind (-v) on the land plane, at most ``reach`` mm, onto the fluted body.
+
+    The first of `_SEARCH` samples inside the section, then bisection; ``p`` itself when it
+    lies on the body or no sample does.
+    """
+    from shapely.geometry import Point, Polygon
+
+    from .section import polygon_at
+
+    relief = sizes(d).relief
+
+    def at(t: float) -> np.ndarray:
+        q = p - t * v
+        q[2] = p[2] + t * relief
+        return q
+
+    def inside(q: np.ndarray) -> bool:
+        return Polygon(polygon_at(d, float(q[2]))).contains(Point(q[:2]))
+
+    if inside(p):
+        return p
+    steps = np.linspace(0.0, reach, _SEARCH + 1)
+    first = next((i for i in range(1, len(steps)) if inside(at(steps[i]))), None)
+    if first is None:
+        return p
+    lo, hi = steps[first - 1], steps[first]
+    for _ in range(_BISECTIONS):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if inside(at(mid)) else (mid, hi)
+    return at(hi)
+
+
+def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
+    """The end cutting edges, one (n_points, 3) array per tooth (mm), from the corner inward.
+
+    Tooth k's runs on y' = 0, z = z_e(x') from A (the side or corner edge's end at z = -R)
+    to the axis or the centre-gap radius; where that line lies in the flute (just inside A,
+    ahead of a positive-rake side rake face) the edge is where the land plane meets the
+    rake face, found by bisection along the land. Empty without `has_end`.
+    """
+    if not has_end(d):
+        return []
+    e = sizes(d)
+    f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
+    variants = {}
+    for to_centre in set(centre_cutting(d).tolist()):
+        x = np.linspace(x_a, 0.0 if to_centre else e.gap, n_points)
+        pts = x[:, None] * f.u[None, :]
+        pts[:, 2] = e.z0 + (x_a - x) * e.dish
+        reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
+        pts[1:] = [_onto_body(d, p, f.v, r) for p, r in zip(pts[1:], reach[1:], strict=True)]
+        variants[to_centre] = pts
+    return [
+        edges.turned(variants[bool(c)], float(theta))
+        for c, theta in zip(centre_cutting(d), edges.tooth_angles(d), strict=True)
+    ]
+
+
+def check(d: ToolDesign) -> None:
+    """The end geometry's buildability; raises `DesignError` naming the fields to change."""
+    if not has_end(d):
+        return
+    e = sizes(d)
+    if d.end_clearance_angle < d.end_relief_angle:
+        raise DesignError(
+            f"end_clearance_angle (β2) = {d.end_clearance_angle:g}° is below end_relief_angle "
+            f"(β1) = {d.end_relief_angle:g}°: the secondary clearance must fall away at least "
+            "as steeply as the land",
+            ("end_clearance_angle", "end_relief_angle"),
+        )
+    half_pitch = 0.5 * e.outer * math.sin(math.pi / d.flutes)
+    if e.land >= half_pitch:
+        raise DesignError(
+            f"end_land_ratio: the end land ({e.land:.3f} mm) is wider than the tooth behind "
+            f"the middle of the end edge ({half_pitch:.3f} mm); make it narrower",
+            ("end_land_ratio", "flutes", "diameter", "corner_radius"),
+        )
+    if e.gap >= 0.5 * e.outer:
+        raise DesignError(
+            f"centre_gap_ratio: the centre gap ({e.gap:.3f} mm) must stay below half the end "
+            f"edge's outer radius ({e.outer:.3f} mm)",
+            ("centre_gap_ratio", "corner_radius"),
+        )
+    fluted = d.flute_end - d.tip_z
+    if e.gash_depth >= fluted:
+        raise DesignError(
+            f"gash_depth_ratio: the gash ({e.gash_depth:.3f} mm) reaches above the flutes "
+            f"({fluted:.3f} mm long); make it shallower",
+            ("gash_depth_ratio", "flute_length"),
+        )

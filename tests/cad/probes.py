@@ -100,13 +100,19 @@ def polygon_area(points: np.ndarray) -> float:
 
 
 def area_integral(d, z0=None, z1=None) -> float:
-    """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default."""
+    """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default.
+
+    The sections of the swept body, without the end's cuts: the B-rep does not apply them yet
+    (`cad.body.cut` is where they will go), as the swept mesh `solid.body_mesh` does not.
+    """
     z0 = d.tip_z if z0 is None else z0
     z1 = d.shank_end if z1 is None else z1
     zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
     total = 0.0
     for lo, hi in zip(zones[:-1], zones[1:], strict=True):
-        total += quad(lambda z: float(inertia.along_z(d, [z]).area[0]), lo, hi, limit=200)[0]
+        total += quad(
+            lambda z: float(inertia.along_z(d, [z], end_cuts=False).area[0]), lo, hi, limit=200
+        )[0]
     return total
 
 

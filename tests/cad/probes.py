@@ -99,11 +99,11 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
-def area_integral(d, z0=None, z1=None) -> float:
+def area_integral(d, z0=None, z1=None, end_cuts: bool = False) -> float:
     """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default.
 
-    The sections of the swept body, without the end's cuts: the B-rep does not apply them yet
-    (`cad.body.cut` is where they will go), as the swept mesh `solid.body_mesh` does not.
+    The sections of the swept body unless ``end_cuts`` (the ground end's, `end_section`):
+    `cad.body.tool_solid` grinds the end only when asked.
     """
     z0 = d.tip_z if z0 is None else z0
     z1 = d.shank_end if z1 is None else z1
@@ -111,7 +111,7 @@ def area_integral(d, z0=None, z1=None) -> float:
     total = 0.0
     for lo, hi in zip(zones[:-1], zones[1:], strict=True):
         total += quad(
-            lambda z: float(inertia.along_z(d, [z], end_cuts=False).area[0]), lo, hi, limit=200
+            lambda z: float(inertia.along_z(d, [z], end_cuts=end_cuts).area[0]), lo, hi, limit=200
         )[0]
     return total
 

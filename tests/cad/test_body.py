@@ -65,6 +65,9 @@ def test_faces_per_region_and_tooth(name):
         "neck": 4 * n + 1,  # the sweep's faces over the neck and the disk's
         "shank": 1,
         "end face": 1,
+        "end land": 0,  # the end is ground only on request (`test_end_cuts`)
+        "end clearance": 0,
+        "gash": 0,
     }
     assert len(set(brep.names)) == len(brep.names)
     assert {f"rake face {k}" for k in range(1, n + 1)} <= set(brep.names)

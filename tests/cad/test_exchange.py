@@ -79,6 +79,7 @@ def test_step_file_is_ap214_in_mm_with_colours(tmp_path):
     expected = {
         tuple(round(int(solid.REGION_COLORS[r][i : i + 2], 16) / 255, 4) for i in (1, 3, 5))
         for r in REGION_NAMES
+        if r not in ("end land", "end clearance", "gash")  # the end is ground on request only
     }
     assert colours == expected  # every region of the default design, in the viewport's colours
 

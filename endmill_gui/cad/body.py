@@ -199,15 +199,11 @@ def build(
     yield 0.5, "Fusing the neck's disk and the shank"
     revolved, revolved_named = _revolution(d, tolerance)
     op = BRepAlgoAPI_Fuse(sweep, revolved)
-    if not op.IsDone():
-        raise DesignError("OpenCascade could not fuse the neck's disk on the sweep", ())
-    solids = shapes(op.Shape(), TopAbs_SOLID)
-    if len(solids) != 1:
-        raise DesignError(f"the neck's fuse leaves {len(solids)} solids, not one", ())
+    fused = _one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
     kept, regions, names = _follow(op, named + revolved_named)
     yield 0.7, "Checking the solid"
-    check(solids[0], expected_faces=len(kept))
-    result = ToolSolid(solids[0], kept, regions, names, tolerance)
+    check(fused, expected_faces=len(kept))
+    result = ToolSolid(fused, kept, regions, names, tolerance)
     # 5. the end's cuts
     if end_cuts and end_geometry.cuts(d):
         yield 0.8, "Grinding the end: land, clearance, gash"
@@ -289,6 +285,16 @@ def end_tool(d: ToolDesign) -> tuple[TopoDS_Shape, list]:
         raise DesignError("OpenCascade could not fuse the end's cuts", ())
     pieces = [(p, r) for f, r in face_regions for p in op.Modified(f)]
     return op.Shape(), face_regions + pieces
+
+
+def _one_solid(op, doing: str, what: str):
+    """The one solid a boolean ``op`` made; `DesignError` if it failed or made several."""
+    if not op.IsDone():
+        raise DesignError(f"OpenCascade could not {doing}", ())
+    solids = shapes(op.Shape(), TopAbs_SOLID)
+    if len(solids) != 1:
+        raise DesignError(f"{what} leaves {len(solids)} solids, not one", ())
+    return solids[0]
 
 
 def _revolution(d: ToolDesign, tolerance: float) -> tuple[TopoDS_Shape, list]:

@@ -11,7 +11,8 @@ z0 = -R the end of the tool and δ the dish angle, the end cutting edge is "on c
 line y' = 0, z = z_e(x') = z0 + (x_A - x')·tan δ, from A to the axis (centre-cutting teeth)
 or to the centre-gap radius; near A, where the side rake face (radial rake α1) leans
 behind that line, the edge follows the rake face (`end_edges`). The wedges "behind" and
-"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k. Cuts of tooth k:
+"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k (moved `_OVERLAP` · D past them,
+so that the cuts of neighbouring teeth overlap). Cuts of tooth k:
 
 - ``land``: below the primary relief plane z = z_e(x') - y'·tan β1, behind the edge
   (-π/n <= angle <= 0 from the tooth, toward the mid-gap);
@@ -42,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import edges, envelope
+from . import edges, envelope, flute
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -51,6 +52,10 @@ _SEARCH = 16  # samples along the land looking for the rake face behind an end-e
 _BISECTIONS = 24  # bisection steps placing it on the rake face
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
+# the cuts of neighbouring teeth overlap by this fraction of D across their common mid-gap
+# plane: cuts that only touched there (their planes a rounding error apart) would leave a
+# wall of zero thickness standing between them
+_OVERLAP = 1e-6
 MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
 
 
@@ -203,7 +208,7 @@ def edge_frame(d: ToolDesign, theta: float) -> tuple[_Frame, float]:
 def _behind(d: ToolDesign, f: _Frame) -> list:
     """The wedge from the edge's plane (y' <= 0) back to the mid-gap plane at π/n."""
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, 0.0)]
+    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, _OVERLAP * d.diameter)]
 
 
 def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut]:
@@ -213,7 +218,7 @@ def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut
     edge_height = e.z0 + x_a * e.dish  # z_e(x') = edge_height - x'·tan δ
     behind = _behind(d, f)
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    ahead = f.plane(-s, c, 0.0, 0.0)  # behind the mid-gap plane at π/n ahead
+    ahead = f.plane(-s, c, 0.0, _OVERLAP * d.diameter)  # behind the mid-gap plane at π/n ahead
     core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
     planes = {
         "land": [f.plane(e.dish, e.relief, 1.0, edge_height), *behind],
@@ -267,37 +272,57 @@ def cuts(d: ToolDesign) -> list[Cut]:
     ]
 
 
-def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: float) -> np.ndarray:
-    """``p`` moved behind (-v) on the land plane, at most ``reach`` mm, onto the fluted body.
+def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
+    """Whether each point (N, 3) of the fluted part lies inside its section (`polygon_at`).
 
-    The first of `_SEARCH` samples inside the section, then bisection; ``p`` itself when it
-    lies on the body or no sample does.
+    The fluted section at z is the reference section scaled by S(z) and turned by ψ(z)
+    (eq. 4.37): the points are turned and scaled back onto the reference section instead.
     """
-    from shapely.geometry import Point, Polygon
+    import shapely
 
-    from .section import polygon_at
+    from . import neck
 
+    ring = shapely.Polygon(flute.reference_polygon(d, flute.PROFILE_TOLERANCE))
+    z = points[:, 2]
+    back = d.reference_radius / neck.outer_radius(d, z)
+    turn = np.exp(-1j * edges.lag_angle(d, z)) * back
+    q = (points[:, 0] + 1j * points[:, 1]) * turn
+    return shapely.contains_xy(ring, q.real, q.imag)
+
+
+def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """Points ``p`` (N, 3) moved behind (-v) on the land plane onto the fluted body.
+
+    Each moves at most ``reach`` (N,) mm.
+    Per point the first of `_SEARCH` samples inside the section, then bisection (all points
+    at once); a point itself where it lies on the body or no sample does.
+    """
     relief = sizes(d).relief
 
-    def at(t: float) -> np.ndarray:
-        q = p - t * v
-        q[2] = p[2] + t * relief
+    def at(t: np.ndarray) -> np.ndarray:
+        q = p - t[..., None] * v
+        q[..., 2] = p[:, 2] + t * relief
         return q
 
-    def inside(q: np.ndarray) -> bool:
-        return Polygon(polygon_at(d, float(q[2]))).contains(Point(q[:2]))
-
-    if inside(p):
-        return p
-    steps = np.linspace(0.0, reach, _SEARCH + 1)
-    first = next((i for i in range(1, len(steps)) if inside(at(steps[i]))), None)
-    if first is None:
-        return p
-    lo, hi = steps[first - 1], steps[first]
+    steps = np.linspace(0.0, 1.0, _SEARCH + 1)[:, None] * reach[None, :]  # (S + 1, N)
+    inside = _inside_body(d, at(steps).reshape(-1, 3)).reshape(steps.shape)
+    first = np.argmax(inside, axis=0)  # the first sample inside (0: p itself)
+    moved = (first > 0) & inside.any(axis=0)
+    cols = np.flatnonzero(moved)
+    lo, hi = steps[first[cols] - 1, cols], steps[first[cols], cols]
+    out = p.copy()
+    if not cols.size:
+        return out
+    p_sub = p[cols]
     for _ in range(_BISECTIONS):
         mid = (lo + hi) / 2
-        lo, hi = (lo, mid) if inside(at(mid)) else (mid, hi)
-    return at(hi)
+        q = p_sub - mid[:, None] * v
+        q[:, 2] = p_sub[:, 2] + mid * relief
+        ok = _inside_body(d, q)
+        lo, hi = np.where(ok, lo, mid), np.where(ok, mid, hi)
+    out[cols] = p_sub - hi[:, None] * v
+    out[cols, 2] = p_sub[:, 2] + hi * relief
+    return out
 
 
 def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
@@ -318,7 +343,7 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
         pts = x[:, None] * f.u[None, :]
         pts[:, 2] = e.z0 + (x_a - x) * e.dish
         reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
-        pts[1:] = [_onto_body(d, p, f.v, r) for p, r in zip(pts[1:], reach[1:], strict=True)]
+        pts[1:] = _onto_body(d, pts[1:], f.v, reach[1:])
         variants[to_centre] = pts
     return [
         edges.turned(variants[bool(c)], float(theta))

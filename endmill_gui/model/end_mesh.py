@@ -1,13 +1,23 @@
 """The tool mesh with its end ground: the swept body minus the end's cut volumes (manifold3d).
 
-Only the tip zone takes part in the boolean, so that it stays quick: the rings of
-`solid.body_mesh` up to the first ring at or above `end_geometry.zone_top` (ring K), closed
-by a cap on ring K, minus every `end_geometry.Cut` (the convex hull of its vertices). The cap
-lies above every cut, so ring K comes out of the boolean unchanged; the cap is dropped and
-the rest of the body (from ring K up) is joined on again. Every triangle keeps its face
-label: a body triangle its `solid.REGION_NAMES` label, a cut's face its cut's kind
-(`REGION_OF_KIND`). Where cut planes meet at an end edge the boolean can leave slivers of
-material (about 1e-6 mm³) apart from the tool: only the largest piece is kept.
+Only the tip zone takes part in the boolean, and at a coarser resolution than the rest of the
+body, so that it stays quick (`tip_quality`):
+
+1. Ring T is the first ring of `solid.body_mesh` at or above `end_geometry.zone_top`. The tip
+   zone's rings run from the tip to ring T's height at `tip_quality`'s steps, each with a subset
+   of the ring's vertices (`ring_subset`: the reference polygon simplified within the tip
+   tolerance, every face's ends and the tooth tips kept), closed by a triangulated cap at the
+   tip and at ring T's height.
+2. That closed mesh minus every `end_geometry.Cut` (the convex hull of its vertices), in one
+   batch boolean. The top cap lies above every cut, so the coarse ring T comes out of the
+   boolean unchanged; the cap is dropped.
+3. The rest of the body (fine rings T + 1 up) is joined on by a band of triangles from the
+   coarse ring T to the fine ring T + 1: each coarse edge fans over the fine vertices between
+   its ends.
+
+Every triangle keeps its face label: a body triangle its `solid.REGION_NAMES` label, a cut's
+face its cut's kind (`REGION_OF_KIND`). Where cut planes meet at an end edge the boolean can
+leave slivers of material (about 1e-6 mm³) apart from the tool: only the largest piece is kept.
 """
 
 from __future__ import annotations
@@ -16,9 +26,12 @@ import functools
 import itertools
 
 import manifold3d
+import mapbox_earcut as earcut
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
-from . import end_geometry, solid
+from . import end_geometry, flute, solid
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -29,30 +42,159 @@ REGION_OF_KIND = {
     "front": solid.GASH,
     "centre": solid.END_CLEARANCE,
 }
+# The tip zone's resolution relative to the body's: its sections are simplified within
+# TIP_TOLERANCE times the body's polygon tolerance (at least TIP_MIN_TOLERANCE mm), and it keeps
+# every TIP_STRIDE-th of the body's rings. The cut faces are exact planes at any resolution;
+# only the swept faces the cuts leave get coarser.
+TIP_TOLERANCE = 5.0
+TIP_MIN_TOLERANCE = 0.004
+TIP_STRIDE = 3
+
+
+def tip_tolerance(q: solid.Quality) -> float:
+    """The polygon tolerance (mm) of the tip zone for a body of resolution ``q``."""
+    return max(TIP_TOLERANCE * q.tolerance, TIP_MIN_TOLERANCE)
+
+
+@functools.lru_cache(maxsize=8)
+def _triples(count: int) -> np.ndarray:
+    """All index triples of ``count`` planes, (C, 3)."""
+    return np.array(list(itertools.combinations(range(count), 3)))
+
+
+def _corners(normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """Corners of the polyhedra {p : normals p <= offsets}, stacked (K, P, 3), (K, P).
+
+    Returns (K, C, 3) points and a (K, C) mask of the feasible ones: every triple of planes
+    solved by Cramer's rule (cross products), kept where it is regular and inside every plane.
+    """
+    t = _triples(normals.shape[1])
+    a, b, c = (normals[:, t[:, j]] for j in range(3))
+    bc, ca, ab = np.cross(b, c), np.cross(c, a), np.cross(a, b)
+    det = np.einsum("kci,kci->kc", a, bc)
+    off = offsets[:, t]
+    regular = np.abs(det) > 1e-9
+    with np.errstate(all="ignore"):
+        x = (off[..., :1] * bc + off[..., 1:2] * ca + off[..., 2:] * ab) / det[..., None]
+    scale = 1e-7 * (1.0 + np.abs(offsets).max(axis=1))
+    side = np.einsum("kci,kpi->kcp", np.where(regular[..., None], x, 0.0), normals)
+    feasible = regular & (side <= offsets[:, None, :] + scale[:, None, None]).all(axis=2)
+    return x, feasible
 
 
 def cut_vertices(cut: end_geometry.Cut) -> np.ndarray:
     """Corners (N, 3) of a cut's convex polyhedron: the feasible triple plane intersections."""
-    n, b = cut.normals, cut.offsets
-    triples = np.array(list(itertools.combinations(range(len(n)), 3)))
-    a = n[triples]
-    solvable = np.abs(np.linalg.det(a)) > 1e-9
-    x = np.linalg.solve(a[solvable], b[triples[solvable]][..., None])[..., 0]
-    scale = 1e-7 * (1.0 + np.abs(b).max())
-    return x[(x @ n.T <= b + scale).all(axis=1)]
+    x, feasible = _corners(cut.normals[None], cut.offsets[None])
+    return x[0][feasible[0]]
+
+
+def _cut_key(cuts: list[end_geometry.Cut]) -> tuple:
+    """A hashable key of the cut volumes (their kinds and planes, exactly)."""
+    return tuple((c.kind, c.normals.tobytes(), c.offsets.tobytes()) for c in cuts)
+
+
+def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
+    """The union of the cuts' manifolds and the kind of each cut's original id.
+
+    Cached by the cuts' planes, not the design: a drag of a field the end does not depend
+    on (the helix, the flute's profile, ...) reuses the union.
+    """
+    return _cut_union(_cut_key(end_geometry.cuts(d)))
 
 
 @functools.lru_cache(maxsize=8)
-def _cut_solids(d: ToolDesign) -> tuple[list, list[str]]:
-    """Manifolds of the cuts (each its own original id) and their kinds."""
-    solids, kinds = [], []
-    for cut in end_geometry.cuts(d):
-        corners = cut_vertices(cut)
-        if len(corners) < 4:
+def _cut_union(key: tuple) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
+    """`_cut_solids` of the cuts ``key`` describes (`_cut_key`)."""
+    by_size: dict[int, list] = {}
+    for kind, normals, offsets in key:
+        n, b = np.frombuffer(normals).reshape(-1, 3), np.frombuffer(offsets)
+        by_size.setdefault(len(b), []).append((kind, n, b))
+    solids, kinds = [], {}
+    for group in by_size.values():
+        x, feasible = _corners(np.stack([n for _, n, _ in group]), np.stack([b for *_, b in group]))
+        for (kind, *_), points, ok in zip(group, x, feasible, strict=True):
+            if ok.sum() < 4:
+                continue
+            solid_ = manifold3d.Manifold.hull_points(points[ok]).as_original()
+            solids.append(solid_)
+            kinds[solid_.original_id()] = kind
+    if not solids:
+        return None, kinds
+    union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
+    union.num_tri()  # evaluate now, once
+    return union, kinds
+
+
+def _simplified(points: np.ndarray, tol: float) -> list[int]:
+    """Douglas-Peucker: indices into the open chain ``points`` (J, 2) kept within ``tol`` mm."""
+    keep = [0, len(points) - 1]
+    stack = [(0, len(points) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j - i < 2:
             continue
-        solids.append(manifold3d.Manifold.hull_points(corners).as_original())
-        kinds.append(cut.kind)
-    return solids, kinds
+        chord = points[j] - points[i]
+        rel = points[i + 1 : j] - points[i]
+        length = np.hypot(*chord)
+        dist = np.abs(rel[:, 0] * chord[1] - rel[:, 1] * chord[0]) / max(length, 1e-300)
+        worst = int(np.argmax(dist))
+        if dist[worst] > tol:
+            k = i + 1 + worst
+            keep.append(k)
+            stack += [(i, k), (k, j)]
+    return keep
+
+
+@functools.lru_cache(maxsize=16)
+def ring_subset(d: ToolDesign, tol: float, coarse: float) -> np.ndarray:
+    """Indices (sorted, vertex 0 first) of the ring vertices the tip zone keeps.
+
+    The reference polygon at tolerance ``tol`` simplified within ``coarse`` mm, face by face
+    (each face's first vertex and the tooth tips kept), so that every coarse edge lies on
+    one face.
+    """
+    poly, labels = flute.labelled_reference_polygon(d, tol)
+    m = len(poly)
+    starts = np.flatnonzero(labels != np.roll(labels, 1))
+    starts = np.union1d(starts, np.arange(0, m, m // d.flutes))
+    bounds = np.append(starts, starts[0] + m)
+    keep = []
+    closed = np.vstack([poly, poly])
+    for a, b in itertools.pairwise(bounds):
+        keep.extend(a + i for i in _simplified(closed[a : b + 1], coarse))
+    out = np.unique(np.asarray(keep) % m)
+    out.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def _subset_cap(d: ToolDesign, tol: float, coarse: float) -> np.ndarray:
+    """Triangulation (T, 3) of the reference polygon's `ring_subset`, counter-clockwise."""
+    poly, _ = flute.labelled_reference_polygon(d, tol)
+    pts = np.ascontiguousarray(poly[ring_subset(d, tol, coarse)], dtype=np.float64)
+    tri = earcut.triangulate_float64(pts, np.array([len(pts)], dtype=np.uint32))
+    cap = np.asarray(tri, dtype=np.int64).reshape(-1, 3)
+    cap.setflags(write=False)
+    return cap
+
+
+def _largest_piece(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Mask (T,) of the triangles in the connected piece of largest volume.
+
+    Where cut planes meet at an end edge the boolean can leave slivers (about 1e-6 mm³)
+    apart from the tool: the tool is one piece.
+    """
+    edges = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]]])
+    n = len(points)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    if count == 1:
+        return np.ones(len(triangles), dtype=bool)
+    a, b, c = (points[triangles[:, i]] for i in range(3))
+    volume = np.bincount(
+        label[triangles[:, 0]], np.einsum("ij,ij->i", a, np.cross(b, c)), minlength=count
+    )
+    return label[triangles[:, 0]] == np.argmax(volume)
 
 
 def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
@@ -68,76 +210,119 @@ def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
     return body
 
 
+def _tip_zone(d: ToolDesign, q: solid.Quality, body: solid.BodyMesh, top: int):
+    """Step 1: the tip zone's closed mesh: points, triangles, regions and `ring_subset`.
+
+    Every `TIP_STRIDE`-th ring of ``body`` below ring ``top``, and ring ``top``, each with
+    the vertices of `ring_subset`.
+    """
+    coarse = tip_tolerance(q)
+    keep = ring_subset(d, q.tolerance, coarse)
+    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
+    m = (len(body.points) - 1) // len(body.ring_z)
+    rings = np.append(np.arange(0, top, TIP_STRIDE), top)
+    k, mc = len(rings), len(keep)
+    points = body.points[(rings[:, None] * m + keep[None, :]).ravel()]
+    side = solid.side_triangles(k, mc)
+    cap = _subset_cap(d, q.tolerance, coarse)
+    triangles = np.vstack([side, cap[:, ::-1], cap + (k - 1) * mc])
+    regions = np.concatenate(
+        [np.tile(np.repeat(labels[keep] + solid.RAKE_FACE, 2), k - 1), [solid.TIP] * len(cap)]
+    )
+    return points, triangles, regions.astype(np.int8), keep
+
+
+def _ring_vertices(points: np.ndarray, ring: np.ndarray, z: float) -> np.ndarray:
+    """Indices into ``points`` (N, 3) of the vertices of ``ring`` (M, 2) at height ``z``.
+
+    Raises `DesignError` unless the points at that height are exactly the ring's.
+    """
+    on_ring = np.flatnonzero(points[:, 2] == z)
+    wanted = ring @ np.array([1.0, 1j])
+    found = points[on_ring, :2] @ np.array([1.0, 1j])
+    order = np.argsort(found)
+    slot = np.minimum(np.searchsorted(found[order], wanted), max(len(found) - 1, 0))
+    if len(found) != len(wanted) or not np.array_equal(found[order][slot], wanted):
+        raise DesignError("the end's cuts reach the top of the tip zone", ())
+    return on_ring[order[slot]]
+
+
+def _band(keep: np.ndarray, lower: np.ndarray, m: int, labels: np.ndarray):
+    """Step 3: the band's outward triangles and their regions.
+
+    From the coarse ring (vertex ids ``lower``, one per ``keep``) to the fine ring (ids
+    0 .. m - 1): each coarse edge fans over the fine vertices between its ends.
+    """
+    mc = len(keep)
+    fine = np.arange(m)
+    owner = np.searchsorted(keep, fine, side="right") - 1
+    fan = np.column_stack([lower[owner], (fine + 1) % m, fine])
+    nxt = np.roll(np.arange(mc), -1)
+    closing = np.column_stack([lower, lower[nxt], keep[nxt]])
+    regions = np.concatenate([labels, labels[keep]]) + solid.RAKE_FACE
+    return np.vstack([fan, closing]), regions.astype(np.int8)
+
+
 def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.BodyMesh:
     """`solid.body_mesh` with the end's cuts applied (module docstring), in mm.
 
-    ``ring_z`` and ``tooth_tips`` describe the rings from ring K up (the tip zone's rings are
-    no longer rings); without end geometry this is `solid.body_mesh` itself.
+    ``ring_z`` and ``tooth_tips`` describe the rings from ring T + 1 up (the tip zone's rings
+    are no longer rings); without end geometry this is `solid.body_mesh` itself.
     """
-    body = solid.body_mesh(d, quality)
-    solids, kinds = _cut_solids(d)
-    if not solids:
+    q = solid.quality_of(quality)
+    body = solid.body_mesh(d, q)
+    cuts, kind_of_id = _cut_solids(d)
+    if cuts is None:
         return body
-    m = body.points.shape[0]
     k_rings = len(body.ring_z)
-    ring_size = (body.points.shape[0] - 1) // k_rings
-    top = int(np.searchsorted(body.ring_z, end_geometry.zone_top(d)))
+    m = (body.points.shape[0] - 1) // k_rings
+    top = int(np.searchsorted(body.ring_z, end_geometry.zone_top(d), side="right"))
     if top >= k_rings - 2:
         raise DesignError("the gash reaches above the flutes", ("gash_depth_ratio",))
-    n_side = 2 * ring_size * (k_rings - 1)
-    n_tip = len(body.triangles) - n_side - ring_size
-    lower_sides = body.triangles[: 2 * ring_size * top]
-    tip = body.triangles[n_side : n_side + n_tip]
-    cap = solid.cap_triangles(d, solid.quality_of(quality).tolerance) + top * ring_size
-    lower = np.vstack([lower_sides, tip, cap])
-    lower_regions = np.concatenate(
-        [body.regions[: len(lower_sides)], body.regions[n_side : n_side + n_tip]]
-    )
-    used = np.unique(lower)
-    index = np.full(m, -1)
-    index[used] = np.arange(len(used))
-    base = _manifold(body.points[used], index[lower])
-    result = manifold3d.Manifold.batch_boolean([base, *solids], manifold3d.OpType.Subtract)
-    pieces = result.decompose()
-    if len(pieces) > 1:  # slivers where cut planes meet at an edge: the tool is one piece
-        result = max(pieces, key=lambda piece: piece.volume())
+    # 1. the tip zone, closed
+    top_z = float(body.ring_z[top])
+    top_ring = body.points[top * m : (top + 1) * m, :2]
+    points, triangles, lower_regions, keep = _tip_zone(d, q, body, top)
+    n_lower = len(lower_regions)
+    # 2. minus the cuts
+    base = _manifold(points, triangles)
+    result = base - cuts
     out = result.to_mesh64()
     pts = np.asarray(out.vert_properties)[:, :3]
     tri = np.asarray(out.tri_verts, dtype=np.int64)
+    main = _largest_piece(pts, tri)
     run_index = np.asarray(out.run_index) // 3
     run_id = np.asarray(out.run_original_id)
-    run_of_tri = np.searchsorted(run_index, np.arange(len(tri)), side="right") - 1
-    origin = run_id[run_of_tri]
+    origin = run_id[np.searchsorted(run_index, np.arange(len(tri)), side="right") - 1]
     face = np.asarray(out.face_id, dtype=np.int64)
-    kind_of_id = {s.original_id(): REGION_OF_KIND[k] for s, k in zip(solids, kinds, strict=True)}
     from_body = ~np.isin(origin, list(kind_of_id))  # a mesh's own id is set on output only
-    keep = ~(from_body & (face >= len(lower_regions)))  # the cap goes
+    keep_tri = main & ~(from_body & (face >= n_lower))  # slivers and the top cap go
     regions = np.empty(len(tri), dtype=np.int8)
-    regions[from_body] = lower_regions[np.minimum(face[from_body], len(lower_regions) - 1)]
-    for original, region in kind_of_id.items():
-        regions[origin == original] = region
-    tri, regions = tri[keep], regions[keep]
-    # ring K's vertices come back unchanged: join them to the upper body's
-    ring_k = body.points[top * ring_size : (top + 1) * ring_size]
-    on_ring = pts[:, 2] == body.ring_z[top]
-    lookup = {tuple(p): i for i, p in enumerate(ring_k)}
-    matched = np.array([lookup.get(tuple(p), -1) for p in pts[on_ring]])
-    if (matched < 0).any() or len(matched) != ring_size:
-        raise DesignError("the end's cuts reach the top of the tip zone", ())
-    upper_points = body.points[top * ring_size :]
-    new = ~on_ring
-    remap = np.empty(len(pts), dtype=np.int64)
-    remap[on_ring] = matched
-    remap[new] = len(upper_points) + np.arange(new.sum())
-    upper = body.triangles[2 * ring_size * top : n_side]
-    upper = np.vstack([upper, body.triangles[n_side + n_tip :]]) - top * ring_size
+    regions[from_body] = lower_regions[np.minimum(face[from_body], n_lower - 1)]
+    for original, kind in kind_of_id.items():
+        regions[origin == original] = REGION_OF_KIND[kind]
+    tri, regions = tri[keep_tri], regions[keep_tri]
+    used = np.zeros(len(pts), dtype=bool)
+    used[tri.ravel()] = True
+    pts, tri = pts[used], (np.cumsum(used) - 1)[tri]
+    # 3. the coarse ring T comes back unchanged: find its vertices, join the fine body on
+    ring_ids = _ring_vertices(pts, top_ring[keep], top_z)
+    upper_start = (top + 1) * m
+    upper_points = body.points[upper_start:]
+    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
+    band, band_regions = _band(keep, len(upper_points) + ring_ids, m, labels)
+    n_side = 2 * m * (k_rings - 1)
+    n_tip = len(body.triangles) - n_side - m
+    upper = np.vstack(
+        [body.triangles[2 * m * (top + 1) : n_side], body.triangles[n_side + n_tip :]]
+    )
     upper_regions = np.concatenate(
-        [body.regions[2 * ring_size * top : n_side], body.regions[n_side + n_tip :]]
+        [body.regions[2 * m * (top + 1) : n_side], body.regions[n_side + n_tip :]]
     )
     return solid.BodyMesh(
-        points=np.vstack([upper_points, pts[new]]),
-        triangles=np.vstack([upper, remap[tri]]),
-        regions=np.concatenate([upper_regions, regions]),
-        ring_z=body.ring_z[top:],
-        tooth_tips=body.tooth_tips[:, top:] - top * ring_size,
+        points=np.vstack([upper_points, pts]),
+        triangles=np.vstack([upper - upper_start, band, tri + len(upper_points)]),
+        regions=np.concatenate([upper_regions, band_regions, regions]),
+        ring_z=body.ring_z[top + 1 :],
+        tooth_tips=body.tooth_tips[:, top + 1 :] - upper_start,
     )

@@ -183,7 +183,7 @@ def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=16)
-def _side_triangles(rings: int, m: int) -> np.ndarray:
+def side_triangles(rings: int, m: int) -> np.ndarray:
     """Quads between consecutive rings of ``m`` vertices, two outward triangles each."""
     k, i = np.meshgrid(np.arange(rings - 1), np.arange(m), indexing="ij")
     a = k * m + i
@@ -285,7 +285,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     points[centre] = (0.0, 0.0, d.shank_end)
 
     # 2. sides, labelled by the section's edges on the fluted part, by z above it
-    side = _side_triangles(k_rings, m)
+    side = side_triangles(k_rings, m)
     n_fluted, n_neck = len(fluted), k_rings - len(fluted) - 1
     band = np.repeat(np.arange(k_rings - 1), 2 * m)
     side_regions = np.where(

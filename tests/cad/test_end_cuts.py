@@ -75,11 +75,6 @@ def _fine(ring: np.ndarray, step: float = 0.01) -> np.ndarray:
     return np.vstack(out)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: at z = 0.2 mm the flat preset's ground B-rep lies up to 2.9 mm from "
-    "end_section's tooth ring at 244° (and 0.05 mm at 123°), volume 2e-4 above the mesh",
-)
 def test_tip_zone_sections_lie_on_the_clipped_sections():
     """Sections through the gash against `end_section` (multi-ring), both ways."""
     d = ToolDesign.preset("flat")

@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from shapely.geometry import Point, Polygon
+from shapely import STRtree
+from shapely.geometry import LineString, Point, Polygon
+from test_solid import check_closed_manifold, integrated_volume, slice_polyline
 
 from endmill_gui.model import (
     DesignError,
@@ -74,10 +76,32 @@ def test_end_edges_lie_on_the_cut_faces_and_in_the_section(name):
 
 
 def _mesh_slice_area(mesh: solid.BodyMesh, z: float) -> float:
-    m = manifold3d.Manifold(
-        manifold3d.Mesh64(vert_properties=mesh.points, tri_verts=mesh.triangles.astype(np.uint32))
-    )
-    return m.slice(z).area()
+    return slice_polyline(mesh, z)[1]
+
+
+def _slice_crossings(mesh: solid.BodyMesh, z: float) -> int:
+    """How many pairs of the mesh's slice segments at ``z`` cross (interior to interior).
+
+    Each edge's crossing point is computed once (from its lower-numbered vertex), so the
+    segments of neighbouring triangles share their ends exactly. The slice of a mesh that
+    does not intersect itself has none (its rings may touch at a vertex: the centre-cutting
+    teeth meet on the axis).
+    """
+    tri = mesh.triangles
+    h = mesh.points[:, 2] - z
+    below = h[tri] < 0
+    crossing = below.any(axis=1) & ~below.all(axis=1)
+    segments = []
+    for t in tri[crossing]:
+        ends = []
+        for i in range(3):
+            a, b = sorted((t[i], t[(i + 1) % 3]))
+            if (h[a] < 0) != (h[b] < 0):
+                pa, pb = mesh.points[a, :2], mesh.points[b, :2]
+                ends.append(tuple(pa + h[a] / (h[a] - h[b]) * (pb - pa)))
+        segments.append(LineString(ends))
+    pairs = STRtree(segments).query(segments, predicate="crosses")
+    return int((pairs[0] < pairs[1]).sum())
 
 
 @pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
@@ -96,6 +120,13 @@ def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name):
         assert _mesh_slice_area(mesh, z) == pytest.approx(clipped, rel=1.5e-2)
 
 
+def _check_simple_slices(d: ToolDesign, mesh: solid.BodyMesh) -> None:
+    """The slices through the tip zone and the band that joins it on do not cross."""
+    top = mesh.ring_z[0]  # the first fine ring above the band
+    for z in np.linspace(d.tip_z, top, 15)[1:]:
+        assert _slice_crossings(mesh, float(np.nextafter(z, -np.inf))) == 0, z
+
+
 def _removed_by_sections(d: ToolDesign, n: int = 400) -> float:
     """∫(A_uncut - A_cut) dz over the tip zone, Simpson's rule."""
     z = np.linspace(d.tip_z + 1e-9, end_geometry.zone_top(d), 2 * n + 1)
@@ -112,14 +143,17 @@ def _removed_by_sections(d: ToolDesign, n: int = 400) -> float:
     return float((z[1] - z[0]) / 3 * w @ np.array(diff))
 
 
-@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat"])
-def test_mesh_volume_is_the_integral_of_the_clipped_sections(name):
+@pytest.mark.parametrize("quality", ["preview", "full"])
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat", "bull-nose"])
+def test_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
     d = ToolDesign.preset(name)
-    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
+    body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
     removed = _removed_by_sections(d)
     assert removed > 0.005 * body.volume
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.02)
-    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+    # ∫A dz over the whole tool, the tip zone's sections clipped by the cuts
+    reference = integrated_volume(d) - removed
+    assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
+    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
 
 
 @pytest.mark.parametrize("name", ENDED)
@@ -127,11 +161,9 @@ def test_tool_mesh_is_closed_outward_and_labelled(name):
     d = ToolDesign.preset(name)
     mesh = end_mesh.tool_mesh(d, "preview")
     tri = mesh.triangles
-    halfedges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    forward = {tuple(e) for e in halfedges}
-    assert len(forward) == len(halfedges)  # no edge used twice in one direction
-    assert all((b, a) in forward for a, b in halfedges)  # each edge has its twin
+    check_closed_manifold(mesh)
     assert mesh.volume > 0.0
+    _check_simple_slices(d, mesh)
     counts = np.bincount(mesh.regions, minlength=len(solid.REGION_NAMES))
     for region in (solid.END_LAND, solid.END_CLEARANCE, solid.GASH):
         assert counts[region] > 0
@@ -199,11 +231,8 @@ def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
         centre_teeth=centre,
         flutes=flutes,
     )
-    body, tool = solid.body_mesh(d, "preview"), end_mesh.tool_mesh(d, "preview")
-    tri = tool.triangles
-    halfedges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    forward = {tuple(e) for e in halfedges}
-    assert len(forward) == len(halfedges)
-    assert all((b, a) in forward for a, b in halfedges)
+    tool = end_mesh.tool_mesh(d, "preview")
+    check_closed_manifold(tool)
+    _check_simple_slices(d, tool)
     removed = _removed_by_sections(d, 120)
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.05)
+    assert tool.volume == pytest.approx(integrated_volume(d) - removed, rel=1e-2)

@@ -148,7 +148,7 @@ def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
 
 
 def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
-    from endmill_gui.model import solid
+    from endmill_gui.model import end_mesh
 
     sizes = {}
     for quality in ("coarse", "full"):
@@ -156,7 +156,7 @@ def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
         argv = ["export", "--preset", "flat", "--mesh", str(out), "--quality", quality]
         assert cli.main(argv) == 0
         sizes[quality] = out.stat().st_size
-        triangles = len(solid.body_mesh(ToolDesign.preset("flat"), quality).triangles)
+        triangles = len(end_mesh.tool_mesh(ToolDesign.preset("flat"), quality).triangles)
         assert sizes[quality] == 84 + 50 * triangles  # binary STL: header, count, 50 B each
     assert sizes["coarse"] < 0.5 * sizes["full"]
 

@@ -38,6 +38,7 @@ with a large torus the planar gash tunnels under the corner).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -262,14 +263,24 @@ def has_end(d: ToolDesign) -> bool:
 
 def cuts(d: ToolDesign) -> list[Cut]:
     """All cut volumes of the end (module docstring); empty without `has_end`."""
+    return list(_cuts(d))
+
+
+@functools.lru_cache(maxsize=32)
+def _cuts(d: ToolDesign) -> tuple[Cut, ...]:
+    """`cuts`, built once per design (the sections of the tip zone ask for them per height)."""
     if not has_end(d):
-        return []
+        return ()
     centre = centre_cutting(d)
-    return [
+    out = tuple(
         cut
         for k, theta in enumerate(edges.tooth_angles(d))
         for cut in tooth_cuts(d, k, float(theta), bool(centre[k]))
-    ]
+    )
+    for cut in out:
+        cut.normals.setflags(write=False)
+        cut.offsets.setflags(write=False)
+    return out
 
 
 def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
@@ -333,8 +344,14 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     ahead of a positive-rake side rake face) the edge is where the land plane meets the
     rake face, found by bisection along the land. Empty without `has_end`.
     """
+    return list(_end_edges(d, n_points))
+
+
+@functools.lru_cache(maxsize=16)
+def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
+    """`end_edges`, read-only, once per design (the preview and the full frame share them)."""
     if not has_end(d):
-        return []
+        return ()
     e = sizes(d)
     f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
     variants = {}
@@ -345,10 +362,13 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
         reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
         pts[1:] = _onto_body(d, pts[1:], f.v, reach[1:])
         variants[to_centre] = pts
-    return [
+    out = tuple(
         edges.turned(variants[bool(c)], float(theta))
         for c, theta in zip(centre_cutting(d), edges.tooth_angles(d), strict=True)
-    ]
+    )
+    for curve in out:
+        curve.setflags(write=False)
+    return out
 
 
 def check(d: ToolDesign) -> None:

@@ -145,37 +145,40 @@ def _simplified(points: np.ndarray, tol: float) -> list[int]:
     return keep
 
 
-@functools.lru_cache(maxsize=16)
-def ring_subset(d: ToolDesign, tol: float, coarse: float) -> np.ndarray:
-    """Indices (sorted, vertex 0 first) of the ring vertices the tip zone keeps.
+def ring_subset(d: ToolDesign, tol: float, coarse: float) -> tuple[np.ndarray, np.ndarray]:
+    """The ring vertices the tip zone keeps and a triangulation of the polygon they make.
 
-    The reference polygon at tolerance ``tol`` simplified within ``coarse`` mm, face by face
-    (each face's first vertex and the tooth tips kept), so that every coarse edge lies on
-    one face.
+    Returns the indices (sorted, vertex 0 first) of the reference polygon at tolerance ``tol``
+    simplified within ``coarse`` mm, face by face (each face's first vertex and the tooth tips
+    kept, so that every coarse edge lies on one face), and its cap triangles (T, 3) into
+    them, counter-clockwise. Cached by the polygon, not the design: a drag of a field the
+    section does not depend on (the helix, the lengths) reuses it.
     """
     poly, labels = flute.labelled_reference_polygon(d, tol)
-    m = len(poly)
-    starts = np.flatnonzero(labels != np.roll(labels, 1))
-    starts = np.union1d(starts, np.arange(0, m, m // d.flutes))
+    key = np.ascontiguousarray(poly, dtype=float).tobytes(), labels.astype(np.int64).tobytes()
+    return _ring_subset(*key, d.flutes, coarse)
+
+
+@functools.lru_cache(maxsize=16)
+def _ring_subset(poly: bytes, labels: bytes, flutes: int, coarse: float) -> tuple:
+    """`ring_subset` of the polygon and labels given as bytes."""
+    points = np.frombuffer(poly).reshape(-1, 2)
+    label = np.frombuffer(labels, dtype=np.int64)
+    m = len(points)
+    starts = np.flatnonzero(label != np.roll(label, 1))
+    starts = np.union1d(starts, np.arange(0, m, m // flutes))
     bounds = np.append(starts, starts[0] + m)
     keep = []
-    closed = np.vstack([poly, poly])
+    closed = np.vstack([points, points])
     for a, b in itertools.pairwise(bounds):
         keep.extend(a + i for i in _simplified(closed[a : b + 1], coarse))
     out = np.unique(np.asarray(keep) % m)
-    out.setflags(write=False)
-    return out
-
-
-@functools.lru_cache(maxsize=16)
-def _subset_cap(d: ToolDesign, tol: float, coarse: float) -> np.ndarray:
-    """Triangulation (T, 3) of the reference polygon's `ring_subset`, counter-clockwise."""
-    poly, _ = flute.labelled_reference_polygon(d, tol)
-    pts = np.ascontiguousarray(poly[ring_subset(d, tol, coarse)], dtype=np.float64)
+    pts = np.ascontiguousarray(points[out], dtype=np.float64)
     tri = earcut.triangulate_float64(pts, np.array([len(pts)], dtype=np.uint32))
     cap = np.asarray(tri, dtype=np.int64).reshape(-1, 3)
+    out.setflags(write=False)
     cap.setflags(write=False)
-    return cap
+    return out, cap
 
 
 def _largest_piece(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -216,15 +219,13 @@ def _tip_zone(d: ToolDesign, q: solid.Quality, body: solid.BodyMesh, top: int):
     Every `TIP_STRIDE`-th ring of ``body`` below ring ``top``, and ring ``top``, each with
     the vertices of `ring_subset`.
     """
-    coarse = tip_tolerance(q)
-    keep = ring_subset(d, q.tolerance, coarse)
+    keep, cap = ring_subset(d, q.tolerance, tip_tolerance(q))
     _, labels = flute.labelled_reference_polygon(d, q.tolerance)
     m = (len(body.points) - 1) // len(body.ring_z)
     rings = np.append(np.arange(0, top, TIP_STRIDE), top)
     k, mc = len(rings), len(keep)
     points = body.points[(rings[:, None] * m + keep[None, :]).ravel()]
     side = solid.side_triangles(k, mc)
-    cap = _subset_cap(d, q.tolerance, coarse)
     triangles = np.vstack([side, cap[:, ::-1], cap + (k - 1) * mc])
     regions = np.concatenate(
         [np.tile(np.repeat(labels[keep] + solid.RAKE_FACE, 2), k - 1), [solid.TIP] * len(cap)]

@@ -19,10 +19,15 @@ from .design import ToolDesign
 from .errors import DesignError
 
 
+def is_clipped(d: ToolDesign, z: float) -> bool:
+    """Whether the end's cuts clip the section at height ``z`` (mm): below `zone_top`."""
+    return z < end_geometry.zone_top(d) and bool(end_geometry.cuts(d))
+
+
 def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     """The section at height ``z`` (mm) as a shapely (Multi)Polygon, after the end cuts."""
     body = Polygon(section.polygon_at(d, z, tol))
-    if z >= end_geometry.zone_top(d):
+    if not is_clipped(d, z):
         return body
     slices = [c.slice_at(z) for c in end_geometry.cuts(d)]
     holes = [Polygon(s) for s in slices if s is not None]
@@ -53,3 +58,20 @@ def properties_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE)
     if not rings:
         raise DesignError(f"no material is left of the section at z = {z:g} mm", ())
     return section.rings_properties_sum(rings)
+
+
+def section_at(
+    d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE
+) -> tuple[list[np.ndarray], section.SectionProperties | None]:
+    """The section the tool has at height ``z`` (mm): its boundary rings and properties.
+
+    Where the end's cuts clip it (`is_clipped`) the rings of `rings_at` (several pieces,
+    holes clockwise) and their summed properties; elsewhere `section.polygon_at` and
+    `section.properties`. Where nothing of the tool is left (the end plane) no rings and
+    ``None``.
+    """
+    if not is_clipped(d, z):
+        polygon = section.polygon_at(d, z, tol)
+        return [polygon], section.properties(polygon)
+    rings = rings_at(d, z, tol)
+    return rings, (section.rings_properties_sum(rings) if rings else None)

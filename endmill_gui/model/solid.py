@@ -216,15 +216,23 @@ def quality_of(quality: str | Quality) -> Quality:
     )
 
 
-@functools.lru_cache(maxsize=64)
 def _cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
     """Triangulation (T, 3) of the reference section, counter-clockwise, without slivers.
 
     Points inside a straight face (rake face, clearance, land) are left out of the earcut
     input, because three collinear points would make a zero-area ear; every triangle on such a
     face's chord is then replaced by a fan from its third vertex over the face's points.
+    Cached by the section, not the design (a drag of the helix or a length reuses it).
     """
     poly, labels = flute.labelled_reference_polygon(d, tol)
+    return _cap_of(np.ascontiguousarray(poly, float).tobytes(), labels.astype(np.int64).tobytes())
+
+
+@functools.lru_cache(maxsize=64)
+def _cap_of(polygon: bytes, labelling: bytes) -> np.ndarray:
+    """`_cap_triangles` of a reference polygon and its labels given as bytes."""
+    poly = np.frombuffer(polygon).reshape(-1, 2)
+    labels = np.frombuffer(labelling, dtype=np.int64)
     m = len(poly)
     straight = np.isin(labels, (flute.RAKE_FACE, flute.CLEARANCE, flute.LAND))
     inside = straight & (labels == np.roll(labels, 1))

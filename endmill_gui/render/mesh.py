@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from ..model import edges, end_geometry, end_mesh, envelope, section, solid
+from ..model import edges, end_geometry, end_mesh, end_section, envelope, solid
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
 
@@ -115,8 +115,17 @@ def envelope_polydata(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> pv.PolyD
 
 
 def section_polydata(d: ToolDesign, z: float) -> pv.PolyData:
-    """The section outline at height ``z`` (mm) as a closed polyline at that height."""
-    poly = section.polygon_at(d, z)
-    points = np.column_stack([poly, np.full(len(poly), z)])
-    lines = np.concatenate([[len(poly) + 1], np.arange(len(poly)), [0]])
+    """The section outline at height ``z`` (mm), one closed polyline per ring at that height.
+
+    In the gash zone the section clipped by the end's cuts (`end_section.section_at`: the
+    teeth's pieces, holes), elsewhere `section.polygon_at`.
+    """
+    rings = end_section.section_at(d, z)[0]
+    if not rings:  # the end plane: nothing of the tool is left
+        return pv.PolyData()
+    starts = np.cumsum([0] + [len(r) for r in rings])
+    points = np.column_stack([np.vstack(rings), np.full(starts[-1], z)])
+    lines = np.concatenate(
+        [[len(r) + 1, *range(s, s + len(r)), s] for r, s in zip(rings, starts, strict=False)]
+    )
     return pv.PolyData(points, lines=lines)

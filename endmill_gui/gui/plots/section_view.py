@@ -18,10 +18,10 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QPointF, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
-from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
+from PySide6.QtGui import QBrush, QColor, QFont, QPainterPath, QPolygonF
+from PySide6.QtWidgets import QGraphicsPathItem, QVBoxLayout, QWidget
 
-from ...model import flute
+from ...model import end_section, flute, section
 from ..controller import DesignController
 from ..rebuild import Frame, placement_matrix, reference_profile_at, to_reference
 from . import style
@@ -67,7 +67,7 @@ class SectionView(QWidget):
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
         item.setAspectLocked(True)
-        self.fill = QGraphicsPolygonItem()
+        self.fill = QGraphicsPathItem()
         self.fill.setBrush(QBrush(QColor(0, 114, 178, 45)))
         self.fill.setPen(pg.mkPen(None))
         item.addItem(self.fill)
@@ -125,10 +125,21 @@ class SectionView(QWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw ``frame``'s section, points, control polygon and principal axes."""
         self._frame = frame
-        poly, props = frame.section, frame.properties
-        closed = np.vstack([poly, poly[:1]])
-        self.outline.setData(closed[:, 0], closed[:, 1])
-        self.fill.setPolygon(QPolygonF([QPointF(x, y) for x, y in poly]))
+        rings, props = [frame.section], frame.properties
+        if end_section.is_clipped(frame.design, frame.z):  # the gash zone: the cut section
+            rings, props = end_section.section_at(frame.design, frame.z)
+            props = props or section.SectionProperties(*[0.0] * len(section.PROPERTY_FIELDS))
+        gap = np.full((1, 2), np.nan)  # between the outline's rings, each closed
+        pieces = [p for i, r in enumerate(rings) for p in ([gap] if i else []) + [r, r[:1]]]
+        outline = np.vstack(pieces or [gap])
+        self.outline.setData(outline[:, 0], outline[:, 1], connect="finite")
+        path = QPainterPath()
+        path.setFillRule(Qt.FillRule.OddEvenFill)  # holes stay open
+        for ring in rings:
+            path.addPolygon(QPolygonF([QPointF(x, y) for x, y in ring]))
+            path.closeSubpath()
+        self.fill.setPath(path)
+        poly = frame.section  # the envelope and the frame follow the uncut section
         radius = float(np.max(np.hypot(poly[:, 0], poly[:, 1])))
         self.envelope.setData(*_circle(radius))
         length = 1.1 * radius

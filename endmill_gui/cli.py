@@ -32,7 +32,16 @@ from .mechanics.document import Document
 from .mechanics.operation import PRESETS as OPERATION_PRESETS
 from .mechanics.operation import preset_design
 from .mechanics.tables import write_forces
-from .model import edge_spline, edges, end_geometry, end_mesh, inertia, solid, tool_library
+from .model import (
+    edge_spline,
+    edges,
+    end_edge_spline,
+    end_geometry,
+    end_mesh,
+    inertia,
+    solid,
+    tool_library,
+)
 from .model.design import FieldInfo, ToolDesign
 from .model.errors import DesignError
 from .model.exports import write_inertia, write_versus
@@ -113,6 +122,7 @@ def _end_report(d) -> dict:
     if not end_geometry.has_end(d):
         return {"end_teeth": "none (the corner is the end)"}
     e = end_geometry.sizes(d)
+    splines = end_edge_spline.fit(d, d.spline_tolerance)
     return {
         "centre_cutting_teeth": int(end_geometry.centre_cutting(d).sum()),
         "dish_angle_deg": d.dish_angle,
@@ -120,6 +130,8 @@ def _end_report(d) -> dict:
         "centre_gap_radius": e.gap,
         "gash_depth": e.gash_depth,
         "tip_zone_top": end_geometry.zone_top(d),
+        "end_edge_control_points": [f.n_control_points for f in splines],
+        "end_edge_max_error": max(f.max_error for f in splines),
     }
 
 
@@ -128,7 +140,8 @@ REPORT_UNITS = {
     **dict.fromkeys(
         ("reference_radius", "diameter", "top_radius", "tangency_offset", "flute_end",
          "neck_end", "overall_length", "z_weakest", "tolerance", "max_error",
-         "end_land_width", "centre_gap_radius", "gash_depth", "tip_zone_top"),
+         "end_land_width", "centre_gap_radius", "gash_depth", "tip_zone_top",
+         "end_edge_max_error"),
         "mm",
     ),
     **dict.fromkeys(("ix", "iy", "ixy", "i1", "i2", "i2_min", "i2_max", "shank"), "mm⁴"),

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import edge_spline, edges, end_geometry, inertia, section
+from . import edge_spline, edges, end_edge_spline, end_geometry, inertia, section
 from .design import ToolDesign
 from .files import atomic_write_text
 
@@ -48,12 +48,16 @@ def _csv(header: list[str], rows: np.ndarray) -> str:
 
 
 def edges_csv_text(d: ToolDesign, n_points: int = EDGE_POINTS) -> str:
-    """Cutting-edge points (mm) of every tooth, columns ``tooth, x, y, z`` (eq. 2.4)."""
-    rows = [
-        np.column_stack([np.full(len(e), k), e])
-        for k, e in enumerate(edges.cutting_edges(d, n_points))
-    ]
-    return _csv(["tooth", "x", "y", "z"], np.vstack(rows))
+    """Cutting-edge points (mm), columns ``tooth, x, y, z, end``.
+
+    First every tooth's side (and corner) edge from the tip up (eq. 2.4, ``end`` 0), then its
+    end cutting edge from the corner inward (`end_geometry.end_edges`, ``end`` 1; none
+    without end teeth), ``n_points`` each.
+    """
+    curves = [(k, e, 0) for k, e in enumerate(edges.cutting_edges(d, n_points))]
+    curves += [(k, e, 1) for k, e in enumerate(end_geometry.end_edges(d, n_points))]
+    rows = [np.column_stack([np.full(len(e), k), e, np.full(len(e), end)]) for k, e, end in curves]
+    return _csv(["tooth", "x", "y", "z", "end"], np.vstack(rows))
 
 
 def edges_json_text(d: ToolDesign) -> str:
@@ -61,7 +65,8 @@ def edges_json_text(d: ToolDesign) -> str:
 
     Tooth 0's spline is fitted with the design's method and tolerance; tooth k's control
     points are tooth 0's turned by 2πk/n (the same knots and degree). The end cutting edges
-    follow as polylines (``end_edges``, empty without end teeth).
+    follow as B-splines too (``end_edges``, `end_edge_spline`: from the corner inward, within
+    the same tolerance; empty without end teeth), each with its own knots.
     """
     fit = edge_spline.fit(d, d.spline_tolerance, d.spline_method)
     control = np.asarray(fit.spline.c, dtype=float)
@@ -79,8 +84,16 @@ def edges_json_text(d: ToolDesign) -> str:
         "max_error": fit.max_error,
         "n_control_points": fit.n_control_points,
         "teeth": teeth,
-        "end_edges": [  # polylines from the corner inward (`end_geometry.end_edges`)
-            {"tooth": k, "points": e.tolist()} for k, e in enumerate(end_geometry.end_edges(d))
+        "end_edges": [
+            {
+                "tooth": e.tooth,
+                "parameter": "u in [0, 1], the corner (where the side edge ends) to the centre",
+                "degree": int(e.spline.k),
+                "knots": np.asarray(e.spline.t, dtype=float).tolist(),
+                "control_points": np.asarray(e.spline.c, dtype=float).tolist(),
+                "max_error": e.max_error,
+            }
+            for e in end_edge_spline.fit(d, d.spline_tolerance)
         ],
     }
     return json.dumps(doc, indent=2) + "\n"

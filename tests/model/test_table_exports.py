@@ -10,7 +10,7 @@ import pytest
 from scipy.interpolate import BSpline
 from scipy.spatial import cKDTree
 
-from endmill_gui.model import ToolDesign, edges, envelope, exports
+from endmill_gui.model import ToolDesign, edges, end_geometry, envelope, exports
 
 
 @pytest.mark.parametrize("hand", ["right", "left"])
@@ -31,13 +31,43 @@ def test_every_tooth_spline_follows_its_own_edge(hand):
         assert distance.max() <= d.spline_tolerance * 1.01
 
 
-def test_edge_csv_rows_are_points_of_eq_2_4():
+def test_edge_csv_rows_are_points_of_eq_2_4_then_the_end_edges():
     d = ToolDesign(flutes=2)
-    rows = np.array(list(csv.reader(io.StringIO(exports.edges_csv_text(d, 50))))[1:], float)
+    text = exports.edges_csv_text(d, 50)
+    assert text.splitlines()[0] == "tooth,x,y,z,end"
+    table = np.array(list(csv.reader(io.StringIO(text)))[1:], float)
+    rows, ends = table[table[:, 4] == 0, :4], table[table[:, 4] == 1, :4]
     assert np.bincount(rows[:, 0].astype(int)).tolist() == [50, 50]
+    for k, edge in enumerate(end_geometry.end_edges(d, 50)):
+        np.testing.assert_array_equal(ends[ends[:, 0] == k, 1:], edge)
     tooth, x, y, z = rows.T
     r, angle = envelope.radius(d, z), edges.lag_angle(d, z) + 2 * math.pi * tooth / d.flutes
     np.testing.assert_allclose(x, r * np.cos(angle), rtol=0, atol=1e-12)
     np.testing.assert_allclose(y, r * np.sin(angle), rtol=0, atol=1e-12)
     assert z.min() == d.tip_z
     assert z.max() == pytest.approx(d.flute_end, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat", "bull-nose"])
+def test_end_edge_splines_follow_the_end_edges_from_the_side_edges_end(name):
+    d = ToolDesign.preset(name)
+    doc = json.loads(exports.edges_json_text(d))
+    ends = doc["end_edges"]
+    assert [e["tooth"] for e in ends] == list(range(d.flutes))
+    u = np.linspace(0.0, 1.0, 4001)
+    corners = edges.edge_points(d, [d.tip_z] * d.flutes)
+    for e, edge in zip(ends, end_geometry.end_edges(d, 4000), strict=True):
+        t = np.linspace(0.0, 1.0, 20, endpoint=False)[:, None, None]
+        dense = np.vstack([(edge[:-1] + t * np.diff(edge, axis=0)).reshape(-1, 3), edge[-1:]])
+        curve = BSpline(np.array(e["knots"]), np.array(e["control_points"]), e["degree"])
+        # both ways: the spline near the edge, the edge near the spline
+        assert cKDTree(dense).query(curve(u))[0].max() <= d.spline_tolerance
+        assert cKDTree(curve(np.linspace(0.0, 1.0, 40001))).query(dense)[0].max() <= (
+            d.spline_tolerance
+        )
+        # it starts where tooth k's side edge ends (eq. 2.4 at z = -R) and ends inside
+        k = e["tooth"]
+        turned = edges.turned(corners[:1], 2 * math.pi * k / d.flutes)[0]
+        np.testing.assert_allclose(curve(0.0), turned, atol=1e-9)
+        np.testing.assert_allclose(curve(1.0), dense[-1], atol=1e-9)
+        assert len(e["control_points"]) < 40  # the corner at the rake face is a knot, not 100

@@ -1,16 +1,16 @@
 """The tool mesh with its end ground: the swept body minus the end's cut volumes (manifold3d).
 
 Only the tip zone takes part in the boolean, and at a coarser resolution than the rest of the
-body, so that it stays quick (`tip_quality`):
+body, so that it stays quick:
 
-1. Ring T is the first ring of `solid.body_mesh` at or above `end_geometry.zone_top`. The tip
-   zone's rings run from the tip to ring T's height at `tip_quality`'s steps, each with a subset
-   of the ring's vertices (`ring_subset`: the reference polygon simplified within the tip
-   tolerance, every face's ends and the tooth tips kept), closed by a triangulated cap at the
-   tip and at ring T's height.
-2. That closed mesh minus every `end_geometry.Cut` (the convex hull of its vertices), in one
-   batch boolean. The top cap lies above every cut, so the coarse ring T comes out of the
-   boolean unchanged; the cap is dropped.
+1. Ring T is the first ring of `solid.body_mesh` above `end_geometry.zone_top`. The tip zone
+   is every `tip_stride`-th ring of the body below it and ring T itself, each with a subset
+   of the ring's vertices (`ring_subset`: the reference polygon simplified within
+   `tip_tolerance`, every face's ends and the tooth tips kept), closed by a triangulated cap
+   at the tip and on ring T.
+2. That closed mesh minus the union of every `end_geometry.Cut` (the convex hull of its
+   vertices; the union is built once per set of cut planes). The top cap lies above every
+   cut, so the coarse ring T comes out of the boolean unchanged; the cap is dropped.
 3. The rest of the body (fine rings T + 1 up) is joined on by a band of triangles from the
    coarse ring T to the fine ring T + 1: each coarse edge fans over the fine vertices between
    its ends.
@@ -43,17 +43,23 @@ REGION_OF_KIND = {
     "centre": solid.END_CLEARANCE,
 }
 # The tip zone's resolution relative to the body's: its sections are simplified within
-# TIP_TOLERANCE times the body's polygon tolerance (at least TIP_MIN_TOLERANCE mm), and it keeps
-# every TIP_STRIDE-th of the body's rings. The cut faces are exact planes at any resolution;
-# only the swept faces the cuts leave get coarser.
-TIP_TOLERANCE = 5.0
-TIP_MIN_TOLERANCE = 0.004
-TIP_STRIDE = 3
+# TIP_TOLERANCE mm (or the body's polygon tolerance where that is coarser), and it keeps
+# every `tip_stride`-th of the body's rings, so that its lag-angle steps stay at most
+# TIP_LAG_STEP (rad; the chord sag of the swept faces, ρ·Δψ²/8, stays below 0.013 mm at
+# ρ = 10 mm). The cut faces are exact planes at any resolution; only the swept faces the cuts
+# leave get coarser.
+TIP_TOLERANCE = 0.005
+TIP_LAG_STEP = 0.1
 
 
 def tip_tolerance(q: solid.Quality) -> float:
     """The polygon tolerance (mm) of the tip zone for a body of resolution ``q``."""
-    return max(TIP_TOLERANCE * q.tolerance, TIP_MIN_TOLERANCE)
+    return max(TIP_TOLERANCE, q.tolerance)
+
+
+def tip_stride(q: solid.Quality) -> int:
+    """Every how many of the body's rings the tip zone keeps at resolution ``q``."""
+    return max(1, int(TIP_LAG_STEP / q.lag_step + 1e-9))
 
 
 @functools.lru_cache(maxsize=8)
@@ -216,13 +222,13 @@ def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
 def _tip_zone(d: ToolDesign, q: solid.Quality, body: solid.BodyMesh, top: int):
     """Step 1: the tip zone's closed mesh: points, triangles, regions and `ring_subset`.
 
-    Every `TIP_STRIDE`-th ring of ``body`` below ring ``top``, and ring ``top``, each with
+    Every `tip_stride`-th ring of ``body`` below ring ``top``, and ring ``top``, each with
     the vertices of `ring_subset`.
     """
     keep, cap = ring_subset(d, q.tolerance, tip_tolerance(q))
     _, labels = flute.labelled_reference_polygon(d, q.tolerance)
     m = (len(body.points) - 1) // len(body.ring_z)
-    rings = np.append(np.arange(0, top, TIP_STRIDE), top)
+    rings = np.append(np.arange(0, top, tip_stride(q)), top)
     k, mc = len(rings), len(keep)
     points = body.points[(rings[:, None] * m + keep[None, :]).ravel()]
     side = solid.side_triangles(k, mc)

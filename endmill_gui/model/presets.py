@@ -70,6 +70,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         "neck_runout_length": 10.0,
         "shank_diameter": 20.0,
         "shank_length": 40.0,
+        # the thesis gives no end geometry: fitted to its gash rows (README, "Where we differ")
+        "gash_depth_ratio": 0.15,
+        "gash_angle": 20.0,
+        "end_clearance_angle": 15.0,
     },
     "flat": {
         "end_type": "flat",

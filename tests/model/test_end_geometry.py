@@ -101,7 +101,13 @@ def _slice_crossings(mesh: solid.BodyMesh, z: float) -> int:
                 ends.append(tuple(pa + h[a] / (h[a] - h[b]) * (pb - pa)))
         segments.append(LineString(ends))
     pairs = STRtree(segments).query(segments, predicate="crosses")
-    return int((pairs[0] < pairs[1]).sum())
+    count = 0
+    for i, j in pairs[:, pairs[0] < pairs[1]].T:
+        at = segments[i].intersection(segments[j])
+        ends = [Point(c) for c in (*segments[i].coords, *segments[j].coords)]
+        # a vertex on another segment within rounding (a T-junction) is no crossing
+        count += min(at.distance(e) for e in ends) > 1e-9 * (1.0 + abs(z))
+    return count
 
 
 @pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
@@ -113,7 +119,7 @@ def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name):
         z = d.tip_z + frac * (end_geometry.zone_top(d) - d.tip_z)
         clipped = end_section.properties_at(d, z).area
         uncut = section.properties(section.polygon_at(d, z)).area
-        assert clipped < uncut or frac == 0.9
+        assert clipped < uncut or frac >= 0.5  # the cuts reach high only in the flute
         # the rings are joined by straight quads: the narrow lands left near the end are
         # off by up to ~1 % of their area, the full sections by far less
         assert _mesh_slice_area(body, z) == pytest.approx(uncut, rel=5e-3)
@@ -153,7 +159,10 @@ def test_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
     # ∫A dz over the whole tool, the tip zone's sections clipped by the cuts
     reference = integrated_volume(d) - removed
     assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
+    # the tip zone's coarser rings (end_mesh.TIP_STRIDE) err most on what the cuts remove
+    assert body.volume - tool.volume == pytest.approx(
+        removed, rel=0.02 if quality == "full" else 0.05
+    )
 
 
 @pytest.mark.parametrize("name", ENDED)
@@ -185,15 +194,28 @@ def test_two_centre_cutting_teeth_make_the_end_two_fold():
     assert abs(two.i1 - two.i2) > 1e-4 * two.i1  # two long teeth: Ix ≠ Iy
 
 
-def test_table_4_3_gash_rows_rise_to_the_flank_section():
-    # thesis Table 4.3: Ix 1995 at z = 1 rising to 3116 at z = 5.5, flank 3120
+# thesis Table 4.3: the gash rows (z, Ix, Iy in mm⁴) of the Ø20 flat 4-flute tool; flank 3120
+TABLE_4_3_GASH = [
+    (1.0, 1995, 1837), (1.5, 2791, 2578), (2.0, 2944, 2734), (2.5, 3028, 2834),
+    (3.0, 3081, 2924), (3.5, 3057, 2938), (4.0, 3112, 3040), (4.5, 3091, 3050),
+    (5.0, 3134, 3129), (5.5, 3116, 3116),
+]  # fmt: skip
+TABLE_4_3_FLANK = 3120.0
+
+
+def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
+    # our flank section is larger than the thesis's (its profile is not fully given): compare
+    # each gash row relative to the flank section. The thesis's own rows scatter by up to 0.03
+    # of the flank (3081, 3057, 3112, 3091 at z = 3 .. 4.5: its 100 x 1000 element sums),
+    # hence the tolerance. The preset's end geometry is our assumption (README).
     d = ToolDesign.preset("thesis-table-4.3")
-    ix = [end_section.properties_at(d, z).ix for z in (1.0, 2.0, 3.0, 4.0, 5.0, 5.5)]
     flank = section.properties(section.polygon_at(d, 6.0)).ix
-    assert np.all(np.diff(ix) > 0)
-    assert ix[0] < 0.7 * flank
-    assert ix[-1] < flank  # the gash reaches 5.5 mm up the flute (gash_depth_ratio 0.275)
     assert end_section.properties_at(d, 5.51).ix == pytest.approx(flank, rel=1e-12)
+    for z, ix, _ in TABLE_4_3_GASH:
+        ours = end_section.properties_at(d, z).i1 / flank
+        assert ours == pytest.approx(ix / TABLE_4_3_FLANK, abs=0.03), z
+    # the end clipped at z = 1 keeps 64 % of the flank's Ix, not the uncut section's 100 %
+    assert end_section.properties_at(d, 1.0).i1 < 0.66 * flank
 
 
 @pytest.mark.parametrize(

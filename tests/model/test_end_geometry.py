@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 from shapely import STRtree
 from shapely.geometry import LineString, Point, Polygon
 from test_solid import check_closed_manifold, integrated_volume, slice_polyline
@@ -183,6 +185,11 @@ def test_tool_mesh_is_closed_outward_and_labelled(name):
     volumes = sorted(piece.volume() for piece in m.decompose())
     # one tool; slivers pinched on at an end edge's vertex (README) hold < 1e-8 of it
     assert sum(volumes[:-1]) < 1e-8 * volumes[-1]
+    # and no loose slivers: the triangles hang together (through vertices at least)
+    edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]]])
+    n = len(mesh.points)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    assert connected_components(graph, directed=False)[0] == 1
 
 
 def test_two_centre_cutting_teeth_make_the_end_two_fold():

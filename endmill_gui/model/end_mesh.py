@@ -68,8 +68,8 @@ def _triples(count: int) -> np.ndarray:
     return np.array(list(itertools.combinations(range(count), 3)))
 
 
-def _corners(normals: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Corners of the polyhedra {p : normals p <= offsets}, stacked (K, P, 3), (K, P).
+def _corners(normals: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Corners of K polyhedra {p : normals p <= offsets}: normals (K, P, 3), offsets (K, P).
 
     Returns (K, C, 3) points and a (K, C) mask of the feasible ones: every triple of planes
     solved by Cramer's rule (cross products), kept where it is regular and inside every plane.
@@ -103,7 +103,7 @@ def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, st
     """The union of the cuts' manifolds and the kind of each cut's original id.
 
     Cached by the cuts' planes, not the design: a drag of a field the end does not depend
-    on (the helix, the flute's profile, ...) reuses the union.
+    on (the helix, the flute's control points, the lengths) reuses the union.
     """
     return _cut_union(_cut_key(end_geometry.cuts(d)))
 

@@ -50,30 +50,24 @@ def main(repeats: int = 21) -> None:
         "same": [d] * repeats,
     }
     print(f"load average {os.getloadavg()[0]:.2f}")
-    for quality in ("preview", "full"):
-        body = solid.body_mesh(d, quality)
-        _line(
-            f"body_mesh {quality}",
-            lambda x, q=quality: solid.body_mesh(x, q),
-            designs,
-            f"{len(body.triangles)} triangles, {len(body.ring_z)} rings",
-        )
-    for quality in ("preview", "full"):
-        body = end_mesh.tool_mesh(d, quality)
-        _line(
-            f"tool_mesh {quality}",
-            lambda x, q=quality: end_mesh.tool_mesh(x, q),
-            designs,
-            f"{len(body.triangles)} triangles (body_mesh + end cuts)",
-        )
-    for quality in ("preview", "full"):
-        body = mesh.display_mesh(d, quality)
-        _line(
-            f"display {quality}",
-            lambda x, q=quality: mesh.display_polydata(mesh.display_mesh(x, q)),
-            designs,
-            f"{len(body.triangles)} triangles (mesh + split + normals)",
-        )
+
+    def display(x, q):
+        return mesh.display_polydata(mesh.display_mesh(x, q))
+
+    builders = (  # name, what is timed, the mesh it makes, what that is
+        ("body_mesh", solid.body_mesh, solid.body_mesh, "swept body"),
+        ("tool_mesh", end_mesh.tool_mesh, end_mesh.tool_mesh, "body_mesh + end cuts"),
+        ("display", display, mesh.display_mesh, "mesh + split + normals"),
+    )
+    for name, build, shape, note in builders:
+        for quality in ("preview", "full"):
+            body = shape(d, quality)
+            _line(
+                f"{name} {quality}",
+                lambda x, q=quality, b=build: b(x, q),
+                designs,
+                f"{len(body.triangles)} triangles, {len(body.ring_z)} rings ({note})",
+            )
     _line("end_edges", end_geometry.end_edges, designs, "40 points per tooth")
 
 

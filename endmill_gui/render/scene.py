@@ -14,7 +14,6 @@ Camera presets (`VIEWS`), all in the tool frame (z along the axis toward the sha
   look at the plain shank end).
 - ``front``: from -y; ``side``: from +x.
 - ``top``: down the axis from the shank (+z); ``tip``: up the axis from below the tip (-z),
-  tilted 25° as a catalogue photo shows the end (teeth, gashes and centre, the gash's depth),
   framed on the tool's end (`ToolScene.frame_points`) so the end geometry fills the frame.
 
 In ``iso``, ``front`` and ``side`` the tool's axis lies along the frame's longer side: in a
@@ -53,7 +52,7 @@ _DIRECTIONS = {
     "front": (0.0, -1.0, 0.0),
     "side": (1.0, 0.0, 0.0),
     "top": (0.0, 0.0, 1.0),
-    "tip": (0.3, -0.35, -1.0),  # 25° off the axis, as a catalogue shows the end: gash depth
+    "tip": (0.0, 0.0, -1.0),
 }
 # three-point lighting in camera coordinates: (position, intensity); the camera looks along -z
 _LIGHTS = (
@@ -142,7 +141,7 @@ def view_axes(name: str, landscape: bool = True) -> tuple[np.ndarray, np.ndarray
     direction /= np.linalg.norm(direction)
     z = np.array([0.0, 0.0, 1.0])
     if name in ("top", "tip"):
-        up = np.array([0.0, 1.0, 0.0]) - direction * direction[1]
+        up = np.array([0.0, 1.0, 0.0])
     elif landscape:
         up = np.cross(z, direction)  # screen right = cross(-direction, up) = -z: tip right
     else:

@@ -68,7 +68,7 @@ def test_tip_camera_shows_the_end_lands_clearances_and_gashes(window):
         name: (np.abs(image - _rgb(REGION_COLORS[name])).sum(axis=1) <= 40).mean()
         for name in ("end land", "end clearance", "gash")
     }
-    assert min(shares.values()) > 0.005, shares
+    assert min(shares.values()) > 0.002, shares  # the lands are thin strips: ~0.4 %
 
 
 def test_a_slider_drag_shows_previews_of_the_ground_end(window, qtbot, settle):

@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, end_section, exports, section, solid
+from endmill_gui.model import ToolDesign, end_mesh, end_section, exports, section
 
 pytestmark = pytest.mark.gui
 
@@ -120,10 +120,10 @@ def test_mesh_resolution_chosen_in_the_dialog(
     _save_as(monkeypatch, tmp_path / "tool.stl")
     _actions(window)["Mesh"].trigger()
     mesh = pv.read(tmp_path / "tool.stl")
-    expected = solid.body_mesh(window.controller.design, quality)
+    expected = end_mesh.tool_mesh(window.controller.design, quality)  # the end ground
     assert mesh.n_cells == len(expected.triangles)
     assert mesh.volume == pytest.approx(default_volume, rel=2e-3)
-    full = len(solid.body_mesh(window.controller.design, "full").triangles)
+    full = len(end_mesh.tool_mesh(window.controller.design, "full").triangles)
     if quality == "coarse":
         assert mesh.n_cells < 0.5 * full
 
@@ -132,7 +132,7 @@ def test_mesh_resolution_chosen_in_the_dialog(
 def test_edges_csv_and_json(window, tmp_path):
     d = window.controller.design
     rows = list(csv.reader(export.save_edges(window, tmp_path / "e.csv").open()))
-    assert rows[0] == ["tooth", "x", "y", "z"]
+    assert rows[0] == ["tooth", "x", "y", "z", "end"]  # end 1: the end cutting edges
     teeth = np.array([float(r[0]) for r in rows[1:]])
     assert sorted(set(teeth)) == list(range(d.flutes))
     z = np.array([float(r[3]) for r in rows[1:]])
@@ -142,6 +142,7 @@ def test_edges_csv_and_json(window, tmp_path):
     assert len(doc["teeth"]) == d.flutes
     n = doc["n_control_points"]
     assert len(doc["knots"]) == n + doc["degree"] + 1
+    assert [e["tooth"] for e in doc["end_edges"]] == list(range(d.flutes))
 
 
 # --- plots -------------------------------------------------------------------------------

@@ -33,8 +33,12 @@ from . import edges, envelope, flute, neck, section
 from .design import ToolDesign
 from .errors import DesignError
 
-REGION_NAMES = ("tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face")
-TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(len(REGION_NAMES))
+REGION_NAMES = (
+    "tip", "rake face", "flute", "clearance", "land", "neck", "shank", "end face",
+    "end land", "end clearance", "gash",
+)  # fmt: skip
+TIP, RAKE_FACE, FLUTE, CLEARANCE, LAND, NECK, SHANK, END_FACE = range(8)
+END_LAND, END_CLEARANCE, GASH = range(8, len(REGION_NAMES))  # `end_mesh`
 # Carbide grey body. Faces that cut or rub (rake face, land) are lighter and tinted, the flute
 # gullet darker, the tip face warm so that the end geometry stands out from the body. The
 # viewport, the glTF export and the STEP/IGES colours all use this table.
@@ -47,6 +51,9 @@ REGION_COLORS = {
     "neck": "#8a929b",
     "shank": "#b4bbc2",
     "end face": "#c6cbd1",
+    "end land": "#f7d98a",
+    "end clearance": "#98b2cc",
+    "gash": "#4f6078",
 }
 
 
@@ -176,7 +183,7 @@ def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=16)
-def _side_triangles(rings: int, m: int) -> np.ndarray:
+def side_triangles(rings: int, m: int) -> np.ndarray:
     """Quads between consecutive rings of ``m`` vertices, two outward triangles each."""
     k, i = np.meshgrid(np.arange(rings - 1), np.arange(m), indexing="ij")
     a = k * m + i
@@ -193,15 +200,39 @@ def _fan(chain: np.ndarray, apex: int) -> np.ndarray:
     return np.column_stack([chain[:-1], chain[1:], np.full(len(chain) - 1, apex)])
 
 
-@functools.lru_cache(maxsize=64)
+def cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
+    """Triangulation (T, 3) of the reference section (vertex indices), counter-clockwise."""
+    return _cap_triangles(d, tol)
+
+
+def quality_of(quality: str | Quality) -> Quality:
+    """The `Quality` named ``quality`` (or ``quality`` itself); raises `DesignError`."""
+    if isinstance(quality, Quality):
+        return quality
+    if quality in QUALITIES:
+        return QUALITIES[quality]
+    raise DesignError(
+        f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
+    )
+
+
 def _cap_triangles(d: ToolDesign, tol: float) -> np.ndarray:
     """Triangulation (T, 3) of the reference section, counter-clockwise, without slivers.
 
     Points inside a straight face (rake face, clearance, land) are left out of the earcut
     input, because three collinear points would make a zero-area ear; every triangle on such a
     face's chord is then replaced by a fan from its third vertex over the face's points.
+    Cached by the section, not the design (a drag of the helix or a length reuses it).
     """
     poly, labels = flute.labelled_reference_polygon(d, tol)
+    return _cap_of(np.ascontiguousarray(poly, float).tobytes(), labels.astype(np.int64).tobytes())
+
+
+@functools.lru_cache(maxsize=64)
+def _cap_of(polygon: bytes, labelling: bytes) -> np.ndarray:
+    """`_cap_triangles` of a reference polygon and its labels given as bytes."""
+    poly = np.frombuffer(polygon).reshape(-1, 2)
+    labels = np.frombuffer(labelling, dtype=np.int64)
     m = len(poly)
     straight = np.isin(labels, (flute.RAKE_FACE, flute.CLEARANCE, flute.LAND))
     inside = straight & (labels == np.roll(labels, 1))
@@ -241,14 +272,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     -------
     BodyMesh
     """
-    if isinstance(quality, Quality):
-        q = quality
-    elif quality in QUALITIES:
-        q = QUALITIES[quality]
-    else:
-        raise DesignError(
-            f"mesh quality {quality!r} is unknown; choose one of {', '.join(QUALITIES)}", ()
-        )
+    q = quality_of(quality)
     # 1. levels and rings
     fluted = fluted_levels(d, q)
     ball = d.is_ball
@@ -269,7 +293,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     points[centre] = (0.0, 0.0, d.shank_end)
 
     # 2. sides, labelled by the section's edges on the fluted part, by z above it
-    side = _side_triangles(k_rings, m)
+    side = side_triangles(k_rings, m)
     n_fluted, n_neck = len(fluted), k_rings - len(fluted) - 1
     band = np.repeat(np.arange(k_rings - 1), 2 * m)
     side_regions = np.where(

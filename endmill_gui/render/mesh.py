@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from ..model import edges, envelope, section, solid
+from ..model import edges, end_geometry, end_mesh, end_section, envelope, solid
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
 
@@ -39,12 +39,12 @@ def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 
 def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:
-    """The closed body mesh (`solid.body_mesh`) as PolyData.
+    """The closed body mesh with its end ground (`end_mesh.tool_mesh`) as PolyData.
 
     Point data ``Normals`` (outward, area-weighted), cell data ``region`` (indices into
     `solid.REGION_NAMES`).
     """
-    mesh = solid.body_mesh(d, quality)
+    mesh = end_mesh.tool_mesh(d, quality)
     poly = pv.PolyData.from_regular_faces(mesh.points, mesh.triangles)
     poly.point_data["Normals"] = point_normals(mesh.points, mesh.triangles)
     poly.point_data.active_normals_name = "Normals"
@@ -58,7 +58,7 @@ def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
         raise DesignError(
             f"display quality {quality!r} is unknown; choose one of {', '.join(DISPLAY)}", ()
         )
-    return solid.body_mesh(d, DISPLAY[quality])
+    return end_mesh.tool_mesh(d, DISPLAY[quality])
 
 
 def display_polydata(mesh: solid.BodyMesh) -> pv.PolyData:
@@ -85,11 +85,15 @@ def display_polydata(mesh: solid.BodyMesh) -> pv.PolyData:
 
 
 def edges_polydata(d: ToolDesign, n_points: int = EDGE_POINTS) -> pv.PolyData:
-    """The cutting edges (eq. 2.4) as one polyline per tooth."""
-    curves = edges.cutting_edges(d, n_points)
+    """The cutting edges (eq. 2.4), then the end cutting edges, one polyline each."""
+    curves = edges.cutting_edges(d, n_points) + end_geometry.end_edges(d)
     points = np.vstack(curves)
+    starts = np.cumsum([0] + [len(c) for c in curves])
     lines = np.concatenate(
-        [np.concatenate([[n_points], k * n_points + np.arange(n_points)]) for k in range(d.flutes)]
+        [
+            np.concatenate([[len(c)], s + np.arange(len(c))])
+            for c, s in zip(curves, starts, strict=False)
+        ]
     )
     return pv.PolyData(points, lines=lines)
 
@@ -111,8 +115,17 @@ def envelope_polydata(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> pv.PolyD
 
 
 def section_polydata(d: ToolDesign, z: float) -> pv.PolyData:
-    """The section outline at height ``z`` (mm) as a closed polyline at that height."""
-    poly = section.polygon_at(d, z)
-    points = np.column_stack([poly, np.full(len(poly), z)])
-    lines = np.concatenate([[len(poly) + 1], np.arange(len(poly)), [0]])
+    """The section outline at height ``z`` (mm), one closed polyline per ring at that height.
+
+    In the gash zone the section clipped by the end's cuts (`end_section.section_at`: the
+    teeth's pieces, holes), elsewhere `section.polygon_at`.
+    """
+    rings = end_section.section_at(d, z)[0]
+    if not rings:  # the end plane: nothing of the tool is left
+        return pv.PolyData()
+    starts = np.cumsum([0] + [len(r) for r in rings])
+    points = np.column_stack([np.vstack(rings), np.full(starts[-1], z)])
+    lines = np.concatenate(
+        [[len(r) + 1, *range(s, s + len(r)), s] for r, s in zip(rings, starts, strict=False)]
+    )
     return pv.PolyData(points, lines=lines)

@@ -1,0 +1,267 @@
+"""The end of the tool: cut volumes, clipped sections, the cut mesh and the end edges."""
+
+import json
+import math
+
+import manifold3d
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from shapely import STRtree
+from shapely.geometry import LineString, Point, Polygon
+from test_solid import check_closed_manifold, integrated_volume, slice_polyline
+
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    edges,
+    end_geometry,
+    end_mesh,
+    end_section,
+    section,
+    solid,
+)
+from endmill_gui.model.migrations import END_DEFAULTS
+
+ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign.preset(n))]
+
+
+def test_version_4_defaults_are_the_designs():
+    d = ToolDesign()
+    assert END_DEFAULTS == {name: getattr(d, name) for name in END_DEFAULTS}
+    assert set(END_DEFAULTS) == set(ToolDesign.fields_in_group("End teeth & gash"))
+
+
+def test_a_version_3_file_opens_with_the_default_end(tmp_path):
+    d = ToolDesign.preset("flat")
+    doc = json.loads(d.to_json_text())
+    doc["version"] = 3
+    for name in END_DEFAULTS:
+        del doc["design"][name]
+    changed = ToolDesign.from_json_text(json.dumps(doc))
+    assert changed == d
+
+
+def test_end_edge_closed_form_and_it_meets_the_side_edge():
+    d = ToolDesign.preset("thesis-table-4.3")
+    e = end_geometry.end_edges(d, 11)
+    assert len(e) == 4
+    straight = e[0][e[0][:, 0] < 8.0]  # inside the rake face's reach: the straight edge
+    # tooth 0 along +x: z = (Rs - x)·tan δ from the corner (10, 0, 0) to the axis
+    np.testing.assert_allclose(straight[:, 1], 0.0, atol=1e-12)
+    np.testing.assert_allclose(
+        straight[:, 2], (10.0 - straight[:, 0]) * math.tan(math.radians(2.0)), atol=1e-12
+    )
+    np.testing.assert_allclose(e[0][0], edges.edge_points(d, [d.tip_z])[0], atol=1e-12)
+    assert np.linalg.norm(e[0][-1, :2]) == pytest.approx(0.0, abs=1e-12)  # centre cutting
+    assert np.linalg.norm(e[1][-1, :2]) == pytest.approx(0.02 * 20.0)  # stops at the gap
+    # near A the edge leaves the line for the rake face, behind it (+y for right hand)
+    assert (e[0][1:3, 1] > 1e-3).all()
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_end_edges_lie_on_the_cut_faces_and_in_the_section(name):
+    d = ToolDesign.preset(name)
+    tol = 1e-3 * d.diameter
+    for edge in end_geometry.end_edges(d, 25):
+        inner = edge[1:-1]
+        for cut in end_geometry.cuts(d):
+            # no edge point lies more than tol inside a cut (the wheel leaves it)
+            depth = (inner @ cut.normals.T - cut.offsets).max(axis=1)
+            assert (depth > -tol).all(), cut.kind
+        for p in inner[::4]:
+            body = Polygon(section.polygon_at(d, p[2]))
+            assert body.buffer(tol).contains(Point(p[:2]))
+
+
+def _mesh_slice_area(mesh: solid.BodyMesh, z: float) -> float:
+    return slice_polyline(mesh, z)[1]
+
+
+def _slice_crossings(mesh: solid.BodyMesh, z: float) -> int:
+    """How many pairs of the mesh's slice segments at ``z`` cross (interior to interior).
+
+    Each edge's crossing point is computed once (from its lower-numbered vertex), so the
+    segments of neighbouring triangles share their ends exactly. The slice of a mesh that
+    does not intersect itself has none (its rings may touch at a vertex: the centre-cutting
+    teeth meet on the axis).
+    """
+    tri = mesh.triangles
+    h = mesh.points[:, 2] - z
+    below = h[tri] < 0
+    crossing = below.any(axis=1) & ~below.all(axis=1)
+    segments = []
+    for t in tri[crossing]:
+        ends = []
+        for i in range(3):
+            a, b = sorted((t[i], t[(i + 1) % 3]))
+            if (h[a] < 0) != (h[b] < 0):
+                pa, pb = mesh.points[a, :2], mesh.points[b, :2]
+                ends.append(tuple(pa + h[a] / (h[a] - h[b]) * (pb - pa)))
+        segments.append(LineString(ends))
+    pairs = STRtree(segments).query(segments, predicate="crosses")
+    count = 0
+    for i, j in pairs[:, pairs[0] < pairs[1]].T:
+        at = segments[i].intersection(segments[j])
+        ends = [Point(c) for c in (*segments[i].coords, *segments[j].coords)]
+        # a vertex on another segment within rounding (a T-junction) is no crossing
+        count += min(at.distance(e) for e in ends) > 1e-9 * (1.0 + abs(z))
+    return count
+
+
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
+def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name):
+    d = ToolDesign.preset(name)
+    mesh = end_mesh.tool_mesh(d, "full")
+    body = solid.body_mesh(d, "full")
+    for frac in (0.05, 0.2, 0.5, 0.9):
+        z = d.tip_z + frac * (end_geometry.zone_top(d) - d.tip_z)
+        clipped = end_section.properties_at(d, z).area
+        uncut = section.properties(section.polygon_at(d, z)).area
+        assert clipped < uncut or frac >= 0.5  # the cuts reach high only in the flute
+        # the rings are joined by straight quads: the narrow lands left near the end are
+        # off by up to ~1 % of their area, the full sections by far less
+        assert _mesh_slice_area(body, z) == pytest.approx(uncut, rel=5e-3)
+        assert _mesh_slice_area(mesh, z) == pytest.approx(clipped, rel=1.5e-2)
+
+
+def _check_simple_slices(d: ToolDesign, mesh: solid.BodyMesh) -> None:
+    """The slices through the tip zone and the band that joins it on do not cross."""
+    top = mesh.ring_z[0]  # the first fine ring above the band
+    for z in np.linspace(d.tip_z, top, 15)[1:]:
+        assert _slice_crossings(mesh, float(np.nextafter(z, -np.inf))) == 0, z
+
+
+def _removed_by_sections(d: ToolDesign, n: int = 400) -> float:
+    """∫(A_uncut - A_cut) dz over the tip zone, Simpson's rule."""
+    z = np.linspace(d.tip_z + 1e-9, end_geometry.zone_top(d), 2 * n + 1)
+    diff = []
+    for h in z:
+        uncut = section.properties(section.polygon_at(d, h)).area
+        try:
+            cut = end_section.properties_at(d, h).area
+        except DesignError:
+            cut = 0.0
+        diff.append(uncut - cut)
+    w = np.ones(len(z))
+    w[1:-1:2], w[2:-1:2] = 4, 2
+    return float((z[1] - z[0]) / 3 * w @ np.array(diff))
+
+
+@pytest.mark.parametrize("quality", ["preview", "full"])
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat", "bull-nose"])
+def test_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
+    d = ToolDesign.preset(name)
+    body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
+    removed = _removed_by_sections(d)
+    assert removed > 0.005 * body.volume
+    # ∫A dz over the whole tool, the tip zone's sections clipped by the cuts
+    reference = integrated_volume(d) - removed
+    assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
+    # the tip zone's coarser rings (end_mesh.TIP_STRIDE) err most on what the cuts remove
+    assert body.volume - tool.volume == pytest.approx(
+        removed, rel=0.02 if quality == "full" else 0.05
+    )
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_tool_mesh_is_closed_outward_and_labelled(name):
+    d = ToolDesign.preset(name)
+    mesh = end_mesh.tool_mesh(d, "preview")
+    tri = mesh.triangles
+    check_closed_manifold(mesh)
+    assert mesh.volume > 0.0
+    _check_simple_slices(d, mesh)
+    counts = np.bincount(mesh.regions, minlength=len(solid.REGION_NAMES))
+    for region in (solid.END_LAND, solid.END_CLEARANCE, solid.GASH):
+        assert counts[region] > 0
+    m = manifold3d.Manifold(
+        manifold3d.Mesh64(vert_properties=mesh.points, tri_verts=tri.astype(np.uint32))
+    )
+    assert m.status() == manifold3d.Error.NoError
+    volumes = sorted(piece.volume() for piece in m.decompose())
+    # one tool; slivers pinched on at an end edge's vertex (README) hold < 1e-8 of it
+    assert sum(volumes[:-1]) < 1e-8 * volumes[-1]
+    # and no loose slivers: the triangles hang together (through vertices at least)
+    edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]]])
+    n = len(mesh.points)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    assert connected_components(graph, directed=False)[0] == 1
+
+
+def test_two_centre_cutting_teeth_make_the_end_two_fold():
+    d = ToolDesign.preset("thesis-table-4.3").with_changes(centre_gap_ratio=0.08)
+    z = 1.0
+    two = end_section.properties_at(d, z)
+    four = end_section.properties_at(d.with_changes(centre_teeth=0), z)
+    assert abs(four.ix - four.iy) < 1e-9 * four.ix  # all teeth alike: 4-fold, isotropic
+    assert abs(two.i1 - two.i2) > 1e-4 * two.i1  # two long teeth: Ix ≠ Iy
+
+
+# thesis Table 4.3: the gash rows (z, Ix, Iy in mm⁴) of the Ø20 flat 4-flute tool; flank 3120
+TABLE_4_3_GASH = [
+    (1.0, 1995, 1837), (1.5, 2791, 2578), (2.0, 2944, 2734), (2.5, 3028, 2834),
+    (3.0, 3081, 2924), (3.5, 3057, 2938), (4.0, 3112, 3040), (4.5, 3091, 3050),
+    (5.0, 3134, 3129), (5.5, 3116, 3116),
+]  # fmt: skip
+TABLE_4_3_FLANK = 3120.0
+
+
+def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
+    # our flank section is larger than the thesis's (its profile is not fully given): compare
+    # each gash row relative to the flank section. The thesis's own rows scatter by up to 0.03
+    # of the flank (3081, 3057, 3112, 3091 at z = 3 .. 4.5: its 100 x 1000 element sums),
+    # hence the tolerance. The preset's end geometry is our assumption (README).
+    d = ToolDesign.preset("thesis-table-4.3")
+    flank = section.properties(section.polygon_at(d, 6.0)).ix
+    assert end_section.properties_at(d, 5.51).ix == pytest.approx(flank, rel=1e-12)
+    for z, ix, _ in TABLE_4_3_GASH:
+        ours = end_section.properties_at(d, z).i1 / flank
+        assert ours == pytest.approx(ix / TABLE_4_3_FLANK, abs=0.03), z
+    # the end clipped at z = 1 keeps 64 % of the flank's Ix, not the uncut section's 100 %
+    assert end_section.properties_at(d, 1.0).i1 < 0.66 * flank
+
+
+@pytest.mark.parametrize(
+    ("changes", "fields"),
+    [
+        ({"end_land_ratio": 0.2}, {"end_land_ratio"}),
+        ({"end_clearance_angle": 5.0}, {"end_clearance_angle", "end_relief_angle"}),
+        ({"gash_depth_ratio": 1.5, "flute_length": 10.0}, {"gash_depth_ratio"}),
+        ({"centre_gap_ratio": 0.2}, {"centre_gap_ratio"}),
+    ],
+)
+def test_invalid_end_geometry_names_the_fields(changes, fields):
+    with pytest.raises(DesignError) as info:
+        ToolDesign.preset("bull-nose").with_changes(**changes)
+    assert fields <= set(info.value.fields)
+
+
+@settings(max_examples=6, deadline=None, derandomize=True)
+@given(
+    dish=st.floats(0.0, 6.0),
+    relief=st.floats(1.0, 15.0),
+    extra=st.floats(0.0, 20.0),
+    rake=st.floats(-10.0, 20.0),
+    centre=st.integers(0, 2),
+    flutes=st.integers(2, 6),
+)
+def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
+    dish, relief, extra, rake, centre, flutes
+):
+    d = ToolDesign.preset("flat").with_changes(
+        dish_angle=dish,
+        end_relief_angle=relief,
+        end_clearance_angle=max(relief + extra, 2.0),
+        gash_rake_angle=rake,
+        centre_teeth=centre,
+        flutes=flutes,
+    )
+    tool = end_mesh.tool_mesh(d, "preview")
+    check_closed_manifold(tool)
+    _check_simple_slices(d, tool)
+    removed = _removed_by_sections(d, 120)
+    assert tool.volume == pytest.approx(integrated_volume(d) - removed, rel=1e-2)

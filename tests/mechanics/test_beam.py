@@ -10,7 +10,7 @@ import pytest
 from endmill_gui.mechanics import Operation, cutting_forces, deflection
 from endmill_gui.mechanics.beam import Beam, circle_beam, shear_coefficient, tensor
 from endmill_gui.mechanics.deflection import tool_beam
-from endmill_gui.model import ToolDesign, inertia
+from endmill_gui.model import ToolDesign, end_geometry, inertia
 
 E, NU = 580e3, 0.22
 G = E / (2 * (1 + NU))
@@ -70,12 +70,18 @@ def test_anisotropic_section_bends_across_an_off_axis_load():
     assert abs(tip[1]) > 0.1 * abs(tip[0])
 
 
+@pytest.fixture
+def unground(monkeypatch):
+    """The tool without the end's cuts: below the gash the sections are no longer one shape."""
+    monkeypatch.setattr(end_geometry, "cuts", lambda d: [])
+
+
 def two_flute_straight() -> ToolDesign:
     """Two flutes, no helix: ψ = 0, every fluted section is the reference section."""
     return ToolDesign.preset("thesis-table-4.3").with_changes(flutes=2, helix_angle=0.0)
 
 
-def test_two_flute_section_loaded_along_a_principal_axis_bends_only_in_that_axis():
+def test_two_flute_section_loaded_along_a_principal_axis_bends_only_in_that_axis(unground):
     d = two_flute_straight()
     ref = inertia.reference_properties(d)
     assert ref.i1 > 1.05 * ref.i2  # really anisotropic
@@ -99,7 +105,7 @@ def test_two_flute_section_loaded_along_a_principal_axis_bends_only_in_that_axis
     np.testing.assert_allclose(tip, expected, rtol=1e-9)
 
 
-def test_deflection_turns_with_the_tool():
+def test_deflection_turns_with_the_tool(unground):
     """At cutter angle φ the section is turned by β = π/2 − φ: the closed form in that frame."""
     d = two_flute_straight()
     op = Operation(stickout=25.0, axial_depth=4.0, radial_depth=3.0)

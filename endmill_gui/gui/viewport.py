@@ -7,13 +7,23 @@ exported pictures look alike: palette, lighting, camera presets, framing. A fram
 and rendered, so the camera stays where the user put it while parameters change, unless the
 tool's size changes by more than `REFRAME_RATIO` since it was last framed: then the camera
 frames it again from the same direction (`auto_frame`, View ▸ Re-frame on size changes).
+
+The viewport is a native window of its own (``WA_NativeWindow``). Its ``QOpenGLWidget`` is then
+composited into this window only: without it the whole main window switches to OpenGL
+composition, and under a software renderer (Xvfb, llvmpipe) every repaint of any widget (a
+slider step, a label, a plot) redrew and swapped the full 1600×1000 window, 15-45 ms a pass.
+
+A software renderer's time goes with the pixels, not the triangles: preview frames (a drag)
+are rendered at `PREVIEW_SCALE` of the viewport's pixels per side and stretched to it by the
+blit, three times faster; a full frame, a click or the wheel in the viewport restores the full
+resolution.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pyvista as pv
-from PySide6.QtCore import QTimer, Signal
+from PySide6.QtCore import QEvent, Qt, QTimer, Signal
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 from pyvistaqt import QtInteractor
 
@@ -22,6 +32,7 @@ from .rebuild import Frame
 
 CAMERA_PRESETS = scene.VIEWS
 REFRAME_RATIO = 1.3  # size change (either way) since the last framing that re-frames
+PREVIEW_SCALE = 0.5  # a preview frame's render size per side, as a fraction of the viewport's
 
 
 def tool_size(body: pv.PolyData) -> float:
@@ -47,6 +58,9 @@ class Viewport(QWidget):
         layout.addWidget(self.plotter.interactor)
         self.scene = scene.ToolScene(self.plotter, axes=True)
         self.scene.set_visible("section", True)
+        self.plotter.interactor.installEventFilter(self)
+        # after the plotter: made native before it, its QOpenGLWidget gets no framebuffer
+        self.setAttribute(Qt.WidgetAttribute.WA_NativeWindow)  # see the module notes
         self.frame: Frame | None = None
         self.auto_frame = True
         self._framed_size: float | None = None
@@ -77,6 +91,7 @@ class Viewport(QWidget):
         """Swap ``frame``'s scene data into the actors and render (camera kept)."""
         self.frame = frame
         self.scene.show(frame.scene, render=False)
+        self.set_resolution(PREVIEW_SCALE if frame.quality == "preview" else 1.0)
         size = tool_size(frame.scene.body)
         if self._framed_size is None:
             self._framed()
@@ -87,6 +102,22 @@ class Viewport(QWidget):
             self._framed()
         self.plotter.render()
         self.frameShown.emit(frame)
+
+    def set_resolution(self, scale: float) -> None:
+        """Render at ``scale`` × the viewport's device pixels per side, lines scaled alike."""
+        widget = self.plotter.interactor
+        dpr = widget.devicePixelRatioF()
+        size = tuple(max(1, round(n * dpr * scale)) for n in (widget.width(), widget.height()))
+        window = self.plotter.render_window
+        if tuple(window.GetSize()) != size:
+            window.SetSize(*size)
+            self.scene.scale_lines(scale)
+
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 -- Qt's name
+        """A click or the wheel in the viewport (camera moves): back to full resolution."""
+        if event.type() in (QEvent.Type.MouseButtonPress, QEvent.Type.Wheel):
+            self.set_resolution(1.0)
+        return super().eventFilter(watched, event)
 
     def _camera_state(self) -> tuple:
         camera = self.plotter.camera

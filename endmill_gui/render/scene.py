@@ -304,6 +304,16 @@ class ToolScene:
         if render:
             self.plotter.render()
 
+    def scale_lines(self, factor: float) -> None:
+        """Draw the edge and section lines ``factor`` × their width in pixels.
+
+        A frame rendered at half the pixels and stretched to the window takes half-width lines
+        to look the same (`gui.viewport.PREVIEW_SCALE`).
+        """
+        for name, width in (("edges", EDGE_WIDTH), ("section", SECTION_WIDTH)):
+            if name in self._actors:
+                self._actors[name].GetProperty().SetLineWidth(width * factor)
+
     def set_section(self, z: float | None) -> None:
         """Outline the section at height ``z`` (mm); ``None`` hides it."""
         self.section_z = z

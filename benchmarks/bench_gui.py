@@ -9,8 +9,14 @@ window). Measures, as medians over repeats:
     the largest gap between ticks of a 1 ms QTimer heartbeat;
 (c) the release -> the full frame painted in the viewport, and -> everything shown (plots and
     the edge-spline table, whose fits come last).
+
+Then where the UI thread's time went over the whole run (medians per call, ms): the viewport's
+frame (swap and render) for preview and full frames, the panel's refresh, the section view's
+update, the plots' update, and the worker's preview `compute_frame`.
 """
 
+import collections
+import functools
 import statistics
 import sys
 import time
@@ -21,12 +27,37 @@ DRAG_INTERVAL_MS = 8
 RELEASES = 3
 
 
+def _timed(stages: dict, cls: type, name: str, key=None) -> None:
+    """Record the time of every call of ``cls.name`` in ``stages[key(*args) or name]``."""
+    method = getattr(cls, name)
+
+    @functools.wraps(method)
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return method(*args, **kwargs)
+        finally:
+            label = key(*args) if key else f"{cls.__name__}.{name}"
+            stages[label].append(1000 * (time.perf_counter() - start))
+
+    setattr(cls, name, timed)
+
+
 def main() -> dict:
     from PySide6.QtCore import QEventLoop, QTimer
     from PySide6.QtWidgets import QApplication
 
     app = QApplication.instance() or QApplication([])
     from endmill_gui.gui.main_window import MainWindow
+    from endmill_gui.gui.parameter_panel import ParameterPanel
+    from endmill_gui.gui.plots.section_view import SectionView
+    from endmill_gui.gui.viewport import Viewport
+
+    stages = collections.defaultdict(list)
+    _timed(stages, Viewport, "show_frame", lambda _self, f: f"viewport frame, {f.quality}")
+    _timed(stages, ParameterPanel, "_refresh_now", lambda *_a: "panel refresh")
+    _timed(stages, SectionView, "show_frame", lambda *_a: "section view update")
+    _timed(stages, MainWindow, "_apply_plots", lambda *_a: "plots update (section included)")
 
     w = MainWindow()
     w.confirm_discard = lambda: True
@@ -59,6 +90,12 @@ def main() -> dict:
         )
 
     wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
+    w.viewport.frameShown.connect(
+        lambda f: (
+            f.quality == "preview"
+            and stages["worker compute_frame, preview"].append(1000 * f.seconds)
+        )
+    )
 
     # (a) value change -> preview frame painted
     latencies = []
@@ -135,6 +172,9 @@ def main() -> dict:
     }
     for key, value in result.items():
         print(f"{key:32s} {value:8.1f}")
+    print("per call, ms: median (max, calls); all on the UI thread but compute_frame")
+    for key, values in stages.items():
+        print(f"  {key:38s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
     w.close()
     return result
 

@@ -10,6 +10,10 @@ and the banner explains a refusal. Choosing an end type adjusts what has to foll
 (`end_type.with_end_type`) and says so under the envelope. Derived sizes are shown read-only at
 the top. The panel holds no state: it sends edits to the `DesignController` and mirrors
 ``controller.value(name)`` inside ``signals_blocked``.
+
+While a slider is dragged the panel follows at most every `DRAG_REFRESH_MS` (the held slider
+shows its own value), so a drag's steps go to the 3D preview; an editor touches only the
+label, tooltip and range that changed.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 from superqt import QCollapsible, QDoubleSlider
-from superqt.utils import signals_blocked
+from superqt.utils import qthrottled, signals_blocked
 
 from ..model import DesignError, FieldInfo, ToolDesign, flute, sizes
 from ..model.end_type import with_end_type
@@ -43,6 +47,7 @@ from .wheel_guard import guard_wheel
 
 _UNIT_SUFFIX = {unit: f" {text}" if text else "" for unit, text in UNIT_TEXT.items()}
 REFINE_DELAY_MS = 250
+DRAG_REFRESH_MS = 100  # the panel's refresh interval during a drag (the last state always shown)
 _ERROR_STYLE = "border: 2px solid #d32f2f; border-radius: 3px;"
 _COLLAPSED = ("Flute control points & weights", "Spline conversion")
 
@@ -133,6 +138,8 @@ class FieldEditor(QWidget):
         layout.setHorizontalSpacing(6)
         self.label = QLabel(field_label(name, info))
         self._tip, self._message = field_tooltip(name, info), None
+        self._shown_tip = self._tip  # what `setToolTip` was last given
+        self._range: tuple | None = None  # what the slider's range was last set to
         self.setToolTip(self._tip)
         layout.addWidget(self.label, 0, 0, 1, 3)
         self.auto: QCheckBox | None = None
@@ -202,7 +209,9 @@ class FieldEditor(QWidget):
 
         The slider keeps its range while it is held; ``slider_range`` is ignored by a choice.
         """
-        self.label.setText(field_label(self.name, self.info, d))
+        label = field_label(self.name, self.info, d)
+        if label != self.label.text():
+            self.label.setText(label)
         self._tip = field_tooltip(self.name, self.info, d, slider_range)
         self._show_tooltip()
         if self.slider is not None and slider_range is not None and not self.slider.isSliderDown():
@@ -210,8 +219,11 @@ class FieldEditor(QWidget):
             if self.info.integer:
                 lo, hi = int(lo), int(hi)
             with signals_blocked(self.slider):
-                self.slider.setRange(lo, hi)
-                self.slider.setValue(self.spin.value())
+                if (lo, hi) != self._range:
+                    self._range = (lo, hi)
+                    self.slider.setRange(lo, hi)
+                if self.slider.value() != self.spin.value():
+                    self.slider.setValue(self.spin.value())
 
     def set_editable(self, editable: bool) -> None:
         """Enable or disable the slider and spin box (a value that follows from others)."""
@@ -248,9 +260,10 @@ class FieldEditor(QWidget):
 
     def _show_tooltip(self) -> None:
         tip, message = self._tip, self._message
-        self.setToolTip(
-            f"{tip}<br><span style='color:#d32f2f'>{message}</span>" if message else tip
-        )
+        text = f"{tip}<br><span style='color:#d32f2f'>{message}</span>" if message else tip
+        if text != self._shown_tip:
+            self._shown_tip = text
+            self.setToolTip(text)
 
 
 _DERIVED = (
@@ -322,6 +335,9 @@ class ParameterPanel(QScrollArea):
         self._refine_timer.timeout.connect(self._refine_next)
         self._to_refine: list[str] = []
         self._noted: ToolDesign | None = None  # the design `end_note` describes
+        self._drag_refresh = qthrottled(
+            self._refresh_now, timeout=DRAG_REFRESH_MS, leading=False, parent=self
+        )
         controller.designChanged.connect(self.refresh)
         controller.draftCleared.connect(self.refresh)
         controller.designRejected.connect(self.show_error)
@@ -374,7 +390,17 @@ class ParameterPanel(QScrollArea):
             self._refine_timer.start(0)
 
     def refresh(self, *_args) -> None:
-        """Mirror the controller's current values and clear the error outlines."""
+        """Mirror the controller's current values and clear the error outlines.
+
+        During a drag at most every `DRAG_REFRESH_MS`, the last call's state always shown.
+        """
+        if self.controller.dragging:
+            self._drag_refresh()
+            return
+        self._drag_refresh.cancel()
+        self._refresh_now()
+
+    def _refresh_now(self) -> None:
         d = self.controller.design
         error = self.controller.error
         bad = set(self.controller.error_fields)

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
+from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtGui import QBrush, QColor, QFont
 from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
 
 from ...model import flute
@@ -128,7 +128,9 @@ class SectionView(QWidget):
         poly, props = frame.section, frame.properties
         closed = np.vstack([poly, poly[:1]])
         self.outline.setData(closed[:, 0], closed[:, 1])
-        self.fill.setPolygon(QPolygonF([QPointF(x, y) for x, y in poly]))
+        fill = pg.functions.create_qpolygonf(len(poly))  # filled from the array, not per point
+        pg.functions.ndarray_from_qpolygonf(fill)[:] = poly
+        self.fill.setPolygon(fill)
         radius = float(np.max(np.hypot(poly[:, 0], poly[:, 1])))
         self.envelope.setData(*_circle(radius))
         length = 1.1 * radius
@@ -139,12 +141,21 @@ class SectionView(QWidget):
                 [props.cy - length * s, props.cy + length * s],
             )
         item = self.plot.getPlotItem()
-        item.setTitle(f"Section at z = {frame.z:.2f} mm", size=style.TITLE_SIZE)
-        legend = self.plot.legend
-        legend.getLabel(self.outline).setText(f"A = {props.area:.2f} mm²")
-        legend.getLabel(self.major).setText(f"i1 = {props.i1:.1f} mm⁴")
-        legend.getLabel(self.minor).setText(f"i2 = {props.i2:.1f} mm⁴")
-        self.plot.fit_legend()
+        title = f"Section at z = {frame.z:.2f} mm"
+        if item.titleLabel.text != title:
+            item.setTitle(title, size=style.TITLE_SIZE)
+        legend, resized = self.plot.legend, False
+        for curve, text in (
+            (self.outline, f"A = {props.area:.2f} mm²"),
+            (self.major, f"i1 = {props.i1:.1f} mm⁴"),
+            (self.minor, f"i2 = {props.i2:.1f} mm⁴"),
+        ):
+            label = legend.getLabel(curve)
+            if label.text != text:
+                resized |= len(label.text) != len(text)
+                label.setText(text)
+        if resized or frame.quality == "full":  # a preview step keeps the legend's layout
+            self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):
             self._radius = radius  # re-frame only when the tool size changes: keep user zoom

@@ -59,6 +59,7 @@ class Viewport(QWidget):
         self.scene = scene.ToolScene(self.plotter, axes=True)
         self.scene.set_visible("section", True)
         self.plotter.interactor.installEventFilter(self)
+        self._line_scale = 1.0  # what the scene's lines are scaled by (`set_resolution`)
         # after the plotter: made native before it, its QOpenGLWidget gets no framebuffer
         self.setAttribute(Qt.WidgetAttribute.WA_NativeWindow)  # see the module notes
         self.frame: Frame | None = None
@@ -109,8 +110,10 @@ class Viewport(QWidget):
         dpr = widget.devicePixelRatioF()
         size = tuple(max(1, round(n * dpr * scale)) for n in (widget.width(), widget.height()))
         window = self.plotter.render_window
-        if tuple(window.GetSize()) != size:
+        if tuple(window.GetSize()) != size:  # a resize of the widget sets the full size
             window.SetSize(*size)
+        if scale != self._line_scale:
+            self._line_scale = scale
             self.scene.scale_lines(scale)
 
     def eventFilter(self, watched, event) -> bool:  # noqa: N802 -- Qt's name

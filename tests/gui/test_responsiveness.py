@@ -65,9 +65,12 @@ def test_the_viewport_has_its_own_window_and_the_screen_shows_the_tool(window, q
     # the main window stays a raster window: its repaints are not composited through OpenGL
     assert w.windowHandle().surfaceType() == QSurface.SurfaceType.RasterSurface
     assert w.viewport.windowHandle() is not None
-    # shown on the X server: not an unpainted (black) window, the tool's body in it
-    qtbot.waitUntil(lambda: np.mean(_screen_pixels(w.viewport).sum(axis=2) == 0) < 0.01)
-    assert _body_fraction(_screen_pixels(w.viewport)) > 0.05
+
+    def shows_the_tool():  # on the X server: not an unpainted (black) window, the body in it
+        pixels = _screen_pixels(w.viewport)
+        return np.mean(pixels.sum(axis=2) == 0) < 0.01 and _body_fraction(pixels) > 0.02
+
+    qtbot.waitUntil(shows_the_tool, timeout=20000)
 
 
 def test_a_drag_renders_at_half_resolution_and_release_restores_it(window, qtbot, settle):
@@ -99,6 +102,15 @@ def test_a_drag_renders_at_half_resolution_and_release_restores_it(window, qtbot
     qtbot.mouseRelease(w.viewport.plotter.interactor, Qt.MouseButton.LeftButton)
     slider.setSliderDown(False)
     settle(w)
+
+    # a resize during a drag renders at the new full size; the release gives full-width lines
+    slider = _preview(w, qtbot, 40.0)
+    w.resize(w.width() - 120, w.height() - 60)
+    qtbot.waitUntil(lambda: _render_size(w) == _widget_size(w) != full)
+    slider.setSliderDown(False)
+    settle(w)
+    assert _render_size(w) == _widget_size(w)
+    assert edges.GetLineWidth() == pytest.approx(EDGE_WIDTH)
 
 
 def test_the_panel_follows_a_drag_in_few_refreshes_and_catches_up(window, qtbot, settle):

@@ -1,0 +1,176 @@
+"""What keeps a drag responsive, driven through the window: the viewport's own native window,
+preview frames at reduced resolution, the panel following a drag at most every
+`DRAG_REFRESH_MS`, the section view updating only what changed, and all of it showing the
+current design once the drag ends."""
+
+import time
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QImage, QSurface
+from PySide6.QtWidgets import QApplication
+
+pytestmark = pytest.mark.gui
+
+
+def _screen_pixels(widget) -> np.ndarray:
+    """What the X server shows of ``widget``: (H, W, 3) uint8, grabbed from the screen."""
+    QApplication.processEvents()
+    image = QApplication.primaryScreen().grabWindow(0).toImage()
+    image = image.convertToFormat(QImage.Format.Format_RGB888)
+    rows = np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), -1)
+    screen = rows[:, : 3 * image.width()].reshape(image.height(), image.width(), 3)
+    corner = widget.mapToGlobal(QPoint(0, 0))
+    return screen[
+        corner.y() : corner.y() + widget.height(), corner.x() : corner.x() + widget.width()
+    ]
+
+
+def _body_fraction(pixels: np.ndarray) -> float:
+    """Fraction of the pixels that are the tool's grey body (the background is near white)."""
+    grey = pixels.astype(int)
+    level = grey.mean(axis=2)
+    spread = grey.max(axis=2) - grey.min(axis=2)
+    return float(np.mean((level > 40) & (level < 170) & (spread < 40)))
+
+
+def _preview(w, qtbot, value):
+    """Hold the helix slider and move it to ``value``; wait for that preview frame."""
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(value)
+    qtbot.waitUntil(
+        lambda: (
+            w.viewport.frame.quality == "preview" and w.viewport.frame.design == w.controller.design
+        ),
+        timeout=20000,
+    )
+    qtbot.wait(50)  # the blit and the flush of the frame just rendered
+    return slider
+
+
+def _render_size(w):
+    return tuple(w.viewport.plotter.render_window.GetSize())
+
+
+def _widget_size(w):
+    widget = w.viewport.plotter.interactor
+    dpr = widget.devicePixelRatioF()
+    return round(widget.width() * dpr), round(widget.height() * dpr)
+
+
+def test_the_viewport_has_its_own_window_and_the_screen_shows_the_tool(window, qtbot):
+    w = window
+    # the main window stays a raster window: its repaints are not composited through OpenGL
+    assert w.windowHandle().surfaceType() == QSurface.SurfaceType.RasterSurface
+    assert w.viewport.windowHandle() is not None
+
+    def shows_the_tool():  # on the X server: not an unpainted (black) window, the body in it
+        pixels = _screen_pixels(w.viewport)
+        return np.mean(pixels.sum(axis=2) == 0) < 0.01 and _body_fraction(pixels) > 0.05
+
+    try:
+        qtbot.waitUntil(shows_the_tool, timeout=20000)
+    except Exception:
+        px = _screen_pixels(w.viewport)
+        print("DBG black", np.mean(px.sum(axis=2) == 0), "body", _body_fraction(px))
+        QApplication.primaryScreen().grabWindow(0).save("/tmp/r11_fail.png")
+        raise
+
+
+def test_a_drag_renders_at_half_resolution_and_release_restores_it(window, qtbot, settle):
+    from endmill_gui.gui.viewport import PREVIEW_SCALE
+    from endmill_gui.render.scene import EDGE_WIDTH
+
+    w = window
+    full = _widget_size(w)
+    assert _render_size(w) == full
+    edges = w.viewport.scene._actors["edges"].GetProperty()
+    body_full = _body_fraction(_screen_pixels(w.viewport))
+
+    slider = _preview(w, qtbot, 38.0)
+    assert _render_size(w) == tuple(round(n * PREVIEW_SCALE) for n in full)
+    assert edges.GetLineWidth() == pytest.approx(EDGE_WIDTH * PREVIEW_SCALE)
+    # stretched to the whole viewport: the tool covers as much of the screen as before
+    assert _body_fraction(_screen_pixels(w.viewport)) == pytest.approx(body_full, rel=0.25)
+
+    slider.setSliderDown(False)
+    settle(w)
+    assert _render_size(w) == full
+    assert edges.GetLineWidth() == pytest.approx(EDGE_WIDTH)
+
+    # a click in the viewport (the camera is about to move) goes back to full resolution
+    slider = _preview(w, qtbot, 39.0)
+    assert _render_size(w) != full
+    qtbot.mousePress(w.viewport.plotter.interactor, Qt.MouseButton.LeftButton)
+    assert _render_size(w) == full
+    qtbot.mouseRelease(w.viewport.plotter.interactor, Qt.MouseButton.LeftButton)
+    slider.setSliderDown(False)
+    settle(w)
+
+    # a resize during a drag renders at the new full size; the release gives full-width lines
+    slider = _preview(w, qtbot, 40.0)
+    w.resize(w.width() - 120, w.height() - 60)
+    qtbot.waitUntil(lambda: _render_size(w) == _widget_size(w) != full)
+    slider.setSliderDown(False)
+    settle(w)
+    assert _render_size(w) == _widget_size(w)
+    assert edges.GetLineWidth() == pytest.approx(EDGE_WIDTH)
+
+
+def test_the_panel_follows_a_drag_in_few_refreshes_and_catches_up(window, qtbot, settle):
+    from endmill_gui.gui.parameter_panel import DRAG_REFRESH_MS, field_tooltip
+    from endmill_gui.model.ranges import field_range
+
+    w = window
+    refreshes = []  # the drag's refreshes of the panel
+    w.panel._drag_refresh.triggered.connect(lambda *_a: refreshes.append(1))
+    slider = w.panel.editors["diameter"].slider
+    slider.setSliderDown(True)
+    start = time.perf_counter()
+    for k in range(20):  # a step every 10 ms or more, like the mouse
+        slider.setValue(12.0 + 0.2 * (k + 1))
+        qtbot.wait(10)
+    elapsed_ms = 1000 * (time.perf_counter() - start)
+    slider.setSliderDown(False)
+    d = settle(w).design
+    qtbot.wait(3 * DRAG_REFRESH_MS)
+    assert d.diameter == pytest.approx(16.0)
+    # at most one refresh per interval of the drag, and one after it
+    assert 1 <= len(refreshes) <= elapsed_ms / DRAG_REFRESH_MS + 1
+    core = w.panel.editors["core_ratio"]
+    assert core.label.text().endswith(f"= {d.core_ratio * d.diameter:.3f} mm")
+    # the tooltip's range is the final design's (refined a moment after the drag)
+    qtbot.waitUntil(lambda: not w.panel._to_refine and not w.panel._refine_timer.isActive())
+    valid = field_range(d, "core_ratio", refine=True)
+    assert core.toolTip() == field_tooltip("core_ratio", core.info, d, valid)
+    assert f"({valid[0] * 16:.3f} .. {valid[1] * 16:.3f} mm)" in core.toolTip()
+
+
+def test_an_error_message_comes_and_goes_in_the_tooltip(window):
+    editor = window.panel.editors["core_ratio"]
+    plain = editor.toolTip()
+    editor.set_error("the core runs into the flute")
+    assert editor.toolTip().startswith(plain)
+    assert "the core runs into the flute" in editor.toolTip()
+    editor.set_error(None)
+    assert editor.toolTip() == plain
+
+
+def test_the_section_view_shows_each_preview_frames_numbers_and_fill(window, qtbot, settle):
+    w = window
+    view = w.section_view
+    for value in (36.0, 44.0):
+        slider = _preview(w, qtbot, value)
+        qtbot.waitUntil(lambda: w.frame is w.viewport.frame, timeout=20000)
+        frame, legend = w.frame, view.plot.legend
+        props = frame.properties
+        assert legend.getLabel(view.outline).text == f"A = {props.area:.2f} mm²"
+        assert legend.getLabel(view.major).text == f"i1 = {props.i1:.1f} mm⁴"
+        assert legend.getLabel(view.minor).text == f"i2 = {props.i2:.1f} mm⁴"
+        polygon = view.fill.polygon()
+        fill = np.array([(polygon[k].x(), polygon[k].y()) for k in range(polygon.size())])
+        np.testing.assert_allclose(fill, frame.section)
+        slider.setSliderDown(False)
+        settle(w)

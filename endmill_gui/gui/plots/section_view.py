@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QPainterPath, QPolygonF
+from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QPainterPath
 from PySide6.QtWidgets import QGraphicsPathItem, QVBoxLayout, QWidget
 
 from ...model import end_section, flute, section
@@ -146,7 +146,9 @@ class SectionView(QWidget):
         path = QPainterPath()
         path.setFillRule(Qt.FillRule.OddEvenFill)  # holes stay open
         for ring in rings:
-            path.addPolygon(QPolygonF([QPointF(x, y) for x, y in ring]))
+            fill = pg.functions.create_qpolygonf(len(ring))  # filled from the array, not per point
+            pg.functions.ndarray_from_qpolygonf(fill)[:] = ring
+            path.addPolygon(fill)
             path.closeSubpath()
         self.fill.setPath(path)
         poly = frame.section  # the envelope and the frame follow the uncut section
@@ -160,12 +162,21 @@ class SectionView(QWidget):
                 [props.cy - length * s, props.cy + length * s],
             )
         item = self.plot.getPlotItem()
-        item.setTitle(f"Section at z = {frame.z:.2f} mm", size=style.TITLE_SIZE)
-        legend = self.plot.legend
-        legend.getLabel(self.outline).setText(f"A = {props.area:.2f} mm²")
-        legend.getLabel(self.major).setText(f"i1 = {props.i1:.1f} mm⁴")
-        legend.getLabel(self.minor).setText(f"i2 = {props.i2:.1f} mm⁴")
-        self.plot.fit_legend()
+        title = f"Section at z = {frame.z:.2f} mm"
+        if item.titleLabel.text != title:
+            item.setTitle(title, size=style.TITLE_SIZE)
+        legend, resized = self.plot.legend, False
+        for curve, text in (
+            (self.outline, f"A = {props.area:.2f} mm²"),
+            (self.major, f"i1 = {props.i1:.1f} mm⁴"),
+            (self.minor, f"i2 = {props.i2:.1f} mm⁴"),
+        ):
+            label = legend.getLabel(curve)
+            if label.text != text:
+                resized |= len(label.text) != len(text)
+                label.setText(text)
+        if resized or frame.quality == "full":  # a preview step keeps the legend's layout
+            self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):
             self._radius = radius  # re-frame only when the tool size changes: keep user zoom

@@ -26,8 +26,13 @@ behind that line, the edge follows the rake face (`end_edges`). The wedges "behi
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
   floor has run out;
 - ``centre``: for the teeth that do not cut to the centre, behind the edge within the
-  centre-gap radius (a 16-sided polygon) up to the gash depth: a centre hole there, so that
-  only the centre-cutting teeth reach the axis.
+  centre-gap radius (a 16-sided polygon) up to the gash depth, and not within the web
+  half-width w of the axis (x' >= w): a centre hole there, so that only the
+  centre-cutting teeth reach the axis. The web keeps the material at the centre one
+  piece: centre cuts ending on the axis would leave the teeth's material meeting itself
+  along the axis (two opposite holes of a 2-of-4 end: a line on four faces, which no
+  solid can have); with them stopped at x' = w the centre-cutting teeth are joined by a
+  web (2 of 4: a strip 2w wide along their edges), as on a ground tool.
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
 end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
@@ -52,6 +57,7 @@ _BISECTIONS = 24  # bisection steps placing it on the rake face
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
 MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
+WEB = 0.002  # web half-width w at the centre, a fraction of D (at most half the centre gap)
 
 
 @dataclass(frozen=True)
@@ -131,6 +137,7 @@ class EndSizes:
     clearance: float  # tan β2
     land: float  # b1 (mm)
     gap: float  # centre-gap radius (mm)
+    web: float  # web half-width w (mm): no centre cut comes nearer the axis
     gash_depth: float  # h_g (mm)
     gash_slope: float  # 1 / tan φ
     rake: float  # tan γ
@@ -147,6 +154,7 @@ def sizes(d: ToolDesign) -> EndSizes:
         clearance=t(math.radians(d.end_clearance_angle)),
         land=d.end_land_ratio * d.diameter,
         gap=d.centre_gap_ratio * d.diameter,
+        web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter),
         gash_depth=d.gash_depth_ratio * d.diameter,
         gash_slope=1.0 / t(math.radians(d.gash_angle)),
         rake=t(math.radians(d.gash_rake_angle)),
@@ -240,7 +248,8 @@ def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut
         for a in np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1):
             sides.append(f.plane(math.cos(a), -math.sin(a), 0.0, e.gap))
         top = e.z0 + e.gash_depth
-        planes["centre"] = [*sides, f.plane(0.0, 0.0, 1.0, top), *behind]
+        web = f.plane(-1.0, 0.0, 0.0, -e.web)  # x' >= w: the web stays (module docstring)
+        planes["centre"] = [*sides, web, f.plane(0.0, 0.0, 1.0, top), *behind]
     box_n, box_b = _box(d)
     out = []
     for kind, pl in planes.items():

@@ -207,3 +207,24 @@ def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
     assert all((b, a) in forward for a, b in halfedges)
     removed = _removed_by_sections(d, 120)
     assert body.volume - tool.volume == pytest.approx(removed, rel=0.05)
+
+
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
+def test_the_centre_web_keeps_the_material_at_the_axis_one_piece(name):
+    """2 of 4 centre-cutting: the short teeth's centre holes stop w short of the axis.
+
+    Centre cuts ending on the axis leave the long teeth's material meeting itself along it
+    (sectors touching at a point in every section): no solid has that (`cad.body.check`).
+    """
+    d = ToolDesign.preset(name)
+    e = end_geometry.sizes(d)
+    assert e.web == pytest.approx(end_geometry.WEB * d.diameter)
+    core = d.core_radius * d.fillet_center_radius / d.reference_radius
+    floor = e.z0 + e.gash_depth - core * e.gash_slope  # the gash floor at the axis
+    low = max(floor, e.z0 + e.outer * e.dish)
+    for z in np.linspace(low + 0.05, e.z0 + e.gash_depth - 0.05, 5):
+        shape = end_section.shape_at(d, float(z))
+        near = Point(0.0, 0.0).buffer(0.99 * e.web, quad_segs=64)
+        assert shape.contains(near), z  # a web across the axis, not a point
+        hole = Point(0.0, 0.0).buffer(0.5 * (e.web + e.gap), quad_segs=64)
+        assert hole.difference(shape).area > 0.1 * hole.area  # the centre holes are there

@@ -5,6 +5,11 @@ section) with every `end_geometry.Cut`'s slice at z (a convex polygon) taken awa
 shapely. The result may fall apart into several pieces (the teeth, once the gash has cut
 through the core) and may have holes; its properties are Green's theorem summed over the
 rings (`section.rings_properties_sum`). Above the tip zone it is the fluted section itself.
+
+Neighbouring cuts share planes (a gash and the next tooth's land meet on the mid-gap
+plane), so their slices share edges up to rounding: the difference can leave zero-width
+spikes and rings along them, which are no material. The result is snapped to a grid of
+`GRID` mm (GEOS's valid-output precision), which drops them.
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ from . import end_geometry, flute, section
 from .design import ToolDesign
 from .errors import DesignError
 
+GRID = 1e-9  # mm: the clipped section's precision grid (module docstring)
+
 
 def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     """The section at height ``z`` (mm) as a shapely (Multi)Polygon, after the end cuts."""
@@ -28,7 +35,7 @@ def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     holes = [Polygon(s) for s in slices if s is not None]
     if not holes:
         return body
-    return body.difference(shapely.union_all(holes))
+    return shapely.set_precision(body.difference(shapely.union_all(holes)), GRID)
 
 
 def rings_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) -> list[np.ndarray]:

@@ -228,3 +228,18 @@ def test_the_centre_web_keeps_the_material_at_the_axis_one_piece(name):
         assert shape.contains(near), z  # a web across the axis, not a point
         hole = Point(0.0, 0.0).buffer(0.5 * (e.web + e.gap), quad_segs=64)
         assert hole.difference(shape).area > 0.1 * hole.area  # the centre holes are there
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_clipped_sections_have_no_zero_width_spikes_or_rings(name):
+    """Cuts sharing a mid-gap plane leave no spike along it (flat, z = 0.2: one 3.9 mm long)."""
+    d = ToolDesign.preset(name)
+    for z in np.linspace(d.tip_z + 0.05, end_geometry.zone_top(d), 9):
+        for ring in end_section.rings_at(d, float(z)):
+            x, y = ring.T
+            assert abs(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1))) > 1e-9, z
+            a, b = np.roll(ring, 1, axis=0) - ring, np.roll(ring, -1, axis=0) - ring
+            cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+            length = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+            reversal = (np.abs(cross) <= 1e-9 * length) & ((a * b).sum(axis=1) > 0.0)
+            assert not reversal.any(), (z, ring[reversal])

@@ -206,7 +206,7 @@ def _export(args: argparse.Namespace) -> None:
         from .cad import body, exchange  # OpenCascade only when needed
 
         exchange.check_suffixes(step=args.step, iges=args.iges)
-        cad = body.tool_solid(d, args.tolerance)
+        cad = body.tool_solid(d, args.tolerance, end_cuts=not args.unground)
         jobs += [
             (args.step, lambda: exchange.write_step(cad, args.step)),
             (args.iges, lambda: exchange.write_iges(cad, args.iges)),
@@ -434,6 +434,11 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--tolerance", type=_tolerance, default=cad.DEFAULT_TOLERANCE,
         help="largest distance of the STEP/IGES faces from the model's sections, mm",
+    )  # fmt: skip
+    e.add_argument(
+        "--unground", action="store_true",
+        help="STEP/IGES of the swept body with its flat or corner end, no end teeth or gash "
+        "(the end is ground by default when the design has end teeth)",
     )  # fmt: skip
     e.add_argument("--fctb", help="FreeCAD CAM tool bit (.fctb)")
     e.set_defaults(run=_export)

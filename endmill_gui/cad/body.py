@@ -10,12 +10,8 @@
 4. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
    degenerate edge at a ball's apex on one), positive volume.
 
-5. The end's cut volumes (`end_geometry.cuts`, none for a ball end): each a planar convex
-   polyhedron (`cut_solid`), all fused into one tool (`end_tool`; cut one region at a time,
-   the land cuts leave the gash sectors meeting along the axis, an edge on six faces) and cut
-   away in one boolean (`cut_regions`); a face's region follows its cut's kind
-   (`end_mesh.REGION_OF_KIND`) through both booleans' history (trimmed faces keep their
-   names, the faces the tool leaves get their region's name). Opt-in (`tool_solid`).
+5. The end ground (`end.grind`, when the design has end teeth): the end's cut volumes cut
+   away below the tip zone's top (`booleans.cut_regions`), names through their history.
 """
 
 from __future__ import annotations
@@ -26,11 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from OCP.BRep import BRep_Tool
-from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
 from OCP.BRepBuilderAPI import (
     BRepBuilderAPI_MakeEdge,
     BRepBuilderAPI_MakeFace,
-    BRepBuilderAPI_MakePolygon,
     BRepBuilderAPI_MakeSolid,
     BRepBuilderAPI_MakeWire,
     BRepBuilderAPI_Sewing,
@@ -41,22 +36,19 @@ from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
 from OCP.collections import (
     IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
 )
-from OCP.collections import List_TopoDS_Shape as ShapeList
 from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt
 from OCP.GProp import GProp_GProps
 from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
 from OCP.TopExp import TopExp, TopExp_Explorer
 from OCP.TopoDS import TopoDS, TopoDS_Shape
 
-from ..model import end_geometry, end_mesh
+from ..model import end_geometry
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
 from ..model.solid import END_FACE, NECK, REGION_NAMES, SHANK, TIP
 from . import DEFAULT_TOLERANCE, TOLERANCE_RANGE, faces, neck, nurbs
 
 SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn
-SLIVER_VOLUME = 1e-6  # pieces a cut leaves apart from the tool, relative to the tool's volume
-# (slivers where cut planes meet at an end edge), are dropped up to this sum
 _VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
 # Gauss rule is 0.8 % off on the rational flute faces)
 
@@ -130,7 +122,7 @@ def volume(shape, eps: float | None = _VOLUME_EPS) -> float:
 
 
 def tool_solid(
-    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE, end_cuts: bool = False
+    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE, end_cuts: bool = True
 ) -> ToolSolid:
     """The whole tool as one checked, named OCC solid (module docstring).
 
@@ -140,11 +132,8 @@ def tool_solid(
     tolerance : float
         Largest distance (mm) of the faces from the model's sections, `TOLERANCE_RANGE`.
     end_cuts : bool
-        Whether to grind the end (step 5). Off by default: for the default design the
-        boolean leaves the tool's material meeting itself along the axis (an edge on four
-        faces, 0.03 .. 2.8 mm up), which `check` refuses (so do thesis-table-4.3 and
-        bull-nose); the flat preset comes out one sound solid, but its tip-zone sections
-        are not yet those of `end_section` (the strict xfail in ``tests/cad``).
+        Whether to grind the end (step 5; nothing to grind without end teeth); False gives
+        the swept body with its flat or corner end, as the thesis's sections have it.
 
     Raises
     ------
@@ -160,7 +149,7 @@ def tool_solid(
 
 
 def build(
-    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE, end_cuts: bool = False
+    d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE, end_cuts: bool = True
 ) -> Generator[tuple[float, str], None, ToolSolid]:
     """`tool_solid` step by step: yields (fraction done, what comes next), returns the solid.
 
@@ -199,95 +188,21 @@ def build(
     yield 0.5, "Fusing the neck's disk and the shank"
     revolved, revolved_named = _revolution(d, tolerance)
     op = BRepAlgoAPI_Fuse(sweep, revolved)
-    fused = _one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
+    fused = one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
     kept, regions, names = _follow(op, named + revolved_named)
     yield 0.7, "Checking the solid"
     check(fused, expected_faces=len(kept))
     result = ToolSolid(fused, kept, regions, names, tolerance)
     # 5. the end's cuts
-    if end_cuts and end_geometry.cuts(d):
+    if end_cuts and end_geometry.has_end(d):
+        from . import end  # it builds on this module's booleans and checks
+
         yield 0.8, "Grinding the end: land, clearance, gash"
-        result = cut_regions(result, *end_tool(d))
+        result = end.grind(result, d)
     return result
 
 
-def cut_solid(c: end_geometry.Cut) -> TopoDS_Shape | None:
-    """A `end_geometry.Cut` as a closed OCC solid of planar faces (mm), ``None`` if flat.
-
-    Its corners are `end_mesh.cut_vertices` (merged closer than 1e-7 mm); a face per plane
-    that holds three or more of them, its corners ordered by angle around their centroid.
-    Neighbouring cuts share their planes exactly, which OCC's booleans take well (grown
-    cuts, overlapping in slabs of 1e-5 mm, break them).
-    """
-    corners = end_mesh.cut_vertices(c)
-    if len(corners) < 4:
-        return None
-    unique: list[np.ndarray] = []
-    for p in corners:
-        if not any(np.linalg.norm(p - q) < 1e-7 for q in unique):
-            unique.append(p)
-    pts = np.array(unique)
-    scale = 1e-7 * (1.0 + np.abs(c.offsets).max())
-    sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
-    n_faces = 0
-    for normal, offset in zip(c.normals, c.offsets, strict=True):
-        on = pts[np.abs(pts @ normal - offset) <= scale]
-        if len(on) < 3:
-            continue
-        centre = on.mean(axis=0)
-        e1 = on[np.argmax(np.linalg.norm(on - centre, axis=1))] - centre
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(normal, e1)
-        rel = on - centre
-        ring = on[np.argsort(np.arctan2(rel @ e2, rel @ e1))]  # counter-clockwise about n
-        polygon = BRepBuilderAPI_MakePolygon()
-        for x, y, z in ring:
-            polygon.Add(gp_Pnt(float(x), float(y), float(z)))
-        polygon.Close()
-        maker = BRepBuilderAPI_MakeFace(polygon.Wire(), True)
-        if maker.IsDone():
-            sewing.Add(maker.Face())
-            n_faces += 1
-    if n_faces < 4:
-        return None
-    sewing.Perform()
-    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
-    if len(shells) != 1:
-        raise DesignError(f"an end cut ({c.kind}) sewed {len(shells)} shells, not one", ())
-    made = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
-    if volume(made, eps=None) < 0:
-        made.Reverse()
-    return made
-
-
-def end_tool(d: ToolDesign) -> tuple[TopoDS_Shape, list]:
-    """The end's cuts fused into one OCC shape (mm), and (face, region) of its faces.
-
-    Every face of the fused shape comes from a cut, whose kind gives its region
-    (`end_mesh.REGION_OF_KIND`); a piece of a cut's face is listed with that face's region.
-    """
-    made = [(cut_solid(c), end_mesh.REGION_OF_KIND[c.kind]) for c in end_geometry.cuts(d)]
-    made = [(s, r) for s, r in made if s is not None]
-    if not made:
-        raise DesignError("the end's cuts are all flat", ())
-    face_regions = [(f, r) for s, r in made for f in shapes(s, TopAbs_FACE)]
-    if len(made) == 1:
-        return made[0][0], face_regions
-    args, rest = ShapeList(), ShapeList()
-    args.Append(made[0][0])
-    for s, _ in made[1:]:
-        rest.Append(s)
-    op = BRepAlgoAPI_Fuse()
-    op.SetArguments(args)
-    op.SetTools(rest)
-    op.Build()
-    if not op.IsDone():
-        raise DesignError("OpenCascade could not fuse the end's cuts", ())
-    pieces = [(p, r) for f, r in face_regions for p in op.Modified(f)]
-    return op.Shape(), face_regions + pieces
-
-
-def _one_solid(op, doing: str, what: str):
+def one_solid(op, doing: str, what: str):
     """The one solid a boolean ``op`` made; `DesignError` if it failed or made several."""
     if not op.IsDone():
         raise DesignError(f"OpenCascade could not {doing}", ())
@@ -358,66 +273,6 @@ def _follow(op, named: list) -> tuple[list, list[int], list[str]]:
     return kept, regions, names
 
 
-def cut(solid: ToolSolid, volume_shape, region: int) -> ToolSolid:
-    """The solid with ``volume_shape`` (a closed OCC solid, mm) cut away, checked and named.
-
-    Faces the cut trims keep their names (split ones get ``.1``, ``.2``, ...), faces it
-    removes are dropped, and the faces it leaves on the tool are named after ``region`` (an
-    index into `solid.REGION_NAMES`), numbered when there are several.
-
-    Raises
-    ------
-    DesignError
-        If OCC's boolean fails or its result is not one sound solid (`check`).
-    """
-    faces_of = [(f, region) for f in shapes(volume_shape, TopAbs_FACE)]
-    return cut_regions(solid, volume_shape, faces_of)
-
-
-def cut_regions(solid: ToolSolid, volume_shape, face_regions: list) -> ToolSolid:
-    """`cut` with the region of each face of ``volume_shape`` given: (face, region) pairs.
-
-    The faces the cut leaves are named after the region of the volume's face they come from
-    (the boolean's history). Pieces the cut leaves apart from the tool (slivers where cut
-    planes meet at an end edge) are dropped up to `SLIVER_VOLUME`.
-    """
-    op = BRepAlgoAPI_Cut(solid.shape, volume_shape)
-    if not op.IsDone():
-        raise DesignError("OpenCascade could not cut the volume from the solid", ())
-    solids = sorted(shapes(op.Shape(), TopAbs_SOLID), key=volume, reverse=True)
-    if not solids:
-        raise DesignError("the cut leaves nothing of the tool", ())
-    shape = solids[0]
-    slivers = sum(volume(s) for s in solids[1:])
-    if slivers > SLIVER_VOLUME * volume(shape):
-        raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
-    on_tool = shapes(shape, TopAbs_FACE)
-    named = zip(solid.faces, solid.regions, solid.names, strict=True)
-    kept, regions, names = [], [], []
-    for face, region, name in zip(*_follow(op, list(named)), strict=True):
-        if any(face.IsSame(f) for f in on_tool):
-            kept.append(face)
-            regions.append(region)
-            names.append(name)
-    origin = [(p, r) for f, r in face_regions for p in [f, *op.Modified(f)]]
-    new: dict[int, list] = {}
-    for face in on_tool:
-        if any(face.IsSame(k) for k in kept):
-            continue
-        found = [r for piece, r in origin if face.IsSame(piece)]
-        if not found:
-            raise DesignError("a face of the cut solid comes from no cut volume", ())
-        new.setdefault(found[0], []).append(face)
-    for region, faces_of_region in sorted(new.items()):
-        for k, face in enumerate(faces_of_region, start=1):
-            kept.append(TopoDS.Face(face))
-            regions.append(region)
-            many = len(faces_of_region) > 1
-            names.append(f"{REGION_NAMES[region]} {k}" if many else REGION_NAMES[region])
-    check(shape, expected_faces=len(kept))
-    return ToolSolid(shape, kept, regions, names, solid.tolerance)
-
-
 def edge_face_counts(shape) -> np.ndarray:
     """Number of faces on each non-degenerate edge of ``shape`` (2 everywhere when closed)."""
     edge_faces = EdgeFaceMap()
@@ -448,7 +303,7 @@ def check(shape, expected_faces: int | None = None) -> None:
     n_faces = len(shapes(shape, TopAbs_FACE))
     if expected_faces is not None and n_faces != expected_faces:
         problems.append(f"{n_faces} faces instead of {expected_faces}")
-    if volume(shape) <= 0:
+    if volume(shape, eps=None) <= 0:  # the sign: the Gauss rule is enough
         problems.append("no positive volume")
     if problems:
         raise DesignError("the CAD solid is not sound: " + ", ".join(problems), ())

@@ -14,7 +14,18 @@ from scipy.integrate import quad
 from scipy.spatial import cKDTree
 from shapely.geometry import Point, Polygon
 
-from endmill_gui.model import DesignError, ToolDesign, edges, flute, inertia, neck, section
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    edges,
+    end_geometry,
+    end_mesh,
+    end_section,
+    flute,
+    inertia,
+    neck,
+    section,
+)
 
 
 def section_curves(shape, z: float, spacing: float = 2e-3) -> list[np.ndarray]:
@@ -60,11 +71,6 @@ def distance_to_segments(points: np.ndarray, a: np.ndarray, b: np.ndarray, near:
     return np.linalg.norm(p - (sa + t[..., None] * ab), axis=-1).min(axis=1)
 
 
-def distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
-    """Distance (mm) of each point (N, 2) to the closed polygon (M, 2)."""
-    return distance_to_segments(points, polygon, np.roll(polygon, -1, axis=0))
-
-
 def distance_to_curves(points: np.ndarray, curves: list[np.ndarray]) -> np.ndarray:
     """Distance (mm) of each point (N, 2) to the polylines of `section_curves`."""
     a = np.vstack([c[:-1] for c in curves])
@@ -93,6 +99,32 @@ def exact_section(d, z: float, tol: float = 1e-5) -> np.ndarray:
     return np.asarray(union.exterior.coords)[:-1]
 
 
+def fine_ring(ring: np.ndarray, step: float = 0.01) -> np.ndarray:
+    """The closed ring (M, 2) with its edges split to ``step`` mm (short edges for a KD-tree)."""
+    out = []
+    for p, q in zip(ring, np.roll(ring, -1, axis=0), strict=True):
+        k = max(1, int(np.ceil(np.linalg.norm(q - p) / step)))
+        out.append(p + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (q - p))
+    return np.vstack(out)
+
+
+def model_rings(d, z: float, end_cuts: bool = False) -> list[np.ndarray]:
+    """The model's section at ``z`` as closed rings (M_i, 2), edges of at most 0.01 mm.
+
+    `exact_section`, or with ``end_cuts`` in the tip zone `end_section.rings_at` (1e-5 mm
+    polygons): the ground end's sections, several rings.
+    """
+    if end_cuts and end_geometry.cuts(d) and z < end_geometry.zone_top(d):
+        return [fine_ring(r) for r in end_section.rings_at(d, z, 1e-5)]
+    return [exact_section(d, z)]
+
+
+def distance_to_rings(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
+    """Distance (mm) of each point (N, 2) to the nearest of the closed rings."""
+    a = np.vstack(rings)
+    return distance_to_segments(points, a, np.vstack([np.roll(r, -1, axis=0) for r in rings]))
+
+
 def polygon_area(points: np.ndarray) -> float:
     """Shoelace area of a closed polygon (M, 2)."""
     x, y = points[:, 0], points[:, 1]
@@ -102,17 +134,41 @@ def polygon_area(points: np.ndarray) -> float:
 def area_integral(d, z0=None, z1=None, end_cuts: bool = False) -> float:
     """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default.
 
-    The sections of the swept body unless ``end_cuts`` (the ground end's, `end_section`):
-    `cad.body.tool_solid` grinds the end only when asked.
+    The sections of the swept body unless ``end_cuts`` (the ground end's, `end_section`).
+    Adaptive quadrature, except over the ground tip zone: there A(z) has kinks at the
+    heights of the cuts' corners, so it is Gauss–Legendre (8 nodes) between them, on pieces
+    of at most 0.5 mm (the default design's tip zone agrees with adaptive quadrature to
+    2.3e-6 of its volume, at a 15th of the cost).
     """
     z0 = d.tip_z if z0 is None else z0
     z1 = d.shank_end if z1 is None else z1
-    zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
+
+    def area(z: float) -> float:
+        return float(inertia.along_z(d, [z], end_cuts=end_cuts).area[0])
+
     total = 0.0
+    cuts = end_geometry.cuts(d) if end_cuts else []
+    if cuts and z0 < end_geometry.zone_top(d):
+        top = min(z1, end_geometry.zone_top(d))
+        corners = np.concatenate([end_mesh.cut_vertices(c)[:, 2] for c in cuts])
+        breaks = np.unique(np.concatenate([[z0, top], corners[(corners > z0) & (corners < top)]]))
+        x, w = np.polynomial.legendre.leggauss(8)
+        for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
+            edges_ = np.linspace(lo, hi, int(np.ceil((hi - lo) / 0.5)) + 1)
+            for a, b in zip(edges_[:-1], edges_[1:], strict=True):
+                total += (
+                    0.5
+                    * (b - a)
+                    * sum(
+                        wi * area(0.5 * (a + b) + 0.5 * (b - a) * xi)
+                        for xi, wi in zip(x, w, strict=True)
+                    )
+                )
+        z0 = top
+    zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
     for lo, hi in zip(zones[:-1], zones[1:], strict=True):
-        total += quad(
-            lambda z: float(inertia.along_z(d, [z], end_cuts=end_cuts).area[0]), lo, hi, limit=200
-        )[0]
+        if hi > lo:
+            total += quad(area, lo, hi, limit=200)[0]
     return total
 
 

@@ -22,13 +22,13 @@ from OCP.TopoDS import TopoDS, TopoDS_Compound
 from probes import (
     area_integral,
     distance_to_curves,
-    distance_to_polygon,
-    exact_section,
+    distance_to_rings,
+    model_rings,
     section_curves,
     section_points,
 )
 
-from endmill_gui.cad import body
+from endmill_gui.cad import body, booleans
 from endmill_gui.cad import neck as cad_neck
 from endmill_gui.model import DesignError, ToolDesign, edges, solid
 from endmill_gui.model.solid import REGION_NAMES
@@ -38,7 +38,7 @@ PRESETS = ToolDesign.preset_names()
 
 @functools.lru_cache(maxsize=8)
 def built(name: str) -> body.ToolSolid:
-    return body.tool_solid(ToolDesign.preset(name))
+    return body.tool_solid(ToolDesign.preset(name), end_cuts=False)  # the sweep
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -65,7 +65,7 @@ def test_faces_per_region_and_tooth(name):
         "neck": 4 * n + 1,  # the sweep's faces over the neck and the disk's
         "shank": 1,
         "end face": 1,
-        "end land": 0,  # the end is ground only on request (`test_end_cuts`)
+        "end land": 0,  # the sweep, unground (the ground end: `test_end_cuts`)
         "end clearance": 0,
         "gash": 0,
     }
@@ -103,26 +103,32 @@ def test_cutting_edges_are_brep_edges(name):
             assert _distance(compound, point) < 1e-4
 
 
-def _section_errors(d, shape, z) -> tuple[float, float]:
-    """(max distance of the B-rep's section from the model's, and of the model's from it)."""
-    fine = exact_section(d, z)
+def _section_errors(d, shape, z, end_cuts: bool = False) -> tuple[float, float]:
+    """(max distance of the B-rep's section from the model's, and of the model's from it).
+
+    The model's is the ground end's (`probes.model_rings`) with ``end_cuts``.
+    """
+    rings = model_rings(d, z, end_cuts)
     curves = section_curves(shape, z, 5e-3)  # chords of 5 µm: sag < 1e-5 mm
     pts = np.vstack(curves)
     assert len(pts) > 100
-    to_model = distance_to_polygon(pts, fine).max()
-    from_model = distance_to_curves(fine, curves).max()
+    to_model = distance_to_rings(pts, rings).max()
+    from_model = distance_to_curves(np.vstack(rings), curves).max()
     return float(to_model), float(from_model)
 
 
-def check_sections(d, shape, tol, rng, count: int = 3) -> None:
-    """Sections at random heights: in the fluted part, in the neck, anywhere (``count`` of them)."""
+def check_sections(d, shape, tol, rng, count: int = 3, end_cuts: bool = False) -> None:
+    """Sections at random heights: in the fluted part, in the neck, anywhere (``count`` of them).
+
+    Against the ground end's sections in the tip zone with ``end_cuts``.
+    """
     heights = [
         rng.uniform(d.tip_z + 0.05 * d.corner_radius + 1e-3, d.flute_end),
         rng.uniform(d.flute_end, d.neck_end),
         rng.uniform(d.tip_z + 1e-3, d.shank_end - 1e-3),
     ]
     for z in heights[:count]:
-        to_model, from_model = _section_errors(d, shape, z)
+        to_model, from_model = _section_errors(d, shape, z, end_cuts)
         assert to_model < tol, f"z = {z:.4f}"
         assert from_model < tol, f"z = {z:.4f}"
 
@@ -141,7 +147,7 @@ def _neck_case(key: str) -> ToolDesign:
 
 @functools.lru_cache(maxsize=4)
 def _neck_solid(key: str) -> body.ToolSolid:
-    return body.tool_solid(_neck_case(key))
+    return body.tool_solid(_neck_case(key), end_cuts=False)  # the neck is what matters
 
 
 NECK_CASES = ["default", "right-angle", "thin-shank"]
@@ -256,7 +262,7 @@ def test_a_cut_volume_trims_the_solid_and_names_follow():
     d = ToolDesign()
     brep = built("default")
     top = d.shank_end - 5.0
-    trimmed = body.cut(
+    trimmed = booleans.cut(
         brep, _box(-20, -20, top, 20, 20, d.shank_end + 1), REGION_NAMES.index("end face")
     )
     removed = np.pi * d.shank_radius**2 * 5.0
@@ -275,7 +281,7 @@ def test_a_cut_through_the_ball_apex_leaves_one_named_flat():
     d = ToolDesign.preset("ball")
     brep = built("ball")
     flat = d.tip_z + 0.5
-    cut = body.cut(brep, _box(-20, -20, d.tip_z - 1, 20, 20, flat), REGION_NAMES.index("tip"))
+    cut = booleans.cut(brep, _box(-20, -20, d.tip_z - 1, 20, 20, flat), REGION_NAMES.index("tip"))
     assert cut.names.count("tip") == 1
     cap = area_integral(d, d.tip_z, flat)
     assert cut.volume == pytest.approx(brep.volume - cap, rel=1e-6)  # 0.15 % of the cap

@@ -22,8 +22,18 @@ def test_export_step_iges_and_fctb_from_a_design_file(tmp_path):
     shape, names = exchange.read_step(step)
     body.check(shape)
     assert "rake face 1" in names
+    assert {"end land 1", "gash 1"} <= set(names)  # the end is ground by default
     assert iges.read_text()[72] == "S"  # IGES start section
     assert json.loads(bit.read_text())["shape-type"] == "Endmill"
+
+
+def test_unground_exports_the_swept_body(tmp_path):
+    step = tmp_path / "t.step"
+    assert cli.main(["export", "--preset", "flat", "--step", str(step), "--unground"]) == 0
+    shape, names = exchange.read_step(step)
+    assert not [n for n in names if n.startswith(("end land", "end clearance", "gash"))]
+    d = ToolDesign.preset("flat")
+    assert body.volume(shape) == pytest.approx(body.tool_solid(d, end_cuts=False).volume, 1e-7)
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,17 @@
-"""The end's cut volumes as OCC solids and the ground B-rep (opt-in: `body.tool_solid`)."""
+"""The ground end in the B-rep: the end's cut volumes as OCC solids, cut from the tool.
+
+Every preset with end teeth and a seeded sweep over the end fields: one sound solid
+(`body.check`), its volume ∫A dz over the ground end's sections and the ground mesh's, its
+sections in the tip zone those of `end_section` (both ways), its end faces named by region
+through STEP.
+
+Tolerances: the B-rep's swept faces lie within 10 % of the export tolerance (0.005 mm) of
+the model's sections and the cut faces are the cut planes themselves, so the solid's volume
+is ∫A dz within ~0.0005 mm × its surface (~2,000 mm² on ~7,000 mm³: 1.4e-4); the presets
+reach 1e-5 (1e-4 asserted, the issue's 0.1 % in the sweep). The ground mesh's polygons lie
+up to its tolerance inside the sections: 1.5e-4 .. 3.3e-4 below ∫A unground, so 1e-3.
+Sections: the export tolerance, both ways.
+"""
 
 from __future__ import annotations
 
@@ -6,25 +19,33 @@ import functools
 
 import numpy as np
 import pytest
+from hypothesis import Phase, assume, example, given, settings
+from hypothesis import strategies as st
 from OCP.TopAbs import TopAbs_FACE
-from probes import area_integral
+from probes import area_integral, distance_to_curves, distance_to_rings, model_rings, section_curves
 from scipy.spatial import ConvexHull
 
-from endmill_gui.cad import body, exchange
-from endmill_gui.model import ToolDesign, end_geometry, end_mesh, end_section
+from endmill_gui.cad import body, end, exchange
+from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_mesh
 from endmill_gui.model.solid import END_CLEARANCE, END_LAND, GASH, REGION_NAMES
 
+ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign.preset(n))]
 
-@functools.lru_cache(maxsize=2)
+
+@functools.lru_cache(maxsize=4)
 def ground(name: str) -> body.ToolSolid:
-    return body.tool_solid(ToolDesign.preset(name), end_cuts=True)
+    return body.tool_solid(ToolDesign.preset(name))
+
+
+def test_the_presets_with_end_teeth():
+    assert ENDED == ["default", "thesis-table-4.3", "flat", "bull-nose"]
 
 
 @pytest.mark.parametrize("name", ["flat", "default", "bull-nose"])
 def test_each_cut_is_a_closed_solid_of_its_convex_hull(name):
     """Against scipy's convex hull of the half-space intersection's corners."""
     for c in end_geometry.cuts(ToolDesign.preset(name)):
-        made = body.cut_solid(c)
+        made = end.cut_solid(c)
         body.check(made)
         hull = ConvexHull(end_mesh.cut_vertices(c)).volume
         assert body.volume(made) == pytest.approx(hull, rel=1e-9, abs=1e-12)
@@ -33,66 +54,133 @@ def test_each_cut_is_a_closed_solid_of_its_convex_hull(name):
 def test_a_ball_end_has_no_cuts_and_is_unchanged():
     d = ToolDesign.preset("ball")
     assert not end_geometry.cuts(d)
-    assert body.tool_solid(d, end_cuts=True).volume == pytest.approx(
-        body.tool_solid(d).volume, rel=1e-12
+    assert body.tool_solid(d).volume == pytest.approx(
+        body.tool_solid(d, end_cuts=False).volume, rel=1e-12
     )
 
 
-def test_the_ground_flat_end_holds_the_area_integral_and_the_ground_mesh():
-    d = ToolDesign.preset("flat")
-    brep = ground("flat")
+def _check_ground(d: ToolDesign, brep: body.ToolSolid, rel: float) -> None:
+    """Sound, ground, ∫A dz over the ground end's sections and the ground mesh's volume."""
     body.check(brep.shape, expected_faces=len(brep.faces))
-    assert brep.volume == pytest.approx(area_integral(d, end_cuts=True), rel=1e-3)
+    top = end_geometry.zone_top(d)
+    tip = area_integral(d, d.tip_z, top, end_cuts=True)
+    assert brep.volume == pytest.approx(tip + area_integral(d, top), rel=rel)
     assert brep.volume == pytest.approx(end_mesh.tool_mesh(d, "full").volume, rel=1e-3)
-    assert brep.volume < body.tool_solid(d).volume - 10.0  # the end was ground
-
-
-def test_the_ground_flat_end_has_named_end_faces():
-    brep = ground("flat")
+    assert tip < 0.99 * area_integral(d, d.tip_z, top)  # the end was ground
     for region in (END_LAND, END_CLEARANCE, GASH):
         assert region in brep.regions
-        assert any(n.startswith(REGION_NAMES[region]) for n in brep.names)
     assert len(set(brep.names)) == len(brep.names)
 
 
-def test_end_face_names_survive_the_step_round_trip(tmp_path):
-    brep = ground("flat")
-    shape, names = exchange.write_step(brep, tmp_path / "t.step"), None
-    shape, names = exchange.read_step(shape)
+@pytest.mark.parametrize("name", ENDED)
+def test_the_ground_end_is_one_sound_solid_of_the_models_volume(name):
+    _check_ground(ToolDesign.preset(name), ground(name), rel=1e-4)
+
+
+def _check_tip_sections(d: ToolDesign, shape, heights) -> None:
+    for z in heights:
+        rings = model_rings(d, float(z), end_cuts=True)
+        curves = section_curves(shape, float(z), 5e-3)
+        pts = np.vstack(curves)
+        assert distance_to_rings(pts, rings).max() < body.DEFAULT_TOLERANCE, z
+        assert distance_to_curves(np.vstack(rings), curves).max() < body.DEFAULT_TOLERANCE, z
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_tip_zone_sections_lie_on_the_clipped_sections(name):
+    """Sections through the teeth, the gash and the web against `end_section`, both ways."""
+    d = ToolDesign.preset(name)
+    top = end_geometry.zone_top(d)
+    e = end_geometry.sizes(d)
+    centre = e.z0 + e.outer * e.dish  # the end edges meet the axis here
+    heights = [d.tip_z + 0.2, centre + 0.1, *np.linspace(centre + 0.5, top - 0.05, 3)]
+    _check_tip_sections(d, ground(name).shape, heights)
+
+
+def test_the_web_joins_the_long_teeth_across_the_axis():
+    """2 of 4 centre-cutting: the section through the centre holes is one piece at the axis."""
+    d = ToolDesign.preset("thesis-table-4.3")
+    e = end_geometry.sizes(d)
+    z = e.z0 + 0.5 * e.gash_depth
+    curves = section_curves(ground("thesis-table-4.3").shape, z, 1e-3)
+    pts = np.vstack(curves)
+    near = pts[np.hypot(*pts.T) < 2.0 * e.gap]
+    # the web's two walls at ±w from the axis, nothing closer: no edge along the axis
+    assert np.hypot(*near.T).min() == pytest.approx(e.web, rel=1e-3)
+
+
+def test_end_faces_are_named_by_region():
+    brep = ground("default")
+    for region in (END_LAND, END_CLEARANCE, GASH):
+        names = [n for n, r in zip(brep.names, brep.regions, strict=True) if r == region]
+        assert names
+        assert all(n.startswith(REGION_NAMES[region]) for n in names)
+    for k in range(1, ToolDesign().flutes + 1):  # the sweep's faces keep their own names
+        assert f"rake face {k}" in brep.names
+        assert f"land {k}" in brep.names
+
+
+@pytest.mark.parametrize("name", ["default", "flat"])
+def test_end_face_names_survive_the_step_round_trip(name, tmp_path):
+    brep = ground(name)
+    shape, names = exchange.read_step(exchange.write_step(brep, tmp_path / "t.step"))
     body.check(shape, expected_faces=len(brep.faces))
     assert len(body.shapes(shape, TopAbs_FACE)) == len(names)
     assert sorted(names) == sorted(brep.names)
     for region in ("end land", "end clearance", "gash"):
         assert any(n.startswith(region) for n in names), region
+    assert body.volume(shape) == pytest.approx(brep.volume, rel=1e-7)
 
 
-def _fine(ring: np.ndarray, step: float = 0.01) -> np.ndarray:
-    """The closed ring (M, 2) with its edges split to ``step`` mm (short edges for the KD-tree)."""
-    out = []
-    for p, q in zip(ring, np.roll(ring, -1, axis=0), strict=True):
-        k = max(1, int(np.ceil(np.linalg.norm(q - p) / step)))
-        out.append(p + np.linspace(0.0, 1.0, k, endpoint=False)[:, None] * (q - p))
-    return np.vstack(out)
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: at z = 0.2 mm the flat preset's ground B-rep lies up to 2.9 mm from "
-    "end_section's tooth ring at 244° (and 0.05 mm at 123°), volume 2e-4 above the mesh",
-)
-def test_tip_zone_sections_lie_on_the_clipped_sections():
-    """Sections through the gash against `end_section` (multi-ring), both ways."""
+def test_the_unground_body_is_still_there_on_request():
     d = ToolDesign.preset("flat")
-    brep = ground("flat")
-    from probes import distance_to_curves, distance_to_segments, polygon_area, section_curves
+    plain = body.tool_solid(d, end_cuts=False)
+    assert not {END_LAND, END_CLEARANCE, GASH} & set(plain.regions)
+    assert plain.volume == pytest.approx(area_integral(d), rel=1e-4)
 
-    top = end_geometry.zone_top(d)
-    for z in np.linspace(d.tip_z + 0.2, top - 0.05, 3):
-        rings = end_section.rings_at(d, float(z), 1e-5)
-        rings = [_fine(r) for r in rings if abs(polygon_area(r)) > 1e-9]  # no shapely slivers
-        a = np.vstack(rings)
-        b = np.vstack([np.roll(r, -1, axis=0) for r in rings])
-        curves = section_curves(brep.shape, float(z), 5e-3)
-        pts = np.vstack(curves)
-        assert distance_to_segments(pts, a, b).max() < body.DEFAULT_TOLERANCE, z
-        assert distance_to_curves(a, curves).max() < body.DEFAULT_TOLERANCE, z
+
+@settings(
+    max_examples=5,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    phases=[Phase.explicit, Phase.generate],  # no shrinking: an example takes seconds
+)
+@example(  # OCC's boolean on the tip zone alone leaves a face out: `end.grind` cuts it all
+    base="default", flutes=2, centre=2, dish=3.328319703865306, relief=1.2,
+    extra=6.14119515472472, rake=0.1666879486425934, gash_angle=37.47762676685028,
+    gash_depth=0.20826217346581122, gap=0.04520881871951031,
+)  # fmt: skip
+@given(
+    base=st.sampled_from(["flat", "default", "bull-nose"]),
+    flutes=st.integers(2, 6),
+    centre=st.integers(0, 2),
+    dish=st.floats(0.0, 6.0),
+    relief=st.floats(1.0, 15.0),
+    extra=st.floats(0.0, 20.0),
+    rake=st.floats(-10.0, 20.0),
+    gash_angle=st.floats(30.0, 70.0),
+    gash_depth=st.floats(0.15, 0.4),
+    gap=st.floats(0.0, 0.08),
+)
+def test_swept_end_fields_give_sound_ground_solids(
+    base, flutes, centre, dish, relief, extra, rake, gash_angle, gash_depth, gap
+):
+    try:
+        d = ToolDesign.preset(base).with_changes(
+            flutes=flutes,
+            centre_teeth=centre,
+            dish_angle=dish,
+            end_relief_angle=relief,
+            end_clearance_angle=max(relief + extra, 2.0),
+            gash_rake_angle=rake,
+            gash_angle=gash_angle,
+            gash_depth_ratio=gash_depth,
+            centre_gap_ratio=gap,
+        )
+    except DesignError:  # e.g. a land wider than a tooth of six
+        assume(False)
+    brep = body.tool_solid(d)
+    _check_ground(d, brep, rel=1e-3)
+    e = end_geometry.sizes(d)
+    _check_tip_sections(d, brep.shape, [d.tip_z + 0.2, e.z0 + 0.6 * e.gash_depth])

@@ -121,6 +121,21 @@ def volume(shape, eps: float | None = _VOLUME_EPS) -> float:
     return props.Mass()
 
 
+def sewn_solid(sewing, what: str) -> TopoDS_Shape:
+    """The one shell ``sewing`` sews (its faces added) as a solid, oriented outward.
+
+    `DesignError` saying ``what`` sewed several shells (or none).
+    """
+    sewing.Perform()
+    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
+    if len(shells) != 1:
+        raise DesignError(f"{what} sewed {len(shells)} shells, not one closed shell", ())
+    made = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
+    if volume(made, eps=None) < 0:
+        made.Reverse()
+    return made
+
+
 def tool_solid(
     d: ToolDesign, tolerance: float = DEFAULT_TOLERANCE, end_cuts: bool = True
 ) -> ToolSolid:
@@ -176,13 +191,7 @@ def build(
     sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
     for face, _, _ in built:
         sewing.Add(face)
-    sewing.Perform()
-    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
-    if len(shells) != 1:
-        raise DesignError(f"OpenCascade sewed {len(shells)} shells, not one closed shell", ())
-    sweep = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
-    if volume(sweep, eps=None) < 0:
-        sweep.Reverse()
+    sweep = sewn_solid(sewing, "OpenCascade")
     named = [(TopoDS.Face(sewing.Modified(f)), region, name) for f, region, name in built]
     # 3. the revolution of disk and shank, fused on; names follow the boolean
     yield 0.5, "Fusing the neck's disk and the shank"

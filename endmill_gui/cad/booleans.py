@@ -14,15 +14,10 @@ from OCP.BOPAlgo import BOPAlgo_GlueFull
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse, BRepAlgoAPI_Splitter
 from OCP.BRepBndLib import BRepBndLib
 from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
-from OCP.collections import (
-    IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
-)
-from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as FaceMap
 from OCP.collections import List_TopoDS_Shape as ShapeList
 from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
 from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
-from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SOLID
-from OCP.TopExp import TopExp
+from OCP.TopAbs import TopAbs_FACE, TopAbs_SOLID
 from OCP.TopoDS import TopoDS, TopoDS_Shape
 
 from ..model.errors import DesignError
@@ -62,8 +57,8 @@ def cut_regions(
     plane z = ``below`` takes part (the end's cuts: intersecting the whole fluted faces made
     the boolean ten times slower): the solid is split there (`BRepAlgoAPI_Splitter`), the
     lower part cut, the parts glued back on their common face (`BOPAlgo_GlueFull`) and each
-    face split by the plane merged again (`ShapeUpgrade_UnifySameDomain`, never across an
-    edge between differently named faces).
+    face split by the plane merged again (`ShapeUpgrade_UnifySameDomain`; a face merged from
+    differently named ones is refused).
     """
     named = zip(solid.faces, solid.regions, solid.names, strict=True)
     labels = [(f, (i, name, region)) for i, (f, region, name) in enumerate(named)]
@@ -77,14 +72,15 @@ def cut_regions(
     if not op.IsDone():
         raise DesignError("OpenCascade could not cut the volume from the solid", ())
     labels = _traced(op.History(), labels)
-    fast = functools.partial(volume, eps=None)  # the Gauss rule tells a sliver from the tool
-    solids = sorted(shapes(op.Shape(), TopAbs_SOLID), key=fast, reverse=True)
+    solids = shapes(op.Shape(), TopAbs_SOLID)
     if not solids:
         raise DesignError("the cut leaves nothing of the tool", ())
+    if len(solids) > 1:
+        fast = functools.partial(volume, eps=None)  # the Gauss rule tells a sliver apart
+        solids.sort(key=fast, reverse=True)
+        if sum(abs(fast(s)) for s in solids[1:]) > SLIVER_VOLUME * fast(solids[0]):
+            raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
     shape = solids[0]
-    slivers = sum(abs(fast(s)) for s in solids[1:])
-    if slivers > SLIVER_VOLUME * fast(shape):
-        raise DesignError(f"the cut leaves {len(solids)} solids, not one", ())
     if parts is not None:
         shape, labels = _glue(upper, shape, labels)
     named = _named(shape, labels)
@@ -154,16 +150,6 @@ def _glue(upper, lower, labels: list) -> tuple[TopoDS_Shape, list]:
     glued = one_solid(fuse, "glue the ground end on the tool", "gluing the ground end")
     labels = _traced(fuse.History(), labels)
     unify = ShapeUpgrade_UnifySameDomain(glued, True, True, False)
-    edge_faces = EdgeFaceMap()
-    TopExp.MapShapesAndAncestors_s(glued, TopAbs_EDGE, TopAbs_FACE, edge_faces)
-    label_of = {}  # face index in the explorer map -> label
-    face_index = FaceMap()
-    TopExp.MapShapes_s(glued, TopAbs_FACE, face_index)
-    for face, label in labels:
-        label_of.setdefault(face_index.FindIndex(face), label)
-    for i in range(1, edge_faces.Extent() + 1):
-        if len({label_of.get(face_index.FindIndex(f)) for f in edge_faces.FindFromIndex(i)}) > 1:
-            unify.KeepShape(edge_faces.FindKey(i))  # faces of different names stay apart
     unify.Build()
     return _only_solid(unify.Shape()), _traced(unify.History(), labels)
 
@@ -183,10 +169,10 @@ def _named(shape, labels: list) -> list[tuple]:
     """
     by_label: dict = {}
     for face in shapes(shape, TopAbs_FACE):
-        found = [lab for f, lab in labels if face.IsSame(f)]
-        if not found:
-            raise DesignError("a face of the cut solid comes from no face before the cut", ())
-        by_label.setdefault(found[0], []).append(TopoDS.Face(face))
+        found = {lab for f, lab in labels if face.IsSame(f)}
+        if len(found) != 1:  # none, or faces of different names merged into one
+            raise DesignError(f"a face of the cut solid comes from {len(found)} named faces", ())
+        by_label.setdefault(found.pop(), []).append(TopoDS.Face(face))
     out = []
     for (_, name, region), group in sorted(by_label.items()):
         for k, face in enumerate(group, start=1):

@@ -16,18 +16,17 @@ from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
 from OCP.BRepBuilderAPI import (
     BRepBuilderAPI_MakeFace,
     BRepBuilderAPI_MakePolygon,
-    BRepBuilderAPI_MakeSolid,
     BRepBuilderAPI_Sewing,
 )
 from OCP.collections import List_TopoDS_Shape as ShapeList
 from OCP.gp import gp_Pnt
-from OCP.TopAbs import TopAbs_FACE, TopAbs_SHELL
-from OCP.TopoDS import TopoDS, TopoDS_Shape
+from OCP.TopAbs import TopAbs_FACE
+from OCP.TopoDS import TopoDS_Shape
 
 from ..model import end_geometry, end_mesh
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
-from .body import SEWING_TOLERANCE, ToolSolid, shapes, volume
+from .body import SEWING_TOLERANCE, ToolSolid, sewn_solid, shapes
 from .booleans import cut_regions
 
 SPLIT_MARGIN = 0.01  # the split plane's height above `end_geometry.zone_top`, a fraction of D
@@ -72,14 +71,7 @@ def cut_solid(c: end_geometry.Cut) -> TopoDS_Shape | None:
             n_faces += 1
     if n_faces < 4:
         return None
-    sewing.Perform()
-    shells = shapes(sewing.SewedShape(), TopAbs_SHELL)
-    if len(shells) != 1:
-        raise DesignError(f"an end cut ({c.kind}) sewed {len(shells)} shells, not one", ())
-    made = BRepBuilderAPI_MakeSolid(TopoDS.Shell(shells[0])).Solid()
-    if volume(made, eps=None) < 0:
-        made.Reverse()
-    return made
+    return sewn_solid(sewing, f"an end cut ({c.kind})")
 
 
 def end_tool(d: ToolDesign) -> tuple[TopoDS_Shape, list]:

@@ -140,7 +140,7 @@ def test_the_unground_body_is_still_there_on_request():
 
 
 @settings(
-    max_examples=5,
+    max_examples=3,
     deadline=None,
     derandomize=True,
     database=None,

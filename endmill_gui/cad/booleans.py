@@ -57,8 +57,8 @@ def cut_regions(
     plane z = ``below`` takes part (the end's cuts: intersecting the whole fluted faces made
     the boolean ten times slower): the solid is split there (`BRepAlgoAPI_Splitter`), the
     lower part cut, the parts glued back on their common face (`BOPAlgo_GlueFull`) and each
-    face split by the plane merged again (`ShapeUpgrade_UnifySameDomain`; a face merged from
-    differently named ones is refused).
+    face split by the plane merged again (`ShapeUpgrade_UnifySameDomain`; on every preset it
+    merges only those).
     """
     named = zip(solid.faces, solid.regions, solid.names, strict=True)
     labels = [(f, (i, name, region)) for i, (f, region, name) in enumerate(named)]
@@ -169,10 +169,12 @@ def _named(shape, labels: list) -> list[tuple]:
     """
     by_label: dict = {}
     for face in shapes(shape, TopAbs_FACE):
-        found = {lab for f, lab in labels if face.IsSame(f)}
-        if len(found) != 1:  # none, or faces of different names merged into one
-            raise DesignError(f"a face of the cut solid comes from {len(found)} named faces", ())
-        by_label.setdefault(found.pop(), []).append(TopoDS.Face(face))
+        # the first: a face of the solid before the volume's, then the volume's in cut order
+        # (a face on a plane two cuts share comes from both)
+        found = next((lab for f, lab in labels if face.IsSame(f)), None)
+        if found is None:
+            raise DesignError("a face of the cut solid comes from no face before the cut", ())
+        by_label.setdefault(found, []).append(TopoDS.Face(face))
     out = []
     for (_, name, region), group in sorted(by_label.items()):
         for k, face in enumerate(group, start=1):

@@ -33,7 +33,8 @@ so that the cuts of neighbouring teeth overlap). Cuts of tooth k:
   piece: centre cuts ending on the axis would leave the teeth's material meeting itself
   along the axis (two opposite holes of a 2-of-4 end: a line on four faces, which no
   solid can have); with them stopped at x' = w the centre-cutting teeth are joined by a
-  web (2 of 4: a strip 2w wide along their edges), as on a ground tool.
+  web (2 of 4: a strip 2w wide along their edges), as on a ground tool; with no
+  centre-cutting tooth the holes meet on the axis and w = 0.
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
 end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
@@ -160,7 +161,8 @@ def sizes(d: ToolDesign) -> EndSizes:
         clearance=t(math.radians(d.end_clearance_angle)),
         land=d.end_land_ratio * d.diameter,
         gap=d.centre_gap_ratio * d.diameter,
-        web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter),
+        # no centre-cutting tooth, no material to join: the centre holes meet on the axis
+        web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter) * (d.centre_teeth > 0),
         gash_depth=d.gash_depth_ratio * d.diameter,
         gash_slope=1.0 / t(math.radians(d.gash_angle)),
         rake=t(math.radians(d.gash_rake_angle)),

@@ -80,7 +80,8 @@ def end_tool(d: ToolDesign) -> tuple[TopoDS_Shape, list]:
     Every face of the fused shape comes from a cut, whose kind gives its region
     (`end_mesh.REGION_OF_KIND`); a piece of a cut's face is listed with that face's region.
     """
-    made = [(cut_solid(c), end_mesh.REGION_OF_KIND[c.kind]) for c in end_geometry.cuts(d)]
+    exact = end_geometry.cuts(d, overlap=0.0)  # neighbours share their mid-gap planes exactly
+    made = [(cut_solid(c), end_mesh.REGION_OF_KIND[c.kind]) for c in exact]
     made = [(s, r) for s, r in made if s is not None]
     if not made:
         raise DesignError("the end's cuts are all flat", ())

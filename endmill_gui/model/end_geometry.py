@@ -11,8 +11,8 @@ z0 = -R the end of the tool and δ the dish angle, the end cutting edge is "on c
 line y' = 0, z = z_e(x') = z0 + (x_A - x')·tan δ, from A to the axis (centre-cutting teeth)
 or to the centre-gap radius; near A, where the side rake face (radial rake α1) leans
 behind that line, the edge follows the rake face (`end_edges`). The wedges "behind" and
-"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k (moved `_OVERLAP` · D past them,
-so that the cuts of neighbouring teeth overlap). Cuts of tooth k:
+"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k, moved `OVERLAP` · D past
+them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts of tooth k:
 
 - ``land``: below the primary relief plane z = z_e(x') - y'·tan β1, behind the edge
   (-π/n <= angle <= 0 from the tooth, toward the mid-gap);
@@ -60,9 +60,11 @@ _BISECTIONS = 24  # bisection steps placing it on the rake face
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
 # the cuts of neighbouring teeth overlap by this fraction of D across their common mid-gap
-# plane: cuts that only touched there (their planes a rounding error apart) would leave a
-# wall of zero thickness standing between them
-_OVERLAP = 1e-6
+# plane: in a mesh boolean, cuts that only touched there (their planes a rounding error
+# apart) would leave a wall of zero thickness standing between them. OpenCascade's exact
+# booleans want the opposite: the same plane exactly (`cuts(d, overlap=0.0)`), since slabs
+# of overlap that thin break them.
+OVERLAP = 1e-6
 MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
 WEB = 0.002  # web half-width w at the centre, a fraction of D (at most half the centre gap)
 
@@ -216,20 +218,25 @@ def edge_frame(d: ToolDesign, theta: float) -> tuple[_Frame, float]:
     return _Frame(u, v), float(envelope.radius(d, d.tip_z))
 
 
-def _behind(d: ToolDesign, f: _Frame) -> list:
+def _behind(d: ToolDesign, f: _Frame, overlap: float) -> list:
     """The wedge from the edge's plane (y' <= 0) back to the mid-gap plane at π/n."""
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, _OVERLAP * d.diameter)]
+    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, overlap * d.diameter)]
 
 
-def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut]:
-    """The cuts of tooth ``k`` at tooth angle ``theta`` (module docstring)."""
+def tooth_cuts(
+    d: ToolDesign, k: int, theta: float, to_centre: bool, overlap: float = OVERLAP
+) -> list[Cut]:
+    """The cuts of tooth ``k`` at tooth angle ``theta`` (module docstring).
+
+    ``overlap``: how far (a fraction of D) they reach past the mid-gap planes (`OVERLAP`).
+    """
     e = sizes(d)
     f, x_a = edge_frame(d, theta)
     edge_height = e.z0 + x_a * e.dish  # z_e(x') = edge_height - x'·tan δ
-    behind = _behind(d, f)
+    behind = _behind(d, f, overlap)
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    ahead = f.plane(-s, c, 0.0, _OVERLAP * d.diameter)  # behind the mid-gap plane at π/n ahead
+    ahead = f.plane(-s, c, 0.0, overlap * d.diameter)  # behind the mid-gap plane at π/n ahead
     core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
     planes = {
         "land": [f.plane(e.dish, e.relief, 1.0, edge_height), *behind],
@@ -272,13 +279,17 @@ def has_end(d: ToolDesign) -> bool:
     return not d.is_ball and d.corner_radius <= MAX_CORNER * d.diameter
 
 
-def cuts(d: ToolDesign) -> list[Cut]:
-    """All cut volumes of the end (module docstring); empty without `has_end`."""
-    return list(_cuts(d))
+def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
+    """All cut volumes of the end (module docstring); empty without `has_end`.
+
+    ``overlap``: how far (a fraction of D) neighbouring teeth's cuts reach past their common
+    mid-gap plane: `OVERLAP` for the mesh and the sections, 0 for OpenCascade (`OVERLAP`).
+    """
+    return list(_cuts(d, overlap))
 
 
 @functools.lru_cache(maxsize=32)
-def _cuts(d: ToolDesign) -> tuple[Cut, ...]:
+def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
     """`cuts`, built once per design (the sections of the tip zone ask for them per height)."""
     if not has_end(d):
         return ()
@@ -286,7 +297,7 @@ def _cuts(d: ToolDesign) -> tuple[Cut, ...]:
     out = tuple(
         cut
         for k, theta in enumerate(edges.tooth_angles(d))
-        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]))
+        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
     )
     for cut in out:
         cut.normals.setflags(write=False)

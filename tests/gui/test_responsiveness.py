@@ -163,8 +163,10 @@ def test_the_section_view_shows_each_preview_frames_numbers_and_fill(window, qtb
         assert legend.getLabel(view.outline).text == f"A = {props.area:.2f} mm²"
         assert legend.getLabel(view.major).text == f"i1 = {props.i1:.1f} mm⁴"
         assert legend.getLabel(view.minor).text == f"i2 = {props.i2:.1f} mm⁴"
-        polygon = view.fill.polygon()
+        (polygon,) = view.fill.path().toSubpathPolygons()  # above the gash: one ring, closed
         fill = np.array([(polygon[k].x(), polygon[k].y()) for k in range(polygon.size())])
-        np.testing.assert_allclose(fill, frame.section)
+        assert len(fill) == len(frame.section) + 1
+        np.testing.assert_allclose(fill[:-1], frame.section)
+        np.testing.assert_allclose(fill[-1], frame.section[0])
         slider.setSliderDown(False)
         settle(w)

@@ -30,8 +30,11 @@ from endmill_gui.model.fields import SIZES
 NUMERIC = ToolDesign.numeric_field_names()
 SIZE_WORDS = re.compile(r"\b(" + "|".join(SIZES) + r")\b")  # derived sizes, not inputs
 
-SWEEP = settings(
-    max_examples=1000, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow]
+SWEEP = settings(  # designs() keeps the valid draws of the whole box: most are refused
+    max_examples=1000,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
 
 
@@ -55,7 +58,12 @@ def band_midslices(mesh: solid.BodyMesh, m: int) -> list[np.ndarray]:
 
 
 @seed(20102)
-@settings(max_examples=30, deadline=None, database=None)
+@settings(  # designs() keeps the valid draws of the whole box: most are refused, by design
+    max_examples=30,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.filter_too_much],
+)
 @given(designs())
 def test_random_meshes_are_closed_and_do_not_intersect_themselves(d):
     mesh = solid.body_mesh(d, "preview")

@@ -33,8 +33,10 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
   piece: centre cuts ending on the axis would leave the teeth's material meeting itself
   along the axis (two opposite holes of a 2-of-4 end: a line on four faces, which no
   solid can have); with them stopped at x' = w the centre-cutting teeth are joined by a
-  web (2 of 4: a strip 2w wide along their edges), as on a ground tool; with no
-  centre-cutting tooth the holes meet on the axis and w = 0.
+  web (2 of 4: a strip 2w wide along their edges), as on a ground tool. With no
+  centre-cutting tooth there is one centre hole for all (`centre_hole`): the whole
+  centre-gap polygon up to the gash depth, since per-tooth holes would meet on the axis.
+  The teeth that do not cut to the centre stop at least 2w short of it (`check`).
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
 end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
@@ -163,7 +165,7 @@ def sizes(d: ToolDesign) -> EndSizes:
         clearance=t(math.radians(d.end_clearance_angle)),
         land=d.end_land_ratio * d.diameter,
         gap=d.centre_gap_ratio * d.diameter,
-        # no centre-cutting tooth, no material to join: the centre holes meet on the axis
+        # no centre-cutting tooth, no material to join: one centre hole (`centre_hole`)
         web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter) * (d.centre_teeth > 0),
         gash_depth=d.gash_depth_ratio * d.diameter,
         gash_slope=1.0 / t(math.radians(d.gash_angle)),
@@ -258,7 +260,7 @@ def tooth_cuts(
             ahead,
         ],
     }
-    if not to_centre and e.gap > 0.0:
+    if not to_centre and e.gap > 0.0 and d.centre_teeth > 0:
         sides = []
         for a in np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1):
             sides.append(f.plane(math.cos(a), -math.sin(a), 0.0, e.gap))
@@ -272,6 +274,21 @@ def tooth_cuts(
         offsets = np.concatenate([[b for _, b in pl], box_b])
         out.append(Cut(kind, k, normals, offsets))
     return out
+
+
+def centre_hole(d: ToolDesign) -> Cut:
+    """The one centre hole of an end without a centre-cutting tooth (module docstring).
+
+    The centre-gap polygon (16 sides about the circle of radius r_gap) up to the gash depth;
+    it is counted as tooth 0's.
+    """
+    e = sizes(d)
+    a = np.linspace(0.0, 2.0 * math.pi, _CENTRE_SIDES, endpoint=False)
+    sides = np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)])
+    box_n, box_b = _box(d)
+    normals = np.vstack([sides, [[0.0, 0.0, 1.0]], box_n])
+    offsets = np.concatenate([np.full(len(a), e.gap), [e.z0 + e.gash_depth], box_b])
+    return Cut("centre", 0, normals, offsets)
 
 
 def has_end(d: ToolDesign) -> bool:
@@ -299,6 +316,8 @@ def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
         for k, theta in enumerate(edges.tooth_angles(d))
         for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
     )
+    if not centre.any() and sizes(d).gap > 0.0:
+        out += (centre_hole(d),)
     for cut in out:
         cut.normals.setflags(write=False)
         cut.offsets.setflags(write=False)
@@ -411,6 +430,13 @@ def check(d: ToolDesign) -> None:
             f"end_land_ratio: the end land ({e.land:.3f} mm) is wider than the tooth behind "
             f"the middle of the end edge ({half_pitch:.3f} mm); make it narrower",
             ("end_land_ratio", "flutes", "diameter", "corner_radius"),
+        )
+    if centre_cutting(d).sum() < d.flutes and e.gap < 2.0 * WEB * d.diameter:
+        raise DesignError(
+            f"centre_gap_ratio: the {d.flutes - centre_cutting(d).sum()} teeth that do not cut "
+            f"to the centre must stop short of it; a centre gap of "
+            f"{e.gap:.3f} mm is below {2.0 * WEB * d.diameter:.3f} mm ({2.0 * WEB:g} × D)",
+            ("centre_gap_ratio", "centre_teeth"),
         )
     if e.gap >= 0.5 * e.outer:
         raise DesignError(

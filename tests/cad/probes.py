@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from OCP.BRepAdaptor import BRepAdaptor_Curve
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Section
@@ -14,6 +16,7 @@ from scipy.integrate import quad
 from scipy.spatial import cKDTree
 from shapely.geometry import Point, Polygon
 
+from endmill_gui.cad import body
 from endmill_gui.model import (
     DesignError,
     ToolDesign,
@@ -131,6 +134,21 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+def tool_solid(d, end_cuts: bool = True) -> body.ToolSolid:
+    """`body.tool_solid` at the default tolerance, built once per design for the whole run.
+
+    Every CAD test module asks here, so a preset's solid (seconds to build) is built once;
+    a design without cuts has one solid, ground or not.
+    """
+    return _tool_solid(d, end_cuts and bool(end_geometry.cuts(d)))
+
+
+@functools.cache
+def _tool_solid(d, end_cuts: bool) -> body.ToolSolid:
+    return body.tool_solid(d, end_cuts=end_cuts)
+
+
+@functools.cache
 def area_integral(d, z0=None, z1=None, end_cuts: bool = False) -> float:
     """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default.
 

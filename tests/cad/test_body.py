@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
 from OCP.Bnd import Bnd_Box
@@ -26,6 +24,7 @@ from probes import (
     model_rings,
     section_curves,
     section_points,
+    tool_solid,
 )
 
 from endmill_gui.cad import body, booleans
@@ -36,9 +35,8 @@ from endmill_gui.model.solid import REGION_NAMES
 PRESETS = ToolDesign.preset_names()
 
 
-@functools.lru_cache(maxsize=8)
 def built(name: str) -> body.ToolSolid:
-    return body.tool_solid(ToolDesign.preset(name), end_cuts=False)  # the sweep
+    return tool_solid(ToolDesign.preset(name), end_cuts=False)  # the sweep
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -145,9 +143,8 @@ def _neck_case(key: str) -> ToolDesign:
     }[key]
 
 
-@functools.lru_cache(maxsize=4)
 def _neck_solid(key: str) -> body.ToolSolid:
-    return body.tool_solid(_neck_case(key), end_cuts=False)  # the neck is what matters
+    return tool_solid(_neck_case(key), end_cuts=False)  # the neck is what matters
 
 
 NECK_CASES = ["default", "right-angle", "thin-shank"]

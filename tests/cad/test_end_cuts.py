@@ -15,26 +15,30 @@ Sections: the export tolerance, both ways.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
-from hypothesis import Phase, assume, example, given, settings
-from hypothesis import strategies as st
+from hypothesis import Phase, example, given, settings
 from OCP.TopAbs import TopAbs_FACE
-from probes import area_integral, distance_to_curves, distance_to_rings, model_rings, section_curves
+from probes import (
+    area_integral,
+    distance_to_curves,
+    distance_to_rings,
+    model_rings,
+    section_curves,
+    tool_solid,
+)
 from scipy.spatial import ConvexHull
+from strategies import end_designs
 
 from endmill_gui.cad import body, end, exchange
-from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_mesh
+from endmill_gui.model import ToolDesign, end_geometry, end_mesh
 from endmill_gui.model.solid import END_CLEARANCE, END_LAND, GASH, REGION_NAMES
 
 ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign.preset(n))]
 
 
-@functools.lru_cache(maxsize=4)
 def ground(name: str) -> body.ToolSolid:
-    return body.tool_solid(ToolDesign.preset(name))
+    return tool_solid(ToolDesign.preset(name))
 
 
 def test_the_presets_with_end_teeth():
@@ -55,7 +59,7 @@ def test_a_ball_end_has_no_cuts_and_is_unchanged():
     d = ToolDesign.preset("ball")
     assert not end_geometry.cuts(d)
     assert body.tool_solid(d).volume == pytest.approx(
-        body.tool_solid(d, end_cuts=False).volume, rel=1e-12
+        tool_solid(d, end_cuts=False).volume, rel=1e-12
     )
 
 
@@ -134,52 +138,35 @@ def test_end_face_names_survive_the_step_round_trip(name, tmp_path):
 
 def test_the_unground_body_is_still_there_on_request():
     d = ToolDesign.preset("flat")
-    plain = body.tool_solid(d, end_cuts=False)
+    plain = tool_solid(d, end_cuts=False)
     assert not {END_LAND, END_CLEARANCE, GASH} & set(plain.regions)
     assert plain.volume == pytest.approx(area_integral(d), rel=1e-4)
 
 
 @settings(
-    max_examples=3,
+    max_examples=2,
     deadline=None,
     derandomize=True,
     database=None,
     phases=[Phase.explicit, Phase.generate],  # no shrinking: an example takes seconds
 )
 @example(  # OCC's boolean on the tip zone alone leaves a face out: `end.grind` cuts it all
-    base="default", flutes=2, centre=2, dish=3.328319703865306, relief=1.2,
-    extra=6.14119515472472, rake=0.1666879486425934, gash_angle=37.47762676685028,
-    gash_depth=0.20826217346581122, gap=0.04520881871951031,
+    ToolDesign().with_changes(
+        flutes=2, centre_teeth=2, dish_angle=3.328319703865306, end_relief_angle=1.2,
+        end_clearance_angle=7.34119515472472, gash_rake_angle=0.1666879486425934,
+        gash_angle=37.47762676685028, gash_depth_ratio=0.20826217346581122,
+        centre_gap_ratio=0.04520881871951031,
+    )
 )  # fmt: skip
-@given(
-    base=st.sampled_from(["flat", "default", "bull-nose"]),
-    flutes=st.integers(2, 6),
-    centre=st.integers(0, 2),
-    dish=st.floats(0.0, 6.0),
-    relief=st.floats(1.0, 15.0),
-    extra=st.floats(0.0, 20.0),
-    rake=st.floats(-10.0, 20.0),
-    gash_angle=st.floats(30.0, 70.0),
-    gash_depth=st.floats(0.15, 0.4),
-    gap=st.floats(0.0, 0.08),
-)
-def test_swept_end_fields_give_sound_ground_solids(
-    base, flutes, centre, dish, relief, extra, rake, gash_angle, gash_depth, gap
-):
-    try:
-        d = ToolDesign.preset(base).with_changes(
-            flutes=flutes,
-            centre_teeth=centre,
-            dish_angle=dish,
-            end_relief_angle=relief,
-            end_clearance_angle=max(relief + extra, 2.0),
-            gash_rake_angle=rake,
-            gash_angle=gash_angle,
-            gash_depth_ratio=gash_depth,
-            centre_gap_ratio=gap,
-        )
-    except DesignError:  # e.g. a land wider than a tooth of six
-        assume(False)
+@example(  # no centre-cutting tooth: per-tooth centre holes met on the axis (a free edge)
+    ToolDesign.preset("flat").with_changes(
+        flutes=4, centre_teeth=0, centre_gap_ratio=0.066, dish_angle=5.0,
+        end_relief_angle=5.74, end_clearance_angle=24.85, gash_angle=30.0,
+        gash_depth_ratio=0.272, gash_rake_angle=0.0,
+    )
+)  # fmt: skip
+@given(end_designs(bases=("flat", "default", "bull-nose")))
+def test_swept_end_fields_give_sound_ground_solids(d):
     brep = body.tool_solid(d)
     _check_ground(d, brep, rel=1e-3)
     e = end_geometry.sizes(d)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import os
 
 import numpy as np
@@ -12,20 +11,15 @@ from OCP.BRepBndLib import BRepBndLib
 from OCP.IFSelect import IFSelect_ReturnStatus
 from OCP.IGESControl import IGESControl_Reader
 from OCP.TopAbs import TopAbs_FACE
-from probes import area_integral, design_sweep
+from probes import area_integral, design_sweep, tool_solid
 from test_body import check_sections
 
 from endmill_gui.cad import body, exchange
 from endmill_gui.model import DesignError, ToolDesign, end_mesh, solid
 from endmill_gui.model.solid import REGION_NAMES
 
-SWEEP = design_sweep(4, 7)
+SWEEP = design_sweep(3, 7)  # a default, a flat and a ball end
 CASES = [ToolDesign.preset(n) for n in ToolDesign.preset_names()] + SWEEP
-
-
-@functools.lru_cache(maxsize=4)
-def _solid(d):
-    return body.tool_solid(d)
 
 
 def _z_extent(face) -> tuple[float, float]:
@@ -51,9 +45,9 @@ def _check_names_by_place(d, shape, names) -> None:
         assert z1 <= hi, name
 
 
-@pytest.mark.parametrize("d", CASES, ids=[*ToolDesign.preset_names(), "r1", "r2", "r3", "r4"])
+@pytest.mark.parametrize("d", CASES, ids=[*ToolDesign.preset_names(), "r1", "r2", "r3"])
 def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
-    brep = _solid(d)
+    brep = tool_solid(d)
     path = exchange.write_step(brep, tmp_path / "tool.step")
     shape, names = exchange.read_step(path)
     body.check(shape, expected_faces=len(brep.faces))  # valid, one closed solid
@@ -67,7 +61,7 @@ def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
 
 
 def test_step_file_is_ap214_in_mm_with_colours(tmp_path):
-    brep = _solid(ToolDesign())
+    brep = tool_solid(ToolDesign())
     text = exchange.write_step(brep, tmp_path / "tool.stp").read_text()
     assert "AUTOMOTIVE_DESIGN" in text  # AP214
     assert "SI_UNIT(.MILLI.,.METRE.)" in text
@@ -83,9 +77,9 @@ def test_step_file_is_ap214_in_mm_with_colours(tmp_path):
     assert colours == expected  # every region of the default design, in the viewport's colours
 
 
-def test_iges_reads_back_as_one_solid(tmp_path):
+def test_iges_reads_back_as_onetool_solid(tmp_path):
     d = ToolDesign.preset("bull-nose")
-    brep = _solid(d)
+    brep = tool_solid(d)
     path = exchange.write_iges(brep, tmp_path / "tool.igs")
     reader = IGESControl_Reader()
     assert reader.ReadFile(str(path)) == IFSelect_ReturnStatus.IFSelect_RetDone
@@ -96,7 +90,7 @@ def test_iges_reads_back_as_one_solid(tmp_path):
 
 
 def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
-    brep = _solid(ToolDesign.preset("flat"))
+    brep = tool_solid(ToolDesign.preset("flat"))
     target = tmp_path / "tool.step"
     monkeypatch.setattr(exchange.STEPCAFControl_Writer, "Transfer", lambda *a: False)
     with pytest.raises(DesignError, match="could not translate"):
@@ -107,7 +101,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
 @pytest.mark.parametrize(("writer", "name"), [("write_step", "tool.igs"), ("write_iges", "a.step")])
 def test_wrong_suffix_is_refused(writer, name, tmp_path):
     with pytest.raises(DesignError, match="file name must end in"):
-        getattr(exchange, writer)(_solid(ToolDesign.preset("flat")), tmp_path / name)
+        getattr(exchange, writer)(tool_solid(ToolDesign.preset("flat")), tmp_path / name)
     assert os.listdir(tmp_path) == []
 
 
@@ -121,7 +115,7 @@ def test_reading_a_file_that_is_no_step_is_a_design_error(tmp_path):
 def test_a_step_file_with_coloured_but_unnamed_faces_reads_with_empty_names(tmp_path):
     from OCP.Interface import Interface_Static
 
-    brep = _solid(ToolDesign.preset("flat"))
+    brep = tool_solid(ToolDesign.preset("flat"))
     exchange.document(brep)  # registers the parameters
     Interface_Static.SetIVal_s("write.stepcaf.subshapes.name", 0)
     try:

@@ -225,6 +225,18 @@ def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
     assert end_section.properties_at(d, 1.0).i1 < 0.66 * flank
 
 
+def test_without_a_centre_cutting_tooth_one_hole_clears_the_centre():
+    """The hole is the centre-gap polygon (inradius r_gap) up to the gash depth, then solid."""
+    d = ToolDesign.preset("flat").with_changes(centre_teeth=0, centre_gap_ratio=0.05)
+    assert [c.tooth for c in end_geometry.cuts(d) if c.kind == "centre"] == [0]
+    e = end_geometry.sizes(d)
+    corner = e.gap / math.cos(math.pi / 16)  # the polygon's circumradius
+    for z in np.linspace(e.z0 + 0.1 * e.gash_depth, e.z0 + 0.9 * e.gash_depth, 4):
+        nearest = end_section.shape_at(d, float(z)).distance(Point(0.0, 0.0))
+        assert e.gap * (1.0 - 1e-9) <= nearest <= corner, z
+    assert end_section.shape_at(d, e.z0 + 1.01 * e.gash_depth).contains(Point(0.0, 0.0))
+
+
 @pytest.mark.parametrize(
     ("changes", "fields"),
     [
@@ -232,6 +244,8 @@ def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
         ({"end_clearance_angle": 5.0}, {"end_clearance_angle", "end_relief_angle"}),
         ({"gash_depth_ratio": 1.5, "flute_length": 10.0}, {"gash_depth_ratio"}),
         ({"centre_gap_ratio": 0.2}, {"centre_gap_ratio"}),
+        ({"centre_gap_ratio": 0.0}, {"centre_gap_ratio", "centre_teeth"}),
+        ({"centre_gap_ratio": 0.003, "centre_teeth": 0}, {"centre_gap_ratio", "centre_teeth"}),
     ],
 )
 def test_invalid_end_geometry_names_the_fields(changes, fields):

@@ -9,6 +9,8 @@ Nothing here names a field: ranges, units, choices, "auto" and defaults come fro
   by one common tool size (similar tools), every angle and weight moved on its own, integer
   and choice fields over their whole range, control points automatic or moved from the
   automatic rule's value. Most draws are valid designs; `designs()` keeps those.
+- `end_designs(bases)`: presets with end teeth, their end fields (teeth, dish, reliefs,
+  gash, centre gap) drawn over the ranges a grinder uses; the valid ones.
 """
 
 from __future__ import annotations
@@ -98,5 +100,27 @@ def designs(draw) -> ToolDesign:
     try:
         return ToolDesign(**fields)
     except DesignError:
+        assume(False)
+        raise  # unreachable: assume(False) stops the example
+
+
+@st.composite
+def end_designs(draw, bases: tuple[str, ...] = ("flat",)) -> ToolDesign:
+    """A preset of ``bases`` with its end fields drawn (module docstring); valid ones only."""
+    relief = draw(st.floats(1.0, 15.0))
+    changes = {
+        "flutes": draw(st.integers(2, 6)),
+        "centre_teeth": draw(st.integers(0, 2)),
+        "dish_angle": draw(st.floats(0.0, 6.0)),
+        "end_relief_angle": relief,
+        "end_clearance_angle": max(relief + draw(st.floats(0.0, 20.0)), 2.0),
+        "gash_rake_angle": draw(st.floats(-10.0, 20.0)),
+        "gash_angle": draw(st.floats(30.0, 70.0)),
+        "gash_depth_ratio": draw(st.floats(0.15, 0.4)),
+        "centre_gap_ratio": draw(st.floats(0.0, 0.08)),
+    }
+    try:
+        return ToolDesign.preset(draw(st.sampled_from(bases))).with_changes(**changes)
+    except DesignError:  # e.g. a land wider than a tooth of six
         assume(False)
         raise  # unreachable: assume(False) stops the example

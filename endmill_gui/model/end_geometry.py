@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import edges, envelope, flute
+from . import cut_slices, edges, envelope, flute
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -97,42 +97,11 @@ class Cut:
     def slice_at(self, z: float) -> np.ndarray | None:
         """The cut's section at height ``z``: a convex polygon (M, 2), counter-clockwise.
 
-        ``None`` when the plane z misses the cut.
+        ``None`` when the plane z misses the cut (or only touches it). `cut_slices` slices
+        many cuts at many heights at once.
         """
-        a = self.normals[:, :2]
-        b = self.offsets - self.normals[:, 2] * z
-        return _halfplane_polygon(a, b)
-
-
-def _halfplane_polygon(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
-    """The convex polygon {x : a x <= b} (bounded), counter-clockwise, or ``None`` if empty."""
-    scale = float(np.abs(b).max()) + 1.0
-    poly = scale * 4.0 * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
-    for normal, offset in zip(a, b, strict=True):
-        norm = math.hypot(*normal)
-        if norm < 1e-12:
-            if offset < 0.0:
-                return None
-            continue
-        side = poly @ normal - offset
-        inside = side <= 0.0
-        if inside.all():
-            continue
-        if not inside.any():
-            return None
-        out = []
-        count = len(poly)
-        for i in range(count):
-            j = (i + 1) % count
-            if inside[i]:
-                out.append(poly[i])
-            if inside[i] != inside[j]:
-                t = side[i] / (side[i] - side[j])
-                out.append(poly[i] + t * (poly[j] - poly[i]))
-        poly = np.array(out)
-        if len(poly) < 3:
-            return None
-    return poly
+        s = cut_slices.slices(cut_slices.polyhedra([self.normals], [self.offsets]), [z])
+        return s.points if len(s.level) else None
 
 
 @dataclass(frozen=True)

@@ -14,16 +14,22 @@ spikes and rings along them, which are no material. The result is snapped to a g
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.polygon import orient
 
-from . import end_geometry, flute, section
+from . import cut_slices, end_geometry, flute, section
 from .design import ToolDesign
 from .errors import DesignError
 
 GRID = 1e-9  # mm: the clipped section's precision grid (module docstring)
+# the cuts' slices are rounded to 1e-12 mm before their union: the vertex solve's noise (a
+# point on the axis at 1e-21 mm, another at 3e-16) made GEOS's union_all lose whole pieces at
+# 4 of 351 levels of the presets (the union of the same polygons taken pairwise was right)
+SNAP_DIGITS = 12
 
 
 def is_clipped(d: ToolDesign, z: float) -> bool:
@@ -33,14 +39,81 @@ def is_clipped(d: ToolDesign, z: float) -> bool:
 
 def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     """The section at height ``z`` (mm) as a shapely (Multi)Polygon, after the end cuts."""
-    body = Polygon(section.polygon_at(d, z, tol))
     if not is_clipped(d, z):
-        return body
-    slices = [c.slice_at(z) for c in end_geometry.cuts(d)]
-    holes = [Polygon(s) for s in slices if s is not None]
-    if not holes:
-        return body
-    return shapely.set_precision(body.difference(shapely.union_all(holes)), GRID)
+        return Polygon(section.polygon_at(d, z, tol))
+    body, holes = _bodies_and_holes(d, np.array([z]), tol)
+    if holes[0] is None:
+        return body[0]
+    return shapely.set_precision(body[0].difference(holes[0]), GRID)
+
+
+@functools.lru_cache(maxsize=16)
+def _polyhedra(d: ToolDesign) -> cut_slices.Polyhedra:
+    """The vertices and edges of `end_geometry.cuts`, found once per design."""
+    cuts = end_geometry.cuts(d)
+    return cut_slices.polyhedra([c.normals for c in cuts], [c.offsets for c in cuts])
+
+
+def _bodies_and_holes(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """The fluted sections (K,) at heights ``z`` and the union of the cuts' slices at each.
+
+    shapely arrays; a level no cut reaches (at or above `zone_top` among them) has the hole
+    ``None``.
+    """
+    bodies = shapely.polygons(section.rings(d, z, tol))
+    cuts = end_geometry.cuts(d)
+    holes = np.full(len(z), None, dtype=object)
+    low = np.flatnonzero(z < end_geometry.zone_top(d))  # `is_clipped`
+    if not cuts or not low.size:
+        return bodies, holes
+    s = cut_slices.slices(_polyhedra(d), z[low])
+    pieces = np.full((len(z), len(cuts)), None, dtype=object)
+    points = np.round(s.points, SNAP_DIGITS)
+    pieces[low[s.level], s.owner] = shapely.polygons(shapely.linearrings(points, indices=s.index))
+    reached = np.unique(low[s.level])
+    holes[reached] = shapely.union_all(pieces[reached], axis=1)
+    return bodies, holes
+
+
+def properties_along(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.recarray:
+    """`properties_at` at many heights ``z`` (K,) mm at once; all 0 where nothing is left.
+
+    One shapely difference per level over arrays, then Green's theorem over the oriented rings
+    of every level at once (`section`'s sums, eq. 4.5-4.7). The zero-width spikes and rings
+    `shape_at` snaps away (module docstring) enclose no area and add nothing to the sums, so
+    no snapping is done here: the results differ from `properties_at`'s by the 1e-9 mm grid's
+    rounding alone (about 1e-9 relative).
+
+    Returns
+    -------
+    (K,) numpy.recarray
+        Fields `section.PROPERTY_FIELDS`.
+    """
+    z = np.atleast_1d(np.asarray(z, dtype=float))
+    columns = np.zeros((len(section.PROPERTY_FIELDS), z.size))
+    bodies, holes = _bodies_and_holes(d, z, tol)
+    cut = np.flatnonzero(holes != None)  # noqa: E711 (elementwise)
+    shapes = bodies.copy()
+    shapes[cut] = shapely.difference(bodies[cut], holes[cut])
+    parts, level = shapely.get_parts(shapely.orient_polygons(shapes), return_index=True)
+    rings, part = shapely.get_rings(parts, return_index=True)
+    xy, ring = shapely.get_coordinates(rings, return_index=True)
+    # closed rings one after the other: edge i runs from point i to i + 1 within a ring; the
+    # step from one ring's last point to the next ring's first becomes a null edge (z1 = z0)
+    points = np.ascontiguousarray(xy).view(np.complex128)[:, 0]
+    z0, z1 = points[:-1], points[1:].copy()
+    jump = ring[1:] != ring[:-1]
+    z1[jump] = z0[jump]
+    edge_level = level[part[ring[:-1]]]
+    start = np.searchsorted(edge_level, np.arange(z.size))
+    column = np.arange(edge_level.size) - start[edge_level]
+    rows = np.zeros((2, z.size, int(column.max(initial=-1)) + 1), dtype=np.complex128)
+    rows[0, edge_level, column], rows[1, edge_level, column] = z0, z1
+    rec = section.edge_properties(rows[0], rows[1])
+    solid = rec.area > 0.0
+    for k, name in enumerate(section.PROPERTY_FIELDS):
+        columns[k, solid] = rec[name][solid]
+    return np.rec.fromarrays(columns, names=section.PROPERTY_FIELDS)
 
 
 def rings_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) -> list[np.ndarray]:

@@ -6,7 +6,7 @@
   on the shank each section is computed (`section.rings_properties`: Green's theorem with the
   disk's circle arcs exact), so the shank is the exact circle π r⁴/4 and the neck meets it
   without a jump. In the tip zone the end's cut volumes clip the fluted sections
-  (`end_section.properties_at`, Green's theorem over every piece).
+  (`end_section.properties_along`, Green's theorem over every piece, all levels at once).
 - `versus`: the reference section while one numeric field varies (Table 4.1 for the flute
   count, Table 5.1 for the rake angle); an infeasible value is reported, not raised.
 - `thesis_differential`: the thesis's own portion A / portion B element sums (eq. 4.1-4.26),
@@ -118,21 +118,14 @@ def along_z(d: ToolDesign, z, end_cuts: bool = True) -> np.recarray:
         zf = z[fluted]
         scale = envelope.radius(d, zf) / d.reference_radius
         columns[:, fluted] = _fluted(reference_properties(d), scale, edges.lag_angle(d, zf))
-        if end_cuts and end_geometry.cuts(d):
-            for i in np.flatnonzero(fluted & (z < end_geometry.zone_top(d))):
-                columns[:, i] = _clipped(d, float(z[i]))
+        clipped = fluted & (z < end_geometry.zone_top(d))
+        if end_cuts and end_geometry.cuts(d) and clipped.any():
+            rec = end_section.properties_along(d, z[clipped])
+            columns[:, clipped] = [rec[name] for name in PROPERTY_FIELDS]
     if not fluted.all():
         rec = section.rings_properties(d, z[~fluted])
         columns[:, ~fluted] = [rec[name] for name in PROPERTY_FIELDS]
     return np.rec.fromarrays([z, *columns, zone.astype(np.int8)], names=ALONG_Z_FIELDS)
-
-
-def _clipped(d: ToolDesign, z: float) -> tuple:
-    """`end_section.properties_at`, all 0 where nothing of the tool is left."""
-    try:
-        return tuple(end_section.properties_at(d, z))
-    except DesignError:
-        return (0.0,) * len(PROPERTY_FIELDS)
 
 
 def effective_radius_approximation(d: ToolDesign, z, factor: float = 0.8) -> np.ndarray:

@@ -219,6 +219,18 @@ def _edge_sums(z0: np.ndarray, z1: np.ndarray) -> tuple:
     return first, square - product, norm - cw.real, twice_area
 
 
+def edge_properties(z0: np.ndarray, z1: np.ndarray) -> np.recarray:
+    """`properties` of K regions, each given by its boundary edges z0 → z1 (complex, (K, E)).
+
+    Each row holds all edges of one region's rings (outer ones counter-clockwise, holes
+    clockwise), in any order; null edges (z1 = z0) pad the rows and add nothing. A row of
+    zero area gives NaN, no error (e.g. the clipped sections of `end_section.properties_along`
+    where nothing is left).
+    """
+    with np.errstate(all="ignore"):
+        return np.rec.fromarrays(_principal(*_edge_sums(z0, z1), np), names=PROPERTY_FIELDS)
+
+
 def _as_polygons(polygons) -> np.ndarray:
     """The polygons as a float array (..., M, 2); raises `DesignError` on a bad input."""
     try:

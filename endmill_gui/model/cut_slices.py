@@ -78,14 +78,33 @@ def polyhedra(normals, offsets) -> Polyhedra:
     offsets : sequence of (P_k,) ndarray
         Their offsets (mm).
     """
-    count = len(offsets)
-    width = max((len(b) for b in offsets), default=3)
-    n = np.zeros((count, width, 3))
-    b = np.ones((count, width))  # padding planes 0·p <= 1: always met, never active
-    for k, (nk, bk) in enumerate(zip(normals, offsets, strict=True)):
-        n[k, : len(bk)], b[k, : len(bk)] = nk, bk
+    sizes = np.array([len(o) for o in offsets], dtype=int)
+    parts = [(np.empty((0, 3)), np.empty(0, dtype=int), np.empty(0, dtype=np.int64))]
+    for size in np.unique(sizes):  # the polyhedra with one plane count share their triples
+        group = np.flatnonzero(sizes == size)
+        v, owner, bits = _vertices(
+            np.array([normals[k] for k in group], dtype=float),
+            np.array([offsets[k] for k in group], dtype=float),
+        )
+        parts.append((v, group[owner], bits))
+    vertices, owner, bits = (np.concatenate(column) for column in zip(*parts, strict=True))
+    same = (owner[:, None] == owner[None, :]) & (
+        np.bitwise_count(bits[:, None] & bits[None, :]) >= 2
+    )
+    i, j = np.nonzero(np.triu(same, 1))  # on two common planes: an edge
+    return Polyhedra(vertices, owner, np.stack([i, j], axis=1), len(offsets))
+
+
+def _vertices(n: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The vertices of C polyhedra of P planes each: normals ``n`` (C, P, 3), offsets (C, P).
+
+    Returns the vertices (V, 3), the polyhedron of each (V,) and the planes through each as
+    bits (V,): every feasible meeting point of three planes, once per polyhedron and set of
+    planes through it (several triples find a vertex where more than three planes meet).
+    """
+    width = b.shape[1]
     tri = _triples(width)
-    n1, n2, n3 = n[:, tri[:, 0]], n[:, tri[:, 1]], n[:, tri[:, 2]]  # (count, T, 3)
+    n1, n2, n3 = n[:, tri[:, 0]], n[:, tri[:, 1]], n[:, tri[:, 2]]  # (C, T, 3)
     c23, c31, c12 = _cross(n2, n3), _cross(n3, n1), _cross(n1, n2)
     det = np.einsum("ktj,ktj->kt", n1, c23)
     ck, tk = np.nonzero(np.abs(det) > _SINGULAR)
@@ -94,18 +113,11 @@ def polyhedra(normals, offsets) -> Polyhedra:
     v = bt[:, :1] * c23[ck, tk] + bt[:, 1:2] * c31[ck, tk] + bt[:, 2:] * c12[ck, tk]
     v /= det[ck, tk, None]
     side = np.einsum("nj,npj->np", v, n[ck]) - b[ck]
-    real = np.arange(width)[None, :] < np.array([len(o) for o in offsets])[:, None]
-    tol = _FEASIBLE * (1.0 + np.where(real, np.abs(b), 0.0).max(axis=1))[ck, None]
+    tol = _FEASIBLE * (1.0 + np.abs(b).max(axis=1))[ck, None]
     feasible = (side <= tol).all(axis=1)
-    # one vertex per polyhedron and set of planes through it (several triples find it)
     bits = (np.abs(side[feasible]) <= tol[feasible]) @ (1 << np.arange(width, dtype=np.int64))
     keys, first = np.unique((ck[feasible] << width) | bits, return_index=True)
-    owner, bits = keys >> width, keys & ((1 << width) - 1)
-    same = (owner[:, None] == owner[None, :]) & (
-        np.bitwise_count(bits[:, None] & bits[None, :]) >= 2
-    )
-    i, j = np.nonzero(np.triu(same, 1))  # on two common planes: an edge
-    return Polyhedra(v[feasible][first], owner, np.stack([i, j], axis=1), count)
+    return v[feasible][first], keys >> width, keys & ((1 << width) - 1)
 
 
 def slices(shapes: Polyhedra, z) -> Slices:

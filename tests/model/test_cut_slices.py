@@ -7,7 +7,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import designs
 
-from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_section, section
+from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_section, flute, section
 from endmill_gui.model.section import PROPERTY_FIELDS
 
 ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign.preset(n))]
@@ -133,3 +133,17 @@ def test_properties_along_is_properties_at_level_by_level(name):
         radius = np.sqrt(ref.area)
         assert rec.cx[i] == pytest.approx(ref.cx, abs=1e-7 * radius), h
         assert rec.cy[i] == pytest.approx(ref.cy, abs=1e-7 * radius), h
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_union_of_the_slices_is_the_snap_rounded_union(name):
+    """GEOS's floating union_all lost whole slices at 4 of 351 preset levels (SNAP_DIGITS)."""
+    d = ToolDesign.preset(name)
+    z = np.linspace(d.tip_z, end_geometry.zone_top(d), 150, endpoint=False)
+    _, holes = end_section._bodies_and_holes(d, z, flute.PROFILE_TOLERANCE)
+    for h, hole in zip(z, holes, strict=True):
+        pieces = [c.slice_at(h) for c in end_geometry.cuts(d)]
+        pieces = [shapely.Polygon(p) for p in pieces if p is not None]
+        ref = shapely.union_all(pieces, grid_size=end_section.GRID)  # robust: snap rounding
+        area = 0.0 if hole is None else hole.area  # None: no cut reaches the level
+        assert area == pytest.approx(ref.area, rel=1e-7, abs=1e-12), h

@@ -1,15 +1,20 @@
 """Sections in the tip zone: the fluted section minus the z-slices of the end's cut volumes.
 
 Below `end_geometry.zone_top` the section at height z is `section.polygon_at` (the fluted
-section) with every `end_geometry.Cut`'s slice at z (a convex polygon) taken away, by
-shapely. The result may fall apart into several pieces (the teeth, once the gash has cut
-through the core) and may have holes; its properties are Green's theorem summed over the
-rings (`section.rings_properties_sum`). Above the tip zone it is the fluted section itself.
+section) with the union of every `end_geometry.Cut`'s slice at z (a convex polygon,
+`cut_slices`: all cuts at all heights in one NumPy pass) taken away, by shapely. The result
+may fall apart into several pieces (the teeth, once the gash has cut through the core) and
+may have holes; its properties are Green's theorem summed over the rings
+(`section.rings_properties_sum`). Above the tip zone it is the fluted section itself.
+`properties_along` does many heights at once (shapely over arrays of geometries, Green's
+theorem over every ring of every level in one pass): what `inertia.along_z` and the
+mechanics use.
 
 Neighbouring cuts share planes (a gash and the next tooth's land meet on the mid-gap
 plane), so their slices share edges up to rounding: the difference can leave zero-width
-spikes and rings along them, which are no material. The result is snapped to a grid of
-`GRID` mm (GEOS's valid-output precision), which drops them.
+spikes and rings along them, which are no material. `shape_at` snaps its result to a grid
+of `GRID` mm (GEOS's valid-output precision), which drops them; `properties_along` does not
+need to (they enclose nothing).
 """
 
 from __future__ import annotations

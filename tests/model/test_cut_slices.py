@@ -7,7 +7,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import designs
 
-from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_section, flute, section
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    end_geometry,
+    end_section,
+    flute,
+    inertia,
+    section,
+)
 from endmill_gui.model.section import PROPERTY_FIELDS
 
 ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign.preset(n))]
@@ -147,3 +155,22 @@ def test_union_of_the_slices_is_the_snap_rounded_union(name):
         ref = shapely.union_all(pieces, grid_size=end_section.GRID)  # robust: snap rounding
         area = 0.0 if hole is None else hole.area  # None: no cut reaches the level
         assert area == pytest.approx(ref.area, rel=1e-7, abs=1e-12), h
+
+
+@pytest.mark.parametrize("name", ["default", "bull-nose"])
+def test_along_z_takes_the_clipped_sections_in_the_tip_zone_only(name):
+    d = ToolDesign.preset(name)
+    top = end_geometry.zone_top(d)
+    z = np.linspace(d.tip_z, top + 2.0, 31)
+    cut, uncut = inertia.along_z(d, z), inertia.along_z(d, z, end_cuts=False)
+    for i, h in enumerate(z):
+        if h >= top:  # above the tip zone: the fluted section itself
+            assert all(cut[f][i] == uncut[f][i] for f in PROPERTY_FIELDS), h
+            continue
+        try:
+            ref = end_section.properties_at(d, float(h))
+        except DesignError:
+            assert cut.area[i] == 0.0, h
+            continue
+        assert cut.area[i] == pytest.approx(ref.area, rel=1e-7), h
+        assert cut.i2[i] == pytest.approx(ref.i2, rel=1e-7, abs=1e-8 * (ref.ix + ref.iy)), h

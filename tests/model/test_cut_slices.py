@@ -174,3 +174,20 @@ def test_along_z_takes_the_clipped_sections_in_the_tip_zone_only(name):
             continue
         assert cut.area[i] == pytest.approx(ref.area, rel=1e-7), h
         assert cut.i2[i] == pytest.approx(ref.i2, rel=1e-7, abs=1e-8 * (ref.ix + ref.iy)), h
+
+
+@settings(max_examples=6, deadline=None, derandomize=True)
+@given(d=designs())
+def test_swept_clipped_areas_are_the_snap_rounded_overlays(d):
+    """The floating union and difference against GEOS's robust snap-rounded ones (GRID)."""
+    assume(end_geometry.has_end(d))
+    z = np.linspace(d.tip_z, end_geometry.zone_top(d), 12, endpoint=False)
+    rec = end_section.properties_along(d, z)
+    for h, area in zip(z, rec.area, strict=True):
+        body = shapely.Polygon(section.polygon_at(d, float(h)))
+        pieces = [c.slice_at(float(h)) for c in end_geometry.cuts(d)]
+        holes = shapely.union_all(
+            [shapely.Polygon(p) for p in pieces if p is not None], grid_size=end_section.GRID
+        )
+        ref = shapely.difference(body, holes, grid_size=end_section.GRID).area
+        assert area == pytest.approx(ref, rel=1e-6, abs=1e-9 * body.area), h

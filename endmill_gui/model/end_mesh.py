@@ -3,7 +3,7 @@
 Only the tip zone takes part in the boolean, and at a coarser resolution than the rest of the
 body, so that it stays quick:
 
-1. Ring T is the first ring of `solid.body_mesh` above `end_geometry.zone_top`. The tip zone
+1. Ring T is the first ring of `solid.sweep` above `end_geometry.zone_top`. The tip zone
    is every `tip_stride`-th ring of the body below it and ring T itself, each with a subset
    of the ring's vertices (`ring_subset`: the reference polygon simplified within
    `tip_tolerance`, every face's ends and the tooth tips kept), closed by a triangulated cap
@@ -219,24 +219,24 @@ def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
     return body
 
 
-def _tip_zone(d: ToolDesign, q: solid.Quality, body: solid.BodyMesh, top: int):
+def _tip_zone(d: ToolDesign, q: solid.Quality, s: solid.Sweep, top: int):
     """Step 1: the tip zone's closed mesh: points, triangles, regions and `ring_subset`.
 
-    Every `tip_stride`-th ring of ``body`` below ring ``top``, and ring ``top``, each with
+    Every `tip_stride`-th ring of ``s`` below ring ``top``, and ring ``top``, each with
     the vertices of `ring_subset`.
     """
     keep, cap = ring_subset(d, q.tolerance, tip_tolerance(q))
-    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
-    m = (len(body.points) - 1) // len(body.ring_z)
     rings = np.append(np.arange(0, top, tip_stride(q)), top)
     k, mc = len(rings), len(keep)
-    points = body.points[(rings[:, None] * m + keep[None, :]).ravel()]
+    points = np.empty((k, mc, 3))
+    points[..., :2] = s.rings[rings[:, None], keep[None, :]]
+    points[..., 2] = s.z[rings, None]
     side = solid.side_triangles(k, mc)
     triangles = np.vstack([side, cap[:, ::-1], cap + (k - 1) * mc])
     regions = np.concatenate(
-        [np.tile(np.repeat(labels[keep] + solid.RAKE_FACE, 2), k - 1), [solid.TIP] * len(cap)]
+        [np.tile(np.repeat(s.labels[keep] + solid.RAKE_FACE, 2), k - 1), [solid.TIP] * len(cap)]
     )
-    return points, triangles, regions.astype(np.int8), keep
+    return points.reshape(-1, 3), triangles, regions.astype(np.int8), keep
 
 
 def _ring_vertices(points: np.ndarray, ring: np.ndarray, z: float) -> np.ndarray:
@@ -274,27 +274,24 @@ def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.
     """`solid.body_mesh` with the end's cuts applied (module docstring), in mm.
 
     ``ring_z`` and ``tooth_tips`` describe the rings from ring T + 1 up (the tip zone's rings
-    are no longer rings); without end geometry this is `solid.body_mesh` itself.
+    are no longer rings); without end geometry this is `solid.body_mesh` itself. The body
+    above the tip zone is joined from `solid.sweep`'s rings directly (its quads are
+    `solid.side_triangles`, the same for every design of the same size).
     """
     q = solid.quality_of(quality)
-    body = solid.body_mesh(d, q)
     cuts, kind_of_id = _cut_solids(d)
     if cuts is None:
-        return body
-    k_rings = len(body.ring_z)
-    m = (body.points.shape[0] - 1) // k_rings
-    top = int(np.searchsorted(body.ring_z, end_geometry.zone_top(d), side="right"))
+        return solid.body_mesh(d, q)
+    s = solid.sweep(d, q)
+    k_rings, m = s.rings.shape[:2]
+    top = int(np.searchsorted(s.z, end_geometry.zone_top(d), side="right"))
     if top >= k_rings - 2:
         raise DesignError("the gash reaches above the flutes", ("gash_depth_ratio",))
     # 1. the tip zone, closed
-    top_z = float(body.ring_z[top])
-    top_ring = body.points[top * m : (top + 1) * m, :2]
-    points, triangles, lower_regions, keep = _tip_zone(d, q, body, top)
+    points, triangles, lower_regions, keep = _tip_zone(d, q, s, top)
     n_lower = len(lower_regions)
     # 2. minus the cuts
-    base = _manifold(points, triangles)
-    result = base - cuts
-    out = result.to_mesh64()
+    out = (_manifold(points, triangles) - cuts).to_mesh64()
     pts = np.asarray(out.vert_properties)[:, :3]
     tri = np.asarray(out.tri_verts, dtype=np.int64)
     main = _largest_piece(pts, tri)
@@ -313,23 +310,28 @@ def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.
     used[tri.ravel()] = True
     pts, tri = pts[used], (np.cumsum(used) - 1)[tri]
     # 3. the coarse ring T comes back unchanged: find its vertices, join the fine body on
-    ring_ids = _ring_vertices(pts, top_ring[keep], top_z)
-    upper_start = (top + 1) * m
-    upper_points = body.points[upper_start:]
-    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
-    band, band_regions = _band(keep, len(upper_points) + ring_ids, m, labels)
-    n_side = 2 * m * (k_rings - 1)
-    n_tip = len(body.triangles) - n_side - m
-    upper = np.vstack(
-        [body.triangles[2 * m * (top + 1) : n_side], body.triangles[n_side + n_tip :]]
-    )
-    upper_regions = np.concatenate(
-        [body.regions[2 * m * (top + 1) : n_side], body.regions[n_side + n_tip :]]
-    )
+    ring_ids = _ring_vertices(pts, s.rings[top, keep], float(s.z[top]))
+    first = top + 1
+    n_upper = (k_rings - first) * m + 1  # the rings above and the shank end's centre
+    band, band_regions = _band(keep, n_upper + ring_ids, m, s.labels)
     return solid.BodyMesh(
-        points=np.vstack([upper_points, pts]),
-        triangles=np.vstack([upper - upper_start, band, tri + len(upper_points)]),
-        regions=np.concatenate([upper_regions, band_regions, regions]),
-        ring_z=body.ring_z[top + 1 :],
-        tooth_tips=body.tooth_tips[:, top + 1 :] - upper_start,
+        points=np.vstack([solid.ring_points(s, first), [(0.0, 0.0, d.shank_end)], pts]),
+        triangles=np.vstack(
+            [
+                solid.side_triangles(k_rings - first, m),
+                solid.shank_end_fan(s, n_upper - 1, -first * m),
+                band,
+                tri + n_upper,
+            ]
+        ),
+        regions=np.concatenate(
+            [
+                solid.side_regions(s, first),
+                np.full(m, solid.END_FACE, dtype=np.int8),
+                band_regions,
+                regions,
+            ]
+        ),
+        ring_z=s.z[first:],
+        tooth_tips=solid.tooth_tip_indices(d, s, first),
     )

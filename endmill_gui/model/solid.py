@@ -258,6 +258,83 @@ def _cap_of(polygon: bytes, labelling: bytes) -> np.ndarray:
     return cap
 
 
+@dataclass(frozen=True)
+class Sweep:
+    """The rings of a body mesh before they are joined (steps 1 and 2 of the module doc).
+
+    Attributes
+    ----------
+    z : (K,) ndarray of float
+        Ring heights (mm).
+    rings : (K, M, 2) ndarray of float
+        The sections at ``z`` (mm), with matching vertices.
+    labels : (M,) ndarray of int
+        The edge label (`flute`) of each ring edge (vertex i to i + 1).
+    n_fluted : int
+        How many of the rings lie on the fluted part (from the tip up).
+    """
+
+    z: np.ndarray
+    rings: np.ndarray
+    labels: np.ndarray
+    n_fluted: int
+
+
+def sweep(d: ToolDesign, quality: str | Quality = "preview") -> Sweep:
+    """The `Sweep` of `body_mesh` at ``quality``: levels and rings, nothing joined yet."""
+    q = quality_of(quality)
+    fluted = fluted_levels(d, q)
+    if d.is_ball:
+        # the ring at z = -R is the axis point: the apex replaces it, and the first ring is
+        # kept large enough that the nearly flat fan from the apex has no needles
+        fluted = fluted[envelope.radius(d, fluted) >= _BALL_FIRST_RING * d.reference_radius]
+    z = np.concatenate([fluted, neck_levels(d, q), [d.shank_end]])
+    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
+    return Sweep(z=z, rings=section.rings(d, z, q.tolerance), labels=labels, n_fluted=len(fluted))
+
+
+def side_regions(s: Sweep, first: int = 0) -> np.ndarray:
+    """Face labels (int8) of the `side_triangles` of rings ``first`` up.
+
+    By the section's edges on the fluted part, then neck, and the last band shank.
+    """
+    k_rings, m = s.rings.shape[:2]
+    bands = k_rings - 1 - first
+    out = np.empty((bands, 2 * m), dtype=np.int8)
+    fluted = max(0, s.n_fluted - 1 - first)
+    out[:fluted] = np.repeat(s.labels + RAKE_FACE, 2)
+    out[fluted:] = NECK
+    out[-1] = SHANK
+    return out.ravel()
+
+
+def ring_points(s: Sweep, first: int = 0) -> np.ndarray:
+    """The vertices (N, 3) of rings ``first`` up, ring by ring, in mm."""
+    k_rings, m = s.rings.shape[:2]
+    points = np.empty(((k_rings - first) * m, 3))
+    points[:, :2] = s.rings[first:].reshape(-1, 2)
+    points[:, 2] = np.repeat(s.z[first:], m)
+    return points
+
+
+def shank_end_fan(s: Sweep, centre: int, offset: int = 0) -> np.ndarray:
+    """The shank's end face: a fan from vertex ``centre`` over the top ring.
+
+    ``offset``: the index of ring 0's first vertex (negative when lower rings are left out).
+    """
+    k_rings, m = s.rings.shape[:2]
+    top = offset + (k_rings - 1) * m + np.arange(m)
+    return _fan(np.append(top, top[0]), centre)
+
+
+def tooth_tip_indices(d: ToolDesign, s: Sweep, first: int = 0) -> np.ndarray:
+    """`BodyMesh.tooth_tips` of the fluted rings ``first`` up, ring ``first`` at vertex 0."""
+    m = s.rings.shape[1]
+    per_gap = m // d.flutes
+    rings = np.arange(s.n_fluted - first)
+    return np.arange(d.flutes)[:, None] * per_gap + rings[None, :] * m
+
+
 def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     """The closed triangle mesh of the whole tool (module docstring), in mm.
 
@@ -272,58 +349,28 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     -------
     BodyMesh
     """
-    q = quality_of(quality)
-    # 1. levels and rings
-    fluted = fluted_levels(d, q)
-    ball = d.is_ball
-    if ball:
-        # the ring at z = -R is the axis point: the apex replaces it, and the first ring is
-        # kept large enough that the nearly flat fan from the apex has no needles
-        fluted = fluted[envelope.radius(d, fluted) >= _BALL_FIRST_RING * d.reference_radius]
-    z = np.concatenate([fluted, neck_levels(d, q), [d.shank_end]])
-    ring = section.rings(d, z, q.tolerance)
-    k_rings, m = ring.shape[:2]
-    _, labels = flute.labelled_reference_polygon(d, q.tolerance)
+    s = sweep(d, quality)
+    k_rings, m = s.rings.shape[:2]
     n_ring_points = k_rings * m
-    points = np.empty((n_ring_points + 2, 3))
-    points[:n_ring_points, :2] = ring.reshape(-1, 2)
-    points[:n_ring_points, 2] = np.repeat(z, m)
-    apex, centre = n_ring_points, n_ring_points + 1
-    points[apex] = (0.0, 0.0, d.tip_z)
-    points[centre] = (0.0, 0.0, d.shank_end)
-
-    # 2. sides, labelled by the section's edges on the fluted part, by z above it
-    side = side_triangles(k_rings, m)
-    n_fluted, n_neck = len(fluted), k_rings - len(fluted) - 1
-    band = np.repeat(np.arange(k_rings - 1), 2 * m)
-    side_regions = np.where(
-        band < n_fluted - 1,
-        np.tile(np.repeat(labels + RAKE_FACE, 2), k_rings - 1),
-        np.where(band < n_fluted - 1 + n_neck, NECK, SHANK),
-    )
-
     # 3. tip and shank end
-    circle = np.arange(m)
-    if ball:
-        tip = _fan(np.append(circle, 0)[::-1], apex)
-        tip_regions = labels[::-1] + RAKE_FACE
+    if d.is_ball:
+        apex = n_ring_points
+        tip = _fan(np.append(np.arange(m), 0)[::-1], apex)
+        tip_regions = s.labels[::-1] + RAKE_FACE
+        extra = [(0.0, 0.0, d.tip_z), (0.0, 0.0, d.shank_end)]
     else:
-        tip = _cap_triangles(d, q.tolerance)[:, ::-1]
+        tip = _cap_triangles(d, quality_of(quality).tolerance)[:, ::-1]
         tip_regions = np.full(len(tip), TIP)
-        points = points[:-1]  # no apex
-        centre -= 1
-        points[centre] = (0.0, 0.0, d.shank_end)
-    top = n_ring_points - m + circle
-    end = _fan(np.append(top, top[0]), centre)
-    triangles = np.vstack([side, tip, end])
-    regions = np.concatenate([side_regions, tip_regions, np.full(m, END_FACE)])
-
-    per_gap = m // d.flutes
-    tips = np.arange(d.flutes)[:, None] * per_gap + np.arange(n_fluted)[None, :] * m
+        extra = [(0.0, 0.0, d.shank_end)]
+    centre = n_ring_points + len(extra) - 1
+    triangles = np.vstack([side_triangles(k_rings, m), tip, shank_end_fan(s, centre)])
+    regions = np.concatenate(
+        [side_regions(s), tip_regions.astype(np.int8), np.full(m, END_FACE, dtype=np.int8)]
+    )
     return BodyMesh(
-        points=points,
+        points=np.vstack([ring_points(s), extra]),
         triangles=triangles.astype(np.int64, copy=False),
-        regions=regions.astype(np.int8),
-        ring_z=z,
-        tooth_tips=tips,
+        regions=regions,
+        ring_z=s.z,
+        tooth_tips=tooth_tip_indices(d, s),
     )

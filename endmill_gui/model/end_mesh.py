@@ -4,7 +4,7 @@ Only the tip zone takes part in the boolean, and at a coarser resolution than th
 body, so that it stays quick:
 
 1. Ring T is the first ring of `solid.sweep` above `end_geometry.zone_top`. The tip zone
-   is every `tip_stride`-th ring of the body below it and ring T itself, each with a subset
+   is a subset of the body's rings below it (`tip_rings`) and ring T itself, each with a subset
    of the ring's vertices (`ring_subset`: the reference polygon simplified within
    `tip_tolerance`, every face's ends and the tooth tips kept), closed by a triangulated cap
    at the tip and on ring T.
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 
 import manifold3d
 import mapbox_earcut as earcut
@@ -31,7 +32,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from . import end_geometry, flute, solid
+from . import edges, end_geometry, envelope, flute, solid
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -43,23 +44,39 @@ REGION_OF_KIND = {
     "centre": solid.END_CLEARANCE,
 }
 # The tip zone's resolution relative to the body's: its sections are simplified within
-# TIP_TOLERANCE mm (or the body's polygon tolerance where that is coarser), and it keeps
-# every `tip_stride`-th of the body's rings, so that its lag-angle steps stay at most
-# TIP_LAG_STEP (rad; the chord sag of the swept faces, ρ·Δψ²/8, stays below 0.013 mm at
-# ρ = 10 mm). The cut faces are exact planes at any resolution; only the swept faces the cuts
-# leave get coarser.
-TIP_TOLERANCE = 0.005
+# `solid.Quality.tip_tolerance` mm (or the body's polygon tolerance where that is coarser),
+# and it keeps as few of the body's rings as hold its meridian within the same tolerance of
+# the chords and its lag-angle steps within TIP_LAG_STEP (rad; the chord sag of the swept
+# faces, ρ·Δψ²/8, stays below 0.013 mm at ρ = 10 mm). The cut faces are exact planes at any
+# resolution; only the swept faces the cuts leave get coarser.
 TIP_LAG_STEP = 0.1
 
 
 def tip_tolerance(q: solid.Quality) -> float:
-    """The polygon tolerance (mm) of the tip zone for a body of resolution ``q``."""
-    return max(TIP_TOLERANCE, q.tolerance)
+    """The polygon tolerance and meridian sag (mm) of the tip zone at resolution ``q``."""
+    return max(q.tip_tolerance, q.tolerance)
 
 
-def tip_stride(q: solid.Quality) -> int:
-    """Every how many of the body's rings the tip zone keeps at resolution ``q``."""
-    return max(1, int(TIP_LAG_STEP / q.lag_step + 1e-9))
+def tip_rings(d: ToolDesign, q: solid.Quality, z: np.ndarray) -> np.ndarray:
+    """Indices of the rings at heights ``z`` (mm, from the tip up to ring T) the tip zone keeps.
+
+    The first and the last, and between them as few as keep each step's lag angle within
+    `TIP_LAG_STEP` and the envelope's meridian within `tip_tolerance` of its chord (the
+    distance in the meridian plane of every skipped ring's envelope point, torus or cone):
+    the vertices ride on scaled copies of the meridian, so theirs sag less.
+    """
+    r, psi = envelope.radius(d, z).tolist(), edges.lag_angle(d, z).tolist()
+    zs, tol = z.tolist(), tip_tolerance(q)
+    out, a = [0], 0
+    for b in range(2, len(zs)):
+        dr, dz = r[b] - r[a], zs[b] - zs[a]
+        chord = math.hypot(dr, dz)
+        sag = max(abs((r[j] - r[a]) * dz - (zs[j] - zs[a]) * dr) for j in range(a + 1, b))
+        if abs(psi[b] - psi[a]) > TIP_LAG_STEP or sag > tol * chord:
+            a = b - 1
+            out.append(a)
+    out.append(len(zs) - 1)
+    return np.array(out)
 
 
 @functools.lru_cache(maxsize=8)
@@ -222,11 +239,11 @@ def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
 def _tip_zone(d: ToolDesign, q: solid.Quality, s: solid.Sweep, top: int):
     """Step 1: the tip zone's closed mesh: points, triangles, regions and `ring_subset`.
 
-    Every `tip_stride`-th ring of ``s`` below ring ``top``, and ring ``top``, each with
+    The `tip_rings` of ``s`` up to ring ``top``, each with
     the vertices of `ring_subset`.
     """
     keep, cap = ring_subset(d, q.tolerance, tip_tolerance(q))
-    rings = np.append(np.arange(0, top, tip_stride(q)), top)
+    rings = tip_rings(d, q, s.z[: top + 1])
     k, mc = len(rings), len(keep)
     points = np.empty((k, mc, 3))
     points[..., :2] = s.rings[rings[:, None], keep[None, :]]

@@ -71,12 +71,17 @@ class Quality:
         Largest meridian-angle step Δη between two rings on the torus (rad).
     depth_step : float
         Largest step of the neck's depth fraction g between two rings.
+    tip_tolerance : float
+        Polygon tolerance and meridian chord sag (mm) of the tip zone that takes part in the
+        end's boolean (`end_mesh.tip_rings`, `end_mesh.ring_subset`), where coarser than
+        ``tolerance``.
     """
 
     tolerance: float
     lag_step: float
     meridian_step: float
     depth_step: float
+    tip_tolerance: float = 0.005
 
 
 # "coarse" is also what the viewport draws (`render.mesh.DISPLAY`): polygon tolerance 0.006 mm,
@@ -85,7 +90,11 @@ class Quality:
 QUALITIES = {
     "coarse": Quality(tolerance=0.006, lag_step=0.08, meridian_step=0.08, depth_step=0.025),
     "preview": Quality(
-        tolerance=flute.PROFILE_TOLERANCE, lag_step=0.05, meridian_step=0.06, depth_step=0.015
+        tolerance=flute.PROFILE_TOLERANCE,
+        lag_step=0.05,
+        meridian_step=0.06,
+        depth_step=0.015,
+        tip_tolerance=0.01,
     ),
     "full": Quality(
         tolerance=flute.PROFILE_TOLERANCE, lag_step=0.04, meridian_step=0.04, depth_step=0.012

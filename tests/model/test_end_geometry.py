@@ -161,7 +161,7 @@ def test_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
     # ∫A dz over the whole tool, the tip zone's sections clipped by the cuts
     reference = integrated_volume(d) - removed
     assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
-    # the tip zone's coarser rings (end_mesh.TIP_STRIDE) err most on what the cuts remove
+    # the tip zone's coarser rings (end_mesh.tip_rings) err most on what the cuts remove
     assert body.volume - tool.volume == pytest.approx(
         removed, rel=0.02 if quality == "full" else 0.05
     )

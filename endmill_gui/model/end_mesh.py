@@ -332,7 +332,7 @@ def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.
     n_upper = (k_rings - first) * m + 1  # the rings above and the shank end's centre
     band, band_regions = _band(keep, n_upper + ring_ids, m, s.labels)
     return solid.BodyMesh(
-        points=np.vstack([solid.ring_points(s, first), [(0.0, 0.0, d.shank_end)], pts]),
+        points=solid.ring_points(s, first, np.vstack([[(0.0, 0.0, d.shank_end)], pts])),
         triangles=np.vstack(
             [
                 solid.side_triangles(k_rings - first, m),

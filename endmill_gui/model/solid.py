@@ -317,12 +317,14 @@ def side_regions(s: Sweep, first: int = 0) -> np.ndarray:
     return out.ravel()
 
 
-def ring_points(s: Sweep, first: int = 0) -> np.ndarray:
-    """The vertices (N, 3) of rings ``first`` up, ring by ring, in mm."""
+def ring_points(s: Sweep, first: int = 0, extra=()) -> np.ndarray:
+    """The vertices (N, 3) of rings ``first`` up, ring by ring, then the points ``extra``, mm."""
     k_rings, m = s.rings.shape[:2]
-    points = np.empty(((k_rings - first) * m, 3))
-    points[:, :2] = s.rings[first:].reshape(-1, 2)
-    points[:, 2] = np.repeat(s.z[first:], m)
+    n = (k_rings - first) * m
+    points = np.empty((n + len(extra), 3))
+    points[:n, :2] = s.rings[first:].reshape(-1, 2)
+    points[:n, 2] = np.repeat(s.z[first:], m)
+    points[n:] = extra
     return points
 
 
@@ -377,7 +379,7 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
         [side_regions(s), tip_regions.astype(np.int8), np.full(m, END_FACE, dtype=np.int8)]
     )
     return BodyMesh(
-        points=np.vstack([ring_points(s), extra]),
+        points=ring_points(s, 0, extra),
         triangles=triangles.astype(np.int64, copy=False),
         regions=regions,
         ring_z=s.z,

@@ -112,11 +112,12 @@ def _slice_crossings(mesh: solid.BodyMesh, z: float) -> int:
     return count
 
 
+@pytest.mark.parametrize("quality", ["preview", "full"])
 @pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
-def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name):
+def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name, quality):
     d = ToolDesign.preset(name)
-    mesh = end_mesh.tool_mesh(d, "full")
-    body = solid.body_mesh(d, "full")
+    mesh = end_mesh.tool_mesh(d, quality)
+    body = solid.body_mesh(d, quality)
     for frac in (0.05, 0.2, 0.5, 0.9):
         z = d.tip_z + frac * (end_geometry.zone_top(d) - d.tip_z)
         clipped = end_section.properties_at(d, z).area

@@ -1,9 +1,12 @@
 """Benchmark: body meshes of the default design (medians of repeated runs, wall clock).
 
-The model's meshes (`solid.body_mesh`, preview and full), the same with the end ground
-(`end_mesh.tool_mesh`: the tip zone minus the end's cut volumes), the display meshes the
-viewport draws (`render.mesh.display_mesh` + `display_polydata`: split by region, with normals,
-end ground) and the end cutting edges (`end_geometry.end_edges`).
+The model's meshes (`solid.sweep`: the rings alone; `solid.body_mesh`, preview and full), the
+same with the end ground (`end_mesh.tool_mesh`: the tip zone minus the end's cut volumes), the
+display meshes the viewport draws (`render.mesh.display_mesh` + `display_polydata`: split by
+region, with normals, end ground), the end cutting edges (`end_geometry.end_edges`) and the
+pieces of the window's preview frame (`render.scene.scene_data` at preview, which
+`gui.rebuild.compute_frame` builds on the worker: display mesh, its PolyData, the edges'
+polylines, the section outline).
 
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag
 does: nothing cached by design helps, only what depends on the cut planes alone); "same" runs
@@ -17,8 +20,11 @@ import os
 import statistics
 import time
 
+from endmill_gui.gui.rebuild import EDGE_SAMPLES
 from endmill_gui.model import ToolDesign, end_geometry, end_mesh, solid
-from endmill_gui.render import mesh
+from endmill_gui.render import mesh, scene
+
+PREVIEW_EDGE_POINTS = EDGE_SAMPLES["preview"]  # points per side cutting edge in a preview
 
 
 def _medians(build, designs) -> tuple[float, float]:
@@ -55,6 +61,7 @@ def main(repeats: int = 21) -> None:
         return mesh.display_polydata(mesh.display_mesh(x, q))
 
     builders = (  # name, what is timed, the mesh it makes, what that is
+        ("sweep", solid.sweep, solid.body_mesh, "levels and rings only"),
         ("body_mesh", solid.body_mesh, solid.body_mesh, "swept body"),
         ("tool_mesh", end_mesh.tool_mesh, end_mesh.tool_mesh, "body_mesh + end cuts"),
         ("display", display, mesh.display_mesh, "mesh + split + normals"),
@@ -69,6 +76,19 @@ def main(repeats: int = 21) -> None:
                 f"{len(body.triangles)} triangles, {len(body.ring_z)} rings ({note})",
             )
     _line("end_edges", end_geometry.end_edges, designs, "40 points per tooth")
+    preview = mesh.display_mesh(d, "preview")
+    z = d.flute_end / 2
+    pieces = (  # the preview frame's scene and its pieces
+        ("scene_data preview", lambda x: scene.scene_data(x, "preview", z, PREVIEW_EDGE_POINTS),
+         "the whole scene of a preview frame"),
+        ("  display_polydata", lambda x: mesh.display_polydata(preview),
+         f"split + normals of {len(preview.triangles)} triangles"),
+        ("  edges_polydata", lambda x: mesh.edges_polydata(x, PREVIEW_EDGE_POINTS),
+         "side and end cutting edges"),
+        ("  section_polydata", lambda x: mesh.section_polydata(x, z), "outline at L_c / 2"),
+    )  # fmt: skip
+    for name, build, note in pieces:
+        _line(name, build, designs, note)
 
 
 if __name__ == "__main__":

@@ -94,7 +94,7 @@ QUALITIES = {
         lag_step=0.05,
         meridian_step=0.06,
         depth_step=0.015,
-        tip_tolerance=0.01,
+        tip_tolerance=0.02,
     ),
     "full": Quality(
         tolerance=flute.PROFILE_TOLERANCE, lag_step=0.04, meridian_step=0.04, depth_step=0.012

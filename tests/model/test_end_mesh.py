@@ -28,3 +28,15 @@ def test_tip_rings_hold_the_corner_within_the_tip_tolerance(name, quality):
     assert sag.max() <= end_mesh.tip_tolerance(q)
     # and the tip zone is far coarser than the body there (what keeps the boolean quick)
     assert len(on_torus) <= 0.6 * np.count_nonzero(s.z <= d.tip_z + rho)
+
+
+@pytest.mark.parametrize("quality", ["preview", "full"])
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat", "bull-nose"])
+def test_no_material_is_left_inside_any_cut(name, quality):
+    """Every cut is applied: no vertex or triangle centroid lies inside a cut volume."""
+    d = ToolDesign.preset(name)
+    mesh = end_mesh.tool_mesh(d, quality)
+    centroids = mesh.points[mesh.triangles].mean(axis=1)
+    probes = np.vstack([mesh.points, centroids])
+    for cut in end_geometry.cuts(d):
+        assert not cut.contains(probes, -1e-6 * d.diameter).any()

@@ -224,6 +224,14 @@ class ToolDesign(FieldTable):
         "Axial rake of the end cutting edge: the gash face leans back from the plane "
         "through the axis and the edge by this angle (positive = sharper edge).",
     )  # fmt: skip
+    ball_centre_ratio: float = num(
+        0.04, "Ball centre diameter", "2r_c", "D", 0.005, 0.4, 0.001, _END,
+        "Ball ends only: diameter of the ground centre, as a multiple of D. Within it the "
+        "ball's teeth are ground like a small flat end, so their edges cross the axis as one "
+        "straight chisel (2·r_c long for two teeth) and the tip is not a point; the web "
+        "(the core there) is 2·r0·r_c/R_K thick, and the centre stands r_c²/(2R) off the "
+        "ideal ball (0.04·D: 0.0004·D).",
+    )  # fmt: skip
     # --- cutting-edge B-spline conversion (thesis ch. 2.5) ---------------------------------
     spline_method: str = choice(
         "lsq", "Fit method", ("lsq", "taylor", "interpolate"), _SPLINE,

@@ -29,10 +29,11 @@ behind that line, the edge follows the rake face (`end_edges`). The wedges "behi
   centre-gap radius (a 16-sided polygon) up to the gash depth: a centre hole there, so that
   only the centre-cutting teeth reach the axis.
 
-Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
-end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
-the end (the ball's S-shaped end edges and the gash of large corners are not modelled yet;
-with a large torus the planar gash tunnels under the corner).
+Every cut is also bounded by the tip zone's box (`zone_top`). On a corner-radius tool (any R)
+with R <= `MAX_CORNER` · D the end's land and clearance stop at the corner, whose flank
+`corner_end` grinds, and the gash stops where the core outgrows the end
+(`corner_end.gash_top`). A ball, and a larger corner, has no end teeth here (`has_end`): its
+centre is ground like a chisel and its flank like the corner's (`ball_end`).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ _SEARCH = 16  # samples along the land looking for the rake face behind an end-e
 _BISECTIONS = 24  # bisection steps placing it on the rake face
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
-MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
+MAX_CORNER = 0.1  # R / D above which the end has no end teeth, but a ground centre (`ball_end`)
 
 
 @dataclass(frozen=True)
@@ -168,7 +169,12 @@ def zone_top(d: ToolDesign) -> float:
     """Top of the tip zone (mm): no cut reaches above it."""
     e = sizes(d)
     rise = e.outer * e.dish + e.land * e.relief + d.top_radius * 2.0 * e.clearance
-    return e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+    top = e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+    if d.corner_radius > 0.0:  # the corner's (or ball's) flank pieces
+        from .corner_end import flank_top
+
+        top = max(top, flank_top(d))
+    return top
 
 
 def _box(d: ToolDesign) -> tuple[np.ndarray, np.ndarray]:
@@ -251,20 +257,30 @@ def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut
 
 
 def has_end(d: ToolDesign) -> bool:
-    """Whether the tool has end teeth: not a ball, and R <= `MAX_CORNER` · D."""
+    """Whether the tool has end teeth: not a ball, and R <= `MAX_CORNER` · D.
+
+    The others' ends are a ground centre and flank (`ball_end`).
+    """
     return not d.is_ball and d.corner_radius <= MAX_CORNER * d.diameter
 
 
 def cuts(d: ToolDesign) -> list[Cut]:
-    """All cut volumes of the end (module docstring); empty without `has_end`."""
+    """All cut volumes of the end (module docstring); without `has_end` `ball_end.cuts`."""
     if not has_end(d):
-        return []
+        from .ball_end import cuts as ball_cuts
+
+        return ball_cuts(d)
     centre = centre_cutting(d)
-    return [
+    out = [
         cut
         for k, theta in enumerate(edges.tooth_angles(d))
         for cut in tooth_cuts(d, k, float(theta), bool(centre[k]))
     ]
+    if d.corner_radius > 0.0:
+        from .corner_end import corner_cuts
+
+        return corner_cuts(d, out)
+    return out
 
 
 def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: float) -> np.ndarray:
@@ -306,10 +322,12 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     Tooth k's runs on y' = 0, z = z_e(x') from A (the side or corner edge's end at z = -R)
     to the axis or the centre-gap radius; where that line lies in the flute (just inside A,
     ahead of a positive-rake side rake face) the edge is where the land plane meets the
-    rake face, found by bisection along the land. Empty without `has_end`.
+    rake face, found by bisection along the land. Without `has_end`: `ball_end.end_edges`.
     """
     if not has_end(d):
-        return []
+        from .ball_end import end_edges as ball_edges
+
+        return ball_edges(d, n_points)
     e = sizes(d)
     f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
     variants = {}
@@ -328,8 +346,6 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
 
 def check(d: ToolDesign) -> None:
     """The end geometry's buildability; raises `DesignError` naming the fields to change."""
-    if not has_end(d):
-        return
     e = sizes(d)
     if d.end_clearance_angle < d.end_relief_angle:
         raise DesignError(
@@ -338,6 +354,8 @@ def check(d: ToolDesign) -> None:
             "as steeply as the land",
             ("end_clearance_angle", "end_relief_angle"),
         )
+    if not has_end(d):
+        return
     half_pitch = 0.5 * e.outer * math.sin(math.pi / d.flutes)
     if e.land >= half_pitch:
         raise DesignError(

@@ -18,6 +18,8 @@ from . import end_geometry, flute, section
 from .design import ToolDesign
 from .errors import DesignError
 
+_GRID = 1e-9  # the overlay's grid, a fraction of D
+
 
 def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     """The section at height ``z`` (mm) as a shapely (Multi)Polygon, after the end cuts."""
@@ -28,7 +30,10 @@ def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     holes = [Polygon(s) for s in slices if s is not None]
     if not holes:
         return body
-    return body.difference(shapely.union_all(holes))
+    # on a fixed grid (OverlayNG snap-rounding): neighbouring cuts share planes, and their
+    # slices' nearly coincident edges can make the floating-point overlay fail
+    grid = _GRID * d.diameter
+    return body.difference(shapely.union_all(holes, grid_size=grid), grid_size=grid)
 
 
 def rings_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) -> list[np.ndarray]:

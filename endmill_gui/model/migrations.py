@@ -30,6 +30,7 @@ END_DEFAULTS = {
     "gash_angle": 50.0,
     "gash_depth_ratio": 0.275,
     "gash_rake_angle": 5.0,
+    "ball_centre_ratio": 0.04,
 }
 _THESIS_ENVELOPE = ("fillet_center_radius", "corner_radius", "taper_angle")
 

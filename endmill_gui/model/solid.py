@@ -12,8 +12,9 @@ the shank's end:
    fraction g; the shank is one band of quads up to its end face.
 2. Tip. A flat or bull-nose end has a section of finite size at z = -R: it is triangulated
    (earcut on the reference polygon; the triangulation is scale invariant). A ball or tapered
-   ball shrinks to the axis point: the rings start just above the tip and one apex vertex at
-   (0, 0, -R) closes them with a fan.
+   ball would shrink to the axis point; its rings start at the height of its ground centre
+   (`ball_end.centre_z`, r_c²/(2R) above the tip), whose section closes it the same way (a fan
+   from the axis point would cross itself where a tooth's rake face overhangs).
 3. Shank end: a fan from the centre of the end face.
 
 Vertex 0 of each gap of each ring is the tooth tip, i.e. the exact cutting edge H(z)
@@ -29,7 +30,7 @@ from dataclasses import dataclass
 import mapbox_earcut as earcut
 import numpy as np
 
-from . import edges, envelope, flute, neck, section
+from . import ball_end, edges, envelope, flute, neck, section
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -94,7 +95,7 @@ QUALITIES = {
 _SAMPLES = 512  # samples of the meridian from which the levels of the fluted part are spaced
 _NECK_SAMPLES = 64  # sample steps from which the neck's levels are spaced
 _TIP_SOFTENING = 0.05  # relative radius below which the tip's rings stop getting denser
-_BALL_FIRST_RING = 0.1  # radius of a ball's first ring relative to R_K
+_BALL_FIRST_GAP = 0.05  # a ball's second ring at least this much wider than its first
 
 
 @dataclass(frozen=True)
@@ -104,8 +105,8 @@ class BodyMesh:
     Attributes
     ----------
     points : (N, 3) ndarray of float
-        Vertices; ring k holds vertices ``k*M .. k*M + M - 1``, then the apex of a ball tip (if
-        any), then the centre of the shank end face.
+        Vertices; ring k holds vertices ``k*M .. k*M + M - 1``, then the centre of the shank
+        end face.
     triangles : (T, 3) ndarray of int
         Vertex indices, counter-clockwise seen from outside.
     regions : (T,) ndarray of int
@@ -267,21 +268,21 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
     q = quality_of(quality)
     # 1. levels and rings
     fluted = fluted_levels(d, q)
-    ball = d.is_ball
-    if ball:
-        # the ring at z = -R is the axis point: the apex replaces it, and the first ring is
-        # kept large enough that the nearly flat fan from the apex has no needles
-        fluted = fluted[envelope.radius(d, fluted) >= _BALL_FIRST_RING * d.reference_radius]
+    if d.is_ball:
+        # the first ring is the section at the height of the ball's ground centre
+        # (`ball_end.centre_z`), which the end's cuts keep: so the mesh's chisel is the model's
+        first = ball_end.centre_z(d)
+        above = envelope.radius(d, fluted) > (1.0 + _BALL_FIRST_GAP) * ball_end.centre_radius(d)
+        fluted = np.concatenate([[first], fluted[above]])
     z = np.concatenate([fluted, neck_levels(d, q), [d.shank_end]])
     ring = section.rings(d, z, q.tolerance)
     k_rings, m = ring.shape[:2]
     _, labels = flute.labelled_reference_polygon(d, q.tolerance)
     n_ring_points = k_rings * m
-    points = np.empty((n_ring_points + 2, 3))
+    points = np.empty((n_ring_points + 1, 3))
     points[:n_ring_points, :2] = ring.reshape(-1, 2)
     points[:n_ring_points, 2] = np.repeat(z, m)
-    apex, centre = n_ring_points, n_ring_points + 1
-    points[apex] = (0.0, 0.0, d.tip_z)
+    centre = n_ring_points
     points[centre] = (0.0, 0.0, d.shank_end)
 
     # 2. sides, labelled by the section's edges on the fluted part, by z above it
@@ -296,15 +297,8 @@ def body_mesh(d: ToolDesign, quality: str | Quality = "preview") -> BodyMesh:
 
     # 3. tip and shank end
     circle = np.arange(m)
-    if ball:
-        tip = _fan(np.append(circle, 0)[::-1], apex)
-        tip_regions = labels[::-1] + RAKE_FACE
-    else:
-        tip = _cap_triangles(d, q.tolerance)[:, ::-1]
-        tip_regions = np.full(len(tip), TIP)
-        points = points[:-1]  # no apex
-        centre -= 1
-        points[centre] = (0.0, 0.0, d.shank_end)
+    tip = _cap_triangles(d, q.tolerance)[:, ::-1]
+    tip_regions = np.full(len(tip), TIP)
     top = n_ring_points - m + circle
     end = _fan(np.append(top, top[0]), centre)
     triangles = np.vstack([side, tip, end])

@@ -11,7 +11,7 @@ import pyvista as pv
 from mesh_designs import random_designs
 from scipy.integrate import simpson
 
-from endmill_gui.model import DesignError, ToolDesign, edges, section, solid
+from endmill_gui.model import DesignError, ToolDesign, ball_end, edges, section, solid
 
 PRESETS = ToolDesign.preset_names()
 RANDOM = random_designs()
@@ -109,16 +109,19 @@ def test_regions_next_to_the_tooth_tips_are_rake_face_and_land(design):
     }
 
 
-def test_flat_end_has_a_tip_face_and_ball_an_apex():
+def test_flat_end_has_a_tip_face_and_ball_one_at_its_ground_centre():
     flat = solid.body_mesh(ToolDesign.preset("flat"), "preview")
     tip = flat.triangles[flat.regions == solid.TIP]
     assert len(tip) > 0
     assert np.allclose(flat.points[tip][..., 2], ToolDesign.preset("flat").tip_z)
     ball_design = ToolDesign.preset("ball")
     ball = solid.body_mesh(ball_design, "preview")
-    assert not (ball.regions == solid.TIP).any()
-    lowest = ball.points[:, 2].argmin()
-    assert np.allclose(ball.points[lowest], (0.0, 0.0, ball_design.tip_z))
+    tip = ball.triangles[ball.regions == solid.TIP]
+    z_c = ball_end.centre_z(ball_design)
+    assert np.allclose(ball.points[tip][..., 2], z_c)
+    assert ball.points[:, 2].min() == z_c  # r_c²/(2R) above the ideal tip, not a point
+    radius = np.linalg.norm(ball.points[tip][..., :2], axis=-1).max()
+    assert radius == pytest.approx(ball_end.centre_radius(ball_design), rel=1e-9)
 
 
 def test_unknown_quality_raises():

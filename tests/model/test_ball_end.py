@@ -1,0 +1,251 @@
+"""The ball's ground centre and clearance, and the corner's flank (`ball_end`, `corner_end`)."""
+
+import math
+
+import manifold3d
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Point
+
+from endmill_gui.model import (
+    DesignError,
+    ToolDesign,
+    ball_end,
+    corner_end,
+    edges,
+    end_geometry,
+    end_mesh,
+    end_section,
+    envelope,
+    section,
+    solid,
+)
+
+BALLS = ["ball", "tapered-ball"]
+
+
+def _closed_outward_one_piece(mesh: solid.BodyMesh) -> None:
+    tri = mesh.triangles
+    halfedges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    forward = {tuple(e) for e in halfedges}
+    assert len(forward) == len(halfedges)  # no edge used twice in one direction
+    assert all((b, a) in forward for a, b in halfedges)  # each edge has its twin
+    m = manifold3d.Manifold(
+        manifold3d.Mesh64(vert_properties=mesh.points, tri_verts=tri.astype(np.uint32))
+    )
+    assert m.status() == manifold3d.Error.NoError  # manifold, not self-intersecting
+    volumes = sorted(piece.volume() for piece in m.decompose())
+    assert mesh.volume > 0.0
+    assert sum(abs(v) for v in volumes[:-1]) < 1e-7 * volumes[-1]  # one tool
+
+
+def _on_the_clipped_body(d: ToolDesign, points: np.ndarray, tol: float) -> np.ndarray:
+    """Distances (mm) of points from the boundary of the clipped section at their height."""
+    out = []
+    for p in points:
+        shape = end_section.shape_at(d, float(p[2]))
+        out.append(shape.boundary.distance(Point(p[:2])) if not shape.is_empty else np.inf)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", BALLS)
+def test_ball_chisel_starts_on_the_side_edge_and_lies_on_the_ground_body(name):
+    d = ToolDesign.preset(name)
+    tol = 1e-3 * d.diameter
+    z_c, r_c = ball_end.centre_z(d), ball_end.centre_radius(d)
+    assert r_c == pytest.approx(0.02 * d.diameter)  # ball_centre_ratio 0.04 = 2·r_c / D
+    assert math.hypot(r_c, z_c) == pytest.approx(d.corner_radius, rel=1e-12)  # on the ball
+    chisels = end_geometry.end_edges(d, 21)
+    side = edges.cutting_edges(d, 3)
+    for k, chisel in enumerate(chisels):
+        a_c = edges.turned(edges.edge_points(d, [z_c]), float(edges.tooth_angles(d)[k]))[0]
+        np.testing.assert_allclose(chisel[0], a_c, atol=1e-12)  # meets the side edge
+        assert np.linalg.norm(chisel[-1, :2]) < 1e-12  # reaches the axis
+        assert np.ptp(chisel[:, 2]) < 1e-2 * r_c  # nearly level: the chisel, not the ball
+        assert side[k][0, 2] == d.tip_z  # the side edge itself runs on to the old tip
+        # on the ground body: just above the chisel, the clipped section is there
+        lifted = chisel[1:-1] + [0.0, 0.0, 1e-6 * d.diameter]
+        assert _on_the_clipped_body(d, lifted, tol).max() < tol
+
+
+@pytest.mark.parametrize("name", BALLS)
+def test_the_ball_tip_is_a_chisel_of_the_fields_length_not_a_point(name):
+    d = ToolDesign.preset(name)
+    mesh = end_mesh.tool_mesh(d, "full")
+    points = mesh.points[np.unique(mesh.triangles)]  # the vertices the faces use
+    z_c, r_c = ball_end.centre_z(d), ball_end.centre_radius(d)
+    lowest = points[:, 2].min()
+    assert lowest == pytest.approx(z_c, abs=1e-9 * d.diameter)
+    assert z_c - d.tip_z == pytest.approx(r_c**2 / (2 * d.corner_radius), rel=0.01)
+    bottom = points[points[:, 2] < lowest + 1e-9 * d.diameter]
+    reach = np.linalg.norm(bottom[:, :2], axis=1).max()
+    assert reach == pytest.approx(r_c, rel=1e-6)  # the chisel ends at A_c, r_c off the axis
+    if d.flutes == 2:  # one straight chisel through the centre, 2·r_c long
+        spread = bottom[:, :2] - bottom[:, :2].mean(axis=0)
+        _, sv, _ = np.linalg.svd(spread, full_matrices=False)
+        assert sv[1] < 1e-6 * sv[0]  # on one line
+        length = np.ptp(spread @ np.linalg.svd(spread)[2][0])
+        assert length == pytest.approx(2 * r_c, rel=1e-6)
+    wider = d.with_changes(ball_centre_ratio=0.08)
+    wide = end_mesh.tool_mesh(wider, "preview")
+    assert wide.points[np.unique(wide.triangles), 2].min() == pytest.approx(
+        ball_end.centre_z(wider), abs=1e-9
+    )
+    assert ball_end.web_thickness(d) == pytest.approx(2 * d.core_radius * r_c / (d.diameter / 2))
+
+
+def test_two_ball_edges_and_the_chisel_make_an_s_seen_from_the_end():
+    d = ToolDesign.preset("ball")
+    z = np.linspace(ball_end.centre_z(d), 0.0, 200)
+    half = [edges.turned(edges.edge_points(d, z), float(a)) for a in edges.tooth_angles(d)]
+    chisel = end_geometry.end_edges(d, 11)
+    # tooth 0 from its outer end in to the centre, then tooth 1 out: one curve
+    curve = np.vstack([half[0][::-1], chisel[0][1:], chisel[1][::-1][1:], half[1][1:]])
+    xy = curve[:, :2]
+    step = np.diff(xy, axis=0)
+    keep = np.linalg.norm(step, axis=1) > 1e-9
+    step = step[keep]
+    a, b = step[:-1], step[1:]
+    turn = np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], (a * b).sum(axis=1))
+    n = len(turn)
+    first, second = turn[: n // 3], turn[-(n // 3) :]
+    # each arm bends one way; the other arm the other way round: an S, not a C
+    assert (
+        (first > -1e-12).all()
+        and (second < 1e-12).all()
+        or ((first < 1e-12).all() and (second > -1e-12).all())
+    )
+    assert abs(first.sum()) > 0.05  # they do bend (radians)
+    assert abs(second.sum()) > 0.05
+
+
+@pytest.mark.parametrize("name", BALLS)
+def test_ball_mesh_is_closed_outward_and_labelled(name):
+    d = ToolDesign.preset(name)
+    mesh = end_mesh.tool_mesh(d, "preview")
+    _closed_outward_one_piece(mesh)
+    counts = np.bincount(mesh.regions, minlength=len(solid.REGION_NAMES))
+    for region in (solid.END_LAND, solid.END_CLEARANCE, solid.GASH):
+        assert counts[region] > 0
+
+
+def _integral_of_removed(d: ToolDesign, n: int) -> float:
+    """∫(A_uncut - A_cut) dz over the tip zone (Simpson), sections from `polygon_at`."""
+    z = np.linspace(d.tip_z, end_geometry.zone_top(d), 2 * n + 1)
+    diff = []
+    for h in z:
+        uncut = section.properties(section.polygon_at(d, h)).area if h > d.tip_z else 0.0
+        try:
+            cut = end_section.properties_at(d, h).area
+        except DesignError:
+            cut = 0.0
+        diff.append(uncut - cut)
+    w = np.ones(len(z))
+    w[1:-1:2], w[2:-1:2] = 4, 2
+    return float((z[1] - z[0]) / 3 * w @ np.array(diff))
+
+
+def test_ball_mesh_volume_is_the_integral_of_the_clipped_sections():
+    d = ToolDesign.preset("ball")
+    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
+    removed = _integral_of_removed(d, 200)
+    assert removed > 1e-4 * body.volume  # the ball's clearance takes something off
+    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
+    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+
+
+@settings(max_examples=4, deadline=None, derandomize=True)
+@given(
+    flutes=st.integers(2, 4),
+    helix=st.floats(10.0, 45.0),
+    centre=st.floats(0.01, 0.2),
+    relief=st.floats(3.0, 15.0),
+    extra=st.floats(0.0, 20.0),
+)
+def test_swept_ball_ends_give_closed_meshes_with_the_chisel_at_the_centre_height(
+    flutes, helix, centre, relief, extra
+):
+    d = ToolDesign.preset("ball").with_changes(
+        flutes=flutes,
+        helix_angle=helix,
+        ball_centre_ratio=centre,
+        end_relief_angle=relief,
+        end_clearance_angle=relief + extra,
+    )
+    mesh = end_mesh.tool_mesh(d, "preview")
+    _closed_outward_one_piece(mesh)
+    used = mesh.points[np.unique(mesh.triangles)]
+    assert used[:, 2].min() == pytest.approx(ball_end.centre_z(d), abs=1e-9)
+
+
+def _corner_edge_depth(d: ToolDesign, n: int = 1500) -> float:
+    """Deepest point (mm) of the corner edges inside any cut: how far the end grinds them."""
+    worst = 0.0
+    z = d.corner_radius * np.sin(np.linspace(-math.pi / 2, -d.taper_rad, n))
+    for theta in edges.tooth_angles(d):
+        edge = edges.turned(edges.edge_points(d, z), float(theta))
+        for cut in end_geometry.cuts(d):
+            depth = -(edge @ cut.normals.T - cut.offsets).max(axis=1)
+            worst = max(worst, float(depth.max()))
+    return worst
+
+
+@pytest.mark.parametrize("corner", [0.5, 1.0, 2.0, 3.0, 4.0])
+def test_the_end_edge_runs_on_into_the_corner_edge_for_every_corner(corner):
+    d = ToolDesign.preset("bull-nose").with_changes(corner_radius=corner)
+    tol = 1e-3 * d.diameter
+    assert _corner_edge_depth(d) < tol  # no cut grinds the corner edge
+    ends = end_geometry.end_edges(d, 15)
+    z = d.corner_radius * np.sin(np.linspace(-math.pi / 2, -math.pi / 2 + 0.6, 25))
+    for k, theta in enumerate(edges.tooth_angles(d)):
+        corner_edge = edges.turned(edges.edge_points(d, z), float(theta))
+        assert np.linalg.norm(ends[k][0] - corner_edge[0]) < 1e-12  # the same point A
+        # the ground tool's edge goes on from A: the corner edge above A is on its faces
+        assert _on_the_clipped_body(d, corner_edge[1:], tol).max() < tol
+        # the end edge's straight part (on y' = 0; where it follows the rake face just
+        # inside A, `end_geometry.end_edges` puts it on the land's plane, which a rake face
+        # set back by more than the land width leaves for the clearance's)
+        frame = np.array([math.cos(theta), math.sin(theta)])
+        straight = ends[k][np.abs(ends[k][:, :2] @ [-frame[1], frame[0]]) < 1e-12][:-1]
+        assert len(straight) > 5
+        lifted = straight + [0.0, 0.0, 1e-6 * d.diameter]  # above the end's plane
+        assert _on_the_clipped_body(d, lifted, tol).max() < tol
+
+
+@pytest.mark.parametrize("corner", [2.0, 4.0])
+def test_large_corner_meshes_are_closed_and_their_volume_is_the_sections(corner):
+    d = ToolDesign.preset("bull-nose").with_changes(corner_radius=corner)
+    assert not end_geometry.has_end(d)  # a ground centre, no end teeth
+    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
+    _closed_outward_one_piece(tool)
+    removed = _integral_of_removed(d, 150)
+    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
+    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+
+
+def test_the_flank_blends_from_the_end_relief_into_the_side_relief():
+    d = ToolDesign.preset("bull-nose").with_changes(corner_radius=2.0)
+    eta = corner_end.meridian_angles(d, -math.pi / 2)
+    bottom, top = corner_end.station(d, eta[0], 0.0), corner_end.station(d, eta[-1], 1.0)
+    # land direction -v - n·tan β: its component along the outward normal n is -tan β
+    n_bottom = np.array([0.0, 0.0, -1.0])
+    assert -bottom.land @ n_bottom == pytest.approx(math.tan(math.radians(d.end_relief_angle)))
+    n_top = top.p * [1.0, 1.0, 0.0] / np.linalg.norm(top.p[:2])
+    assert -top.land @ n_top == pytest.approx(math.tan(math.radians(d.relief_angle)), rel=1e-9)
+    assert np.linalg.norm(top.q - top.p) == pytest.approx(
+        d.land_length * np.linalg.norm(top.land), rel=1e-9
+    )
+
+
+def test_a_gash_stops_where_the_core_outgrows_the_end():
+    d = ToolDesign.preset("bull-nose").with_changes(core_ratio=0.85, rake_length_ratio=0.05)
+    top = corner_end.gash_top(d)
+    assert d.tip_z < top < d.tip_z + d.gash_depth_ratio * d.diameter
+    core = d.core_radius * float(envelope.radius(d, top)) / d.reference_radius
+    assert core == pytest.approx(d.fillet_center_radius, rel=1e-9)
+    for cut in end_geometry.cuts(d):
+        if cut.kind == "gash":
+            assert end_mesh.cut_vertices(cut)[:, 2].max() <= top + 1e-9
+    assert math.isinf(corner_end.gash_top(ToolDesign.preset("bull-nose")))

@@ -59,6 +59,8 @@ def test_ball_chisel_starts_on_the_side_edge_and_lies_on_the_ground_body(name):
     assert math.hypot(r_c, z_c) == pytest.approx(d.corner_radius, rel=1e-12)  # on the ball
     chisels = end_geometry.end_edges(d, 21)
     side = edges.cutting_edges(d, 3)
+    # the ball's side edges above the chisel: no cut grinds them
+    assert _corner_edge_depth(d, 600, math.asin(z_c / d.corner_radius)) < tol
     for k, chisel in enumerate(chisels):
         a_c = edges.turned(edges.edge_points(d, [z_c]), float(edges.tooth_angles(d)[k]))[0]
         np.testing.assert_allclose(chisel[0], a_c, atol=1e-12)  # meets the side edge
@@ -131,6 +133,20 @@ def test_ball_mesh_is_closed_outward_and_labelled(name):
         assert counts[region] > 0
 
 
+@pytest.mark.parametrize("name", BALLS)
+def test_the_ball_s_flank_is_ground_up_the_ball_and_not_above_it(name):
+    d = ToolDesign.preset(name)
+    for frac in (0.9, 0.6, 0.3):  # well above the centre's cuts, up to the ball's top
+        z = -frac * d.corner_radius
+        uncut = section.properties(section.polygon_at(d, z)).area
+        assert end_section.properties_at(d, z).area < (1 - 1e-4) * uncut
+    top = corner_end.flank_top(d)
+    assert end_geometry.zone_top(d) >= top
+    z = end_geometry.zone_top(d) + 1e-3
+    uncut = section.properties(section.polygon_at(d, z)).area
+    assert end_section.shape_at(d, z).area == pytest.approx(uncut, rel=1e-12)
+
+
 def _integral_of_removed(d: ToolDesign, n: int) -> float:
     """∫(A_uncut - A_cut) dz over the tip zone (Simpson), sections from `polygon_at`."""
     z = np.linspace(d.tip_z, end_geometry.zone_top(d), 2 * n + 1)
@@ -180,10 +196,13 @@ def test_swept_ball_ends_give_closed_meshes_with_the_chisel_at_the_centre_height
     assert used[:, 2].min() == pytest.approx(ball_end.centre_z(d), abs=1e-9)
 
 
-def _corner_edge_depth(d: ToolDesign, n: int = 1500) -> float:
-    """Deepest point (mm) of the corner edges inside any cut: how far the end grinds them."""
+def _corner_edge_depth(d: ToolDesign, n: int = 1500, start: float = -math.pi / 2) -> float:
+    """Deepest point (mm) of the corner edges inside any cut: how far the end grinds them.
+
+    The edges from meridian angle ``start`` (rad) to the tangency.
+    """
     worst = 0.0
-    z = d.corner_radius * np.sin(np.linspace(-math.pi / 2, -d.taper_rad, n))
+    z = d.corner_radius * np.sin(np.linspace(start, -d.taper_rad, n))
     for theta in edges.tooth_angles(d):
         edge = edges.turned(edges.edge_points(d, z), float(theta))
         for cut in end_geometry.cuts(d):

@@ -74,10 +74,29 @@ def test_end_edges_lie_on_the_cut_faces_and_in_the_section(name):
 
 
 def _mesh_slice_area(mesh: solid.BodyMesh, z: float) -> float:
-    m = manifold3d.Manifold(
-        manifold3d.Mesh64(vert_properties=mesh.points, tri_verts=mesh.triangles.astype(np.uint32))
-    )
-    return m.slice(z).area()
+    """Area of the mesh's slice at ``z``: Green's theorem over the triangles' chords there.
+
+    Each triangle that crosses z contributes its chord, oriented by its outward normal; this
+    is the mesh's own slice (manifold3d's `slice` re-meshes on import and can differ from it
+    near the slivers of a ground end).
+    """
+    p = mesh.points[mesh.triangles] - [0.0, 0.0, z]
+    above = p[..., 2] > 0.0
+    crossing = above.any(axis=1) & ~above.all(axis=1)
+    p, above = p[crossing], above[crossing]
+    ends = []
+    for i in range(3):
+        a, b = p[:, i], p[:, (i + 1) % 3]
+        t = a[:, 2] / np.where(above[:, i] != above[:, (i + 1) % 3], a[:, 2] - b[:, 2], 1.0)
+        ends.append((above[:, i] != above[:, (i + 1) % 3], a + t[:, None] * (b - a)))
+    crosses = np.array([c for c, _ in ends]).T
+    points = np.array([q for _, q in ends]).transpose(1, 0, 2)
+    first = points[np.arange(len(p)), crosses.argmax(axis=1)]
+    second = points[np.arange(len(p)), 2 - crosses[:, ::-1].argmax(axis=1)]
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    flip = np.einsum("ij,ij->i", np.cross(normal, [0.0, 0.0, 1.0]), second - first) < 0
+    first[flip], second[flip] = second[flip], first[flip].copy()
+    return float(-0.5 * (first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]).sum())
 
 
 @pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])

@@ -30,12 +30,9 @@ def test_each_cut_is_a_closed_solid_of_its_convex_hull(name):
         assert body.volume(made) == pytest.approx(hull, rel=1e-9, abs=1e-12)
 
 
-def test_a_ball_end_has_no_cuts_and_is_unchanged():
-    d = ToolDesign.preset("ball")
-    assert not end_geometry.cuts(d)
-    assert body.tool_solid(d, end_cuts=True).volume == pytest.approx(
-        body.tool_solid(d).volume, rel=1e-12
-    )
+def test_a_ball_end_has_a_ground_centre_and_flank_but_no_gash():
+    d = ToolDesign.preset("ball")  # `ball_end`: the chisel's land, clearance and face, the flank
+    assert {c.kind for c in end_geometry.cuts(d)} == {"land", "clearance", "front"}
 
 
 def test_the_ground_flat_end_holds_the_area_integral_and_the_ground_mesh():
@@ -75,11 +72,6 @@ def _fine(ring: np.ndarray, step: float = 0.01) -> np.ndarray:
     return np.vstack(out)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: at z = 0.2 mm the flat preset's ground B-rep lies up to 2.9 mm from "
-    "end_section's tooth ring at 244° (and 0.05 mm at 123°), volume 2e-4 above the mesh",
-)
 def test_tip_zone_sections_lie_on_the_clipped_sections():
     """Sections through the gash against `end_section` (multi-ring), both ways."""
     d = ToolDesign.preset("flat")

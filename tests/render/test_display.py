@@ -31,7 +31,7 @@ def integrated_volume(d: ToolDesign, n: int = 801) -> float:
     ring = section.rings(d, z)
     x, y = ring[..., 0], ring[..., 1]
     areas = 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
-    if end_geometry.has_end(d):
+    if end_geometry.cuts(d):
         tip = np.linspace(d.tip_z, end_geometry.zone_top(d), n)
         clipped = []
         for h in tip:

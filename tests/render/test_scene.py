@@ -135,8 +135,9 @@ def test_regions_show_in_their_own_colours():
         # every face label maps to its colour (the rest: outline pixels blended by MSAA)
         assert sum(share.values()) > 0.85
         shown |= {name for name, s in share.items() if s > 0.003}
-    # the end of the default tool is ground: its end lands, clearances and gashes show
-    assert {"end land", "end clearance", "gash", "flute", "clearance", "land", "neck", "shank",
+    # the end of the default tool is ground: its end lands, clearances and gashes show (its
+    # corner's flank is ground too, `corner_end`: the side land shows little at 400 × 300)
+    assert {"end land", "end clearance", "gash", "flute", "clearance", "neck", "shank",
             "edges"} <= shown  # fmt: skip
 
 

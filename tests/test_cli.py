@@ -73,7 +73,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, kind, command):
     assert len(err.strip().splitlines()) == 1
     assert err.startswith("endmill: error:")
     if kind == "invalid":
-        assert "core_radius" in err  # the size in mm the message speaks of
+        assert "Core diameter 2r0/D (core_ratio) = 0.9 × D = 10.8 mm" in err  # input, mm
     produced = {p.name for p in tmp_path.iterdir()} - {"corrupt.json", "invalid.json"}
     assert produced == set()
 
@@ -148,7 +148,7 @@ def test_bad_screenshot_and_export_arguments_exit_2(tmp_path, capsys, argv):
 
 
 def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
-    from endmill_gui.model import solid
+    from endmill_gui.model import end_mesh
 
     sizes = {}
     for quality in ("coarse", "full"):
@@ -156,7 +156,7 @@ def test_export_quality_coarse_writes_the_viewport_resolution(tmp_path):
         argv = ["export", "--preset", "flat", "--mesh", str(out), "--quality", quality]
         assert cli.main(argv) == 0
         sizes[quality] = out.stat().st_size
-        triangles = len(solid.body_mesh(ToolDesign.preset("flat"), quality).triangles)
+        triangles = len(end_mesh.tool_mesh(ToolDesign.preset("flat"), quality).triangles)
         assert sizes[quality] == 84 + 50 * triangles  # binary STL: header, count, 50 B each
     assert sizes["coarse"] < 0.5 * sizes["full"]
 

@@ -43,7 +43,6 @@ from . import corner_end, edges, end_geometry
 from .design import ToolDesign
 
 _MARGIN = 0.05  # reach below the tip, a fraction of D
-_OVERLAP = 1e-5  # overlap of neighbouring wedges at the axis, a fraction of D
 
 
 def centre_radius(d: ToolDesign) -> float:
@@ -57,6 +56,14 @@ def centre_z(d: ToolDesign) -> float:
     """z_c (mm): height of the chisel, where the envelope's radius is r_c (a corner's: -R)."""
     reach, r = centre_radius(d) - d.fillet_center_radius, d.corner_radius
     return -math.sqrt((r - reach) * (r + reach))
+
+
+def lowest_z(d: ToolDesign) -> float:
+    """z (mm) of the ground tool's lowest material: z_c on a ball, else the tip -R.
+
+    Below it the sections are empty (a ball's ground centre stands r_c²/(2R) off its tip).
+    """
+    return centre_z(d) if d.is_ball else d.tip_z
 
 
 def web_thickness(d: ToolDesign) -> float:
@@ -77,7 +84,7 @@ def _frame(d: ToolDesign, angle: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 @functools.lru_cache(maxsize=16)
-def _tooth_cuts(d: ToolDesign) -> tuple:
+def _tooth_cuts(d: ToolDesign, overlap: float) -> tuple:
     """(kind, normals, offsets) of tooth 0's centre cuts (module docstring)."""
     e = end_geometry.sizes(d)
     a_c = _centre_point(d)
@@ -92,9 +99,8 @@ def _tooth_cuts(d: ToolDesign) -> tuple:
         (meridian, float(meridian @ a_c)),  # the flank pieces go on beyond it
         (-up, -(d.tip_z - _MARGIN * d.diameter)),
     ]
-    # the wedges reach _OVERLAP past the planes through the axis, so that the axis (and a
-    # ball's apex on it) lies inside the cuts, not on their common edge
-    over = _OVERLAP * d.diameter
+    # the wedges reach ``overlap``·D past their neighbours' planes (`end_geometry.OVERLAP`)
+    over = overlap * d.diameter
     behind = [(v, over), (-s * u - c * v, over)]
     ahead = [(-v, over), (-s * u + c * v, over)]
 
@@ -120,16 +126,19 @@ def _tooth_cuts(d: ToolDesign) -> tuple:
     return tuple((kind, *corner_end.bounded(d, pl + bound)) for kind, pl in planes.items())
 
 
-def cuts(d: ToolDesign) -> list[end_geometry.Cut]:
-    """The ball's cut volumes: the centre's per tooth, then the flank pieces (docstring)."""
+def cuts(d: ToolDesign, overlap: float) -> list[end_geometry.Cut]:
+    """The ball's cut volumes: the centre's per tooth, then the flank pieces (docstring).
+
+    ``overlap``: as in `end_geometry.cuts`.
+    """
     out = []
     for k, theta in enumerate(edges.tooth_angles(d)):
         c, s = math.cos(theta), math.sin(theta)
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        for kind, normals, offsets in _tooth_cuts(d):
+        for kind, normals, offsets in _tooth_cuts(d, overlap):
             out.append(end_geometry.Cut(kind, k, normals @ turn.T, offsets))
     start = math.asin(centre_z(d) / d.corner_radius)
-    return out + corner_end.flank_cuts(d, start)
+    return out + corner_end.flank_cuts(d, start, overlap)
 
 
 def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
@@ -143,5 +152,5 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     pts[:, 2] = a_c[2]
     pts[0] = a_c
     reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))
-    pts[1:] = [end_geometry._onto_body(d, p, v, r) for p, r in zip(pts[1:], reach[1:], strict=True)]
+    pts[1:] = end_geometry._onto_body(d, pts[1:], v, reach[1:])
     return [edges.turned(pts, float(theta)) for theta in edges.tooth_angles(d)]

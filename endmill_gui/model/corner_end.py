@@ -1,15 +1,11 @@
-"""The corner's flank: the end's relief carried up the corner (torus) edge to the side's.
+"""The flank where the corner is the end (a ball, R > `end_geometry.MAX_CORNER`·D): pieces.
 
-The end cuts of `end_geometry` are planes made for a flat end. Over a corner of radius R
-their land and clearance planes, which rise behind the end edge, would grind the corner
-edge itself just above its lowest point A (behind A the lagging corner edge stays low while
-the planes rise: on a Ø10 tool with R = 3 by 0.08 mm over its lowest 0.5 mm), so that the
-edge the tool cuts with would leave the end edge with a gap. Here the end's land and
-clearance stop at the meridian plane through A (the corner's outward normal plane there,
-x' <= x_A), and the corner's own flank is ground by pieces that follow the corner edge from
-A (or, for a ball, from the ground centre, `ball_end`) up to the torus/cone tangency, the
+Where the corner is the end (`end_geometry.has_end` false), the swept body's flank has no
+relief at the tip: its land falls away radially, which at the bottom of the corner is along
+the envelope. Its flank is ground by a few convex pieces per tooth that follow the corner
+(torus or ball) edge from the ground centre (`ball_end`) up to the torus/cone tangency, the
 way a wheel follows the corner profile. Each piece i covers the corner edge between
-meridian angles η_i and η_(i+1) of the torus (z = R·sin η):
+meridian angles η_i and η_(i+1) (z = R·sin η):
 
 - between the two meridian planes through the edge points P_i and P_(i+1) (normal: the
   meridian's tangent there), so neighbouring pieces share a face and leave no gap;
@@ -17,22 +13,20 @@ meridian angles η_i and η_(i+1) of the torus (z = R·sin η):
   envelope's normal n at the piece's middle M, and within the mid-gap plane π/n behind;
 - ``land``: outside the relief plane that holds the chord and the direction
   b = -v - n·tan β (v the cutting direction at M: the plane falls away from the envelope
-  behind the edge at β, measured in the cutting direction as the end relief is),
-  moved outward until every sampled point of the corner edge lies on or inside it, so
-  that the edge itself is never ground;
+  behind the edge at β, measured in the cutting direction as the end relief is), moved
+  outward until every sampled point of the corner edge lies on or inside it, so that the
+  edge itself is never ground;
 - ``clearance``: outside the plane that holds the chord's direction and b for the
   clearance angle, through the land plane's line a land width behind the edge;
 - not farther out than the envelope at M plus a margin.
 
 Along the corner the relief, clearance and land width blend linearly in η from the end's
 (β1, β2, b1) at the start to the side's (α2, α3 and the land EF's length at that height) at
-the tangency, where the pieces fall onto the swept side flank: so the end flank runs into
-the side flank without a step. At A a piece's land plane meets the end's land plane on the
-plane x' = x_A (both rise by tan β1 per unit behind the edge there): the end edge runs on
-into the corner edge at A with no gap. (Corners larger than `end_geometry.MAX_CORNER`·D
-have a ground centre instead of end teeth, `ball_end`, and the same flank.) The gash stops
-where the core reaches the end edge's outer end (`gash_top`), so that it does not tunnel
-under the corner.
+the tangency, where the pieces fall onto the swept side flank without a step. The pieces are
+as few as the chord tolerance allows (`meridian_angles`): a chord's sag R·Δη²/8 is material
+the flat piece leaves standing on the ideal flank, and it stays within the end land's own
+drop b1·tan β1 (so that the land still falls away behind the edge), with at most
+`MAX_PIECES` per tooth.
 """
 
 from __future__ import annotations
@@ -46,8 +40,7 @@ import numpy as np
 from . import edges, end_geometry, envelope
 from .design import ToolDesign
 
-FACET_SAG = 5e-4  # a piece's largest sag R·Δη²/8 along the corner, a fraction of D
-MAX_PIECES = 14  # pieces per tooth along the corner
+MAX_PIECES = 6  # pieces per tooth along the corner (each is 2 cuts: the mesh's cost)
 _MARGIN = 0.05  # outward reach beyond the envelope, a fraction of D
 
 
@@ -56,9 +49,14 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def meridian_angles(d: ToolDesign, start: float) -> np.ndarray:
-    """Meridian angles η (rad) of the piece boundaries, from ``start`` to the tangency -α."""
+    """Meridian angles η (rad) of the piece boundaries, from ``start`` to the tangency -α.
+
+    Evenly spaced, as few as keep a chord's sag R·Δη²/8 within the end land's drop
+    b1·tan β1 (module docstring), 2 to `MAX_PIECES`.
+    """
     top = -d.taper_rad
-    step = math.sqrt(8.0 * FACET_SAG * d.diameter / d.corner_radius)
+    e = end_geometry.sizes(d)
+    step = math.sqrt(8.0 * e.land * e.relief / d.corner_radius)
     count = int(np.clip(math.ceil((top - start) / step), 2, MAX_PIECES))
     return np.linspace(start, top, count + 1)
 
@@ -116,13 +114,14 @@ def _outward(normal: np.ndarray, towards: np.ndarray) -> np.ndarray:
     return normal if normal @ towards > 0 else -normal
 
 
-def _piece(d: ToolDesign, a: Station, b: Station) -> list[tuple[str, list]]:
+def _piece(d: ToolDesign, a: Station, b: Station, overlap: float) -> list[tuple[str, list]]:
     """The planes of the cuts of tooth 0's piece between stations ``a`` and ``b``.
 
-    The land is one plane through P_a, P_b holding the land direction at the middle; the
-    clearance is the ruled surface from the line (Q_a, clearance direction at a) to that at
-    b, as two triangles split by the diagonal from Q_a to F_b (F = Q + D·direction), so that
-    neighbouring pieces' clearances meet on their common meridian plane without a step.
+    The land is the plane through P_a, P_b holding the mean of their land directions, the
+    clearance the plane through Q_a, Q_b holding the mean of their clearance directions
+    (neighbouring pieces' clearances meet at Q on their common meridian plane; away from it
+    they step by their directions' difference). One plane each, no slivers: a ruled
+    clearance split into two triangles left slices too thin for shapely's overlay.
     """
     mid_eta = _eta_of(d, 0.5 * (a.p[2] + b.p[2]))
     mid = _edge(d, [mid_eta])[0]
@@ -135,22 +134,16 @@ def _piece(d: ToolDesign, a: Station, b: Station) -> list[tuple[str, list]]:
     radial = np.array([math.cos(psi), math.sin(psi), 0.0])
     common = [
         _plane(-behind, a.p),  # behind the edge
-        (-s * radial - c * v, 0.0),  # within the mid-gap plane behind
+        (-s * radial - c * v, overlap * d.diameter),  # within the mid-gap plane behind
         _plane(-a.m, a.p),
         _plane(b.m, b.p),
         _plane(normal, mid + _MARGIN * d.diameter * normal),
     ]
     n_land = _outward(_unit(np.cross(chord, 0.5 * (a.land + b.land))), normal)
-    reach = d.diameter
-    fa, fb = a.q + reach * a.clear, b.q + reach * b.clear
-    n_1 = _outward(_unit(np.cross(b.q - a.q, fb - a.q)), normal)
-    n_2 = _outward(_unit(np.cross(fb - a.q, fa - a.q)), normal)
-    split = _unit(np.cross(fb - a.q, normal))  # the diagonal's plane, toward b's side
-    split = _outward(split, b.q - a.q)
+    n_clear = _outward(_unit(np.cross(b.q - a.q, 0.5 * (a.clear + b.clear))), normal)
     return [
         ("land", [_plane(-n_land, a.p), *common]),
-        ("clearance", [_plane(-n_1, a.q), _plane(-split, a.q), *common]),
-        ("clearance", [_plane(-n_2, a.q), _plane(split, a.q), *common]),
+        ("clearance", [_plane(-n_clear, a.q), *common]),
     ]
 
 
@@ -160,14 +153,14 @@ def _eta_of(d: ToolDesign, z: float) -> float:
 
 
 @functools.lru_cache(maxsize=16)
-def _tooth0_planes(d: ToolDesign, start: float) -> tuple:
+def _tooth0_planes(d: ToolDesign, start: float, overlap: float) -> tuple:
     """(kind, normals, offsets) of tooth 0's flank pieces from meridian angle ``start``."""
     eta = meridian_angles(d, start)
     stations = [station(d, h, (h - eta[0]) / (eta[-1] - eta[0])) for h in eta]
     return tuple(
         (kind, *bounded(d, planes))
         for a, b in zip(stations[:-1], stations[1:], strict=True)
-        for kind, planes in _piece(d, a, b)
+        for kind, planes in _piece(d, a, b, overlap)
     )
 
 
@@ -183,13 +176,17 @@ def bounded(d: ToolDesign, planes: list) -> tuple[np.ndarray, np.ndarray]:
     return normals, np.concatenate([[o for _, o in planes], box_b])
 
 
-def flank_cuts(d: ToolDesign, start: float) -> list[end_geometry.Cut]:
-    """The flank pieces of every tooth (module docstring) from meridian angle ``start``."""
+def flank_cuts(d: ToolDesign, start: float, overlap: float) -> list[end_geometry.Cut]:
+    """The flank pieces of every tooth (module docstring) from meridian angle ``start``.
+
+    ``overlap``: how far (a fraction of D) they reach past the mid-gap plane behind
+    (`end_geometry.OVERLAP`).
+    """
     out = []
     for k, theta in enumerate(edges.tooth_angles(d)):
         c, s = math.cos(theta), math.sin(theta)
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        for kind, normals, offsets in _tooth0_planes(d, start):
+        for kind, normals, offsets in _tooth0_planes(d, start, overlap):
             out.append(end_geometry.Cut(kind, k, normals @ turn.T, offsets))
     return out
 
@@ -197,44 +194,3 @@ def flank_cuts(d: ToolDesign, start: float) -> list[end_geometry.Cut]:
 def flank_top(d: ToolDesign) -> float:
     """Highest z (mm) a flank piece reaches: the tangency plus the outward margin."""
     return -d.tangency_offset + 2.0 * _MARGIN * d.diameter
-
-
-def gash_top(d: ToolDesign) -> float:
-    """z (mm) where the core, r0·r(z)/R_K, reaches the end edge's outer end Rs.
-
-    Above it a gash bounded at x' <= Rs would leave core standing outside it, over the gash:
-    the end's gash stops there (``inf`` when the core stays inside Rs on the torus).
-    """
-    rs, r = d.fillet_center_radius, d.corner_radius
-    reach = rs * d.reference_radius / d.core_radius - rs  # r(z) - Rs at that height
-    if reach >= r * math.cos(d.taper_rad):
-        return math.inf
-    return -math.sqrt(r * r - reach * reach)
-
-
-def corner_cuts(d: ToolDesign, end_cuts: list[end_geometry.Cut]) -> list[end_geometry.Cut]:
-    """A corner-radius tool's cuts: ``end_cuts`` bounded (module docstring), then the flank.
-
-    The end's land and clearance end at x' <= x_A, its gash at `gash_top`; the corner's
-    flank pieces start at A.
-    """
-    x_a = d.fillet_center_radius
-    top = gash_top(d)
-    thetas = edges.tooth_angles(d)
-    out = []
-    for cut in end_cuts:
-        theta = float(thetas[cut.tooth])
-        extra = []
-        if cut.kind in ("land", "clearance"):  # x' <= x_A: the corner's pieces go on
-            extra.append((np.array([math.cos(theta), math.sin(theta), 0.0]), x_a))
-        if cut.kind == "gash" and math.isfinite(top):
-            extra.append((np.array([0.0, 0.0, 1.0]), top))
-        if extra:
-            cut = end_geometry.Cut(
-                cut.kind,
-                cut.tooth,
-                np.vstack([cut.normals, [n for n, _ in extra]]),
-                np.concatenate([cut.offsets, [b for _, b in extra]]),
-            )
-        out.append(cut)
-    return out + flank_cuts(d, -math.pi / 2)

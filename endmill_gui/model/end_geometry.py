@@ -11,7 +11,8 @@ z0 = -R the end of the tool and δ the dish angle, the end cutting edge is "on c
 line y' = 0, z = z_e(x') = z0 + (x_A - x')·tan δ, from A to the axis (centre-cutting teeth)
 or to the centre-gap radius; near A, where the side rake face (radial rake α1) leans
 behind that line, the edge follows the rake face (`end_edges`). The wedges "behind" and
-"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k. Cuts of tooth k:
+"ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k, moved `OVERLAP` · D past
+them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts of tooth k:
 
 - ``land``: below the primary relief plane z = z_e(x') - y'·tan β1, behind the edge
   (-π/n <= angle <= 0 from the tooth, toward the mid-gap);
@@ -26,24 +27,30 @@ behind that line, the edge follows the rake face (`end_edges`). The wedges "behi
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
   floor has run out;
 - ``centre``: for the teeth that do not cut to the centre, behind the edge within the
-  centre-gap radius (a 16-sided polygon) up to the gash depth: a centre hole there, so that
-  only the centre-cutting teeth reach the axis.
+  centre-gap radius (a 16-sided polygon) up to the gash depth, and not within the web
+  half-width w of the axis (x' >= w): a centre hole there, so that only the
+  centre-cutting teeth reach the axis. The web keeps the material at the centre one
+  piece: centre cuts ending on the axis would leave the teeth's material meeting itself
+  along the axis (two opposite holes of a 2-of-4 end: a line on four faces, which no
+  solid can have); with them stopped at x' = w the centre-cutting teeth are joined by a
+  web (2 of 4: a strip 2w wide along their edges), as on a ground tool; with no
+  centre-cutting tooth the holes meet on the axis and w = 0.
 
-Every cut is also bounded by the tip zone's box (`zone_top`). On a corner-radius tool (any R)
-with R <= `MAX_CORNER` · D the end's land and clearance stop at the corner, whose flank
-`corner_end` grinds, and the gash stops where the core outgrows the end
-(`corner_end.gash_top`). A ball, and a larger corner, has no end teeth here (`has_end`): its
-centre is ground like a chisel and its flank like the corner's (`ball_end`).
+Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
+end with a large corner (R > `MAX_CORNER` · D), has no end teeth (`has_end`): the corner is
+the end, and its cuts are `ball_end`'s (a ground centre, and the corner's flank pieces of
+`corner_end`), so that the tip is not a singular point.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from . import edges, envelope
+from . import edges, envelope, flute
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -52,7 +59,14 @@ _SEARCH = 16  # samples along the land looking for the rake face behind an end-e
 _BISECTIONS = 24  # bisection steps placing it on the rake face
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
-MAX_CORNER = 0.1  # R / D above which the end has no end teeth, but a ground centre (`ball_end`)
+# the cuts of neighbouring teeth overlap by this fraction of D across their common mid-gap
+# plane: in a mesh boolean, cuts that only touched there (their planes a rounding error
+# apart) would leave a wall of zero thickness standing between them. OpenCascade's exact
+# booleans want the opposite: the same plane exactly (`cuts(d, overlap=0.0)`), since slabs
+# of overlap that thin break them.
+OVERLAP = 1e-6
+MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`ball_end`)
+WEB = 0.002  # web half-width w at the centre, a fraction of D (at most half the centre gap)
 
 
 @dataclass(frozen=True)
@@ -132,6 +146,7 @@ class EndSizes:
     clearance: float  # tan β2
     land: float  # b1 (mm)
     gap: float  # centre-gap radius (mm)
+    web: float  # web half-width w (mm): no centre cut comes nearer the axis
     gash_depth: float  # h_g (mm)
     gash_slope: float  # 1 / tan φ
     rake: float  # tan γ
@@ -148,6 +163,8 @@ def sizes(d: ToolDesign) -> EndSizes:
         clearance=t(math.radians(d.end_clearance_angle)),
         land=d.end_land_ratio * d.diameter,
         gap=d.centre_gap_ratio * d.diameter,
+        # no centre-cutting tooth, no material to join: the centre holes meet on the axis
+        web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter) * (d.centre_teeth > 0),
         gash_depth=d.gash_depth_ratio * d.diameter,
         gash_slope=1.0 / t(math.radians(d.gash_angle)),
         rake=t(math.radians(d.gash_rake_angle)),
@@ -170,7 +187,7 @@ def zone_top(d: ToolDesign) -> float:
     e = sizes(d)
     rise = e.outer * e.dish + e.land * e.relief + d.top_radius * 2.0 * e.clearance
     top = e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
-    if d.corner_radius > 0.0:  # the corner's (or ball's) flank pieces
+    if not has_end(d):  # the ball's (or large corner's) flank pieces
         from .corner_end import flank_top
 
         top = max(top, flank_top(d))
@@ -206,20 +223,25 @@ def edge_frame(d: ToolDesign, theta: float) -> tuple[_Frame, float]:
     return _Frame(u, v), float(envelope.radius(d, d.tip_z))
 
 
-def _behind(d: ToolDesign, f: _Frame) -> list:
+def _behind(d: ToolDesign, f: _Frame, overlap: float) -> list:
     """The wedge from the edge's plane (y' <= 0) back to the mid-gap plane at π/n."""
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, 0.0)]
+    return [f.plane(0.0, 1.0, 0.0, 0.0), f.plane(-s, -c, 0.0, overlap * d.diameter)]
 
 
-def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut]:
-    """The cuts of tooth ``k`` at tooth angle ``theta`` (module docstring)."""
+def tooth_cuts(
+    d: ToolDesign, k: int, theta: float, to_centre: bool, overlap: float = OVERLAP
+) -> list[Cut]:
+    """The cuts of tooth ``k`` at tooth angle ``theta`` (module docstring).
+
+    ``overlap``: how far (a fraction of D) they reach past the mid-gap planes (`OVERLAP`).
+    """
     e = sizes(d)
     f, x_a = edge_frame(d, theta)
     edge_height = e.z0 + x_a * e.dish  # z_e(x') = edge_height - x'·tan δ
-    behind = _behind(d, f)
+    behind = _behind(d, f, overlap)
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
-    ahead = f.plane(-s, c, 0.0, 0.0)  # behind the mid-gap plane at π/n ahead
+    ahead = f.plane(-s, c, 0.0, overlap * d.diameter)  # behind the mid-gap plane at π/n ahead
     core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
     planes = {
         "land": [f.plane(e.dish, e.relief, 1.0, edge_height), *behind],
@@ -246,7 +268,8 @@ def tooth_cuts(d: ToolDesign, k: int, theta: float, to_centre: bool) -> list[Cut
         for a in np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1):
             sides.append(f.plane(math.cos(a), -math.sin(a), 0.0, e.gap))
         top = e.z0 + e.gash_depth
-        planes["centre"] = [*sides, f.plane(0.0, 0.0, 1.0, top), *behind]
+        web = f.plane(-1.0, 0.0, 0.0, -e.web)  # x' >= w: the web stays (module docstring)
+        planes["centre"] = [*sides, web, f.plane(0.0, 0.0, 1.0, top), *behind]
     box_n, box_b = _box(d)
     out = []
     for kind, pl in planes.items():
@@ -264,56 +287,86 @@ def has_end(d: ToolDesign) -> bool:
     return not d.is_ball and d.corner_radius <= MAX_CORNER * d.diameter
 
 
-def cuts(d: ToolDesign) -> list[Cut]:
-    """All cut volumes of the end (module docstring); without `has_end` `ball_end.cuts`."""
-    if not has_end(d):
+def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
+    """All cut volumes of the end (module docstring); without `has_end`, `ball_end.cuts`.
+
+    ``overlap``: how far (a fraction of D) neighbouring teeth's cuts reach past their common
+    mid-gap plane: `OVERLAP` for the mesh and the sections, 0 for OpenCascade (`OVERLAP`).
+    """
+    return list(_cuts(d, overlap))
+
+
+@functools.lru_cache(maxsize=32)
+def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
+    """`cuts`, built once per design (the sections of the tip zone ask for them per height)."""
+    if has_end(d):
+        centre = centre_cutting(d)
+        out = tuple(
+            cut
+            for k, theta in enumerate(edges.tooth_angles(d))
+            for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
+        )
+    else:
         from .ball_end import cuts as ball_cuts
 
-        return ball_cuts(d)
-    centre = centre_cutting(d)
-    out = [
-        cut
-        for k, theta in enumerate(edges.tooth_angles(d))
-        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]))
-    ]
-    if d.corner_radius > 0.0:
-        from .corner_end import corner_cuts
-
-        return corner_cuts(d, out)
+        out = tuple(ball_cuts(d, overlap))
+    for cut in out:
+        cut.normals.setflags(write=False)
+        cut.offsets.setflags(write=False)
     return out
 
 
-def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: float) -> np.ndarray:
-    """``p`` moved behind (-v) on the land plane, at most ``reach`` mm, onto the fluted body.
+def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
+    """Whether each point (N, 3) of the fluted part lies inside its section (`polygon_at`).
 
-    The first of `_SEARCH` samples inside the section, then bisection; ``p`` itself when it
-    lies on the body or no sample does.
+    The fluted section at z is the reference section scaled by S(z) and turned by ψ(z)
+    (eq. 4.37): the points are turned and scaled back onto the reference section instead.
     """
-    from shapely.geometry import Point, Polygon
+    import shapely
 
-    from .section import polygon_at
+    from . import neck
 
+    ring = shapely.Polygon(flute.reference_polygon(d, flute.PROFILE_TOLERANCE))
+    z = points[:, 2]
+    back = d.reference_radius / neck.outer_radius(d, z)
+    turn = np.exp(-1j * edges.lag_angle(d, z)) * back
+    q = (points[:, 0] + 1j * points[:, 1]) * turn
+    return shapely.contains_xy(ring, q.real, q.imag)
+
+
+def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """Points ``p`` (N, 3) moved behind (-v) on the land plane onto the fluted body.
+
+    Each moves at most ``reach`` (N,) mm.
+    Per point the first of `_SEARCH` samples inside the section, then bisection (all points
+    at once); a point itself where it lies on the body or no sample does.
+    """
     relief = sizes(d).relief
 
-    def at(t: float) -> np.ndarray:
-        q = p - t * v
-        q[2] = p[2] + t * relief
+    def at(t: np.ndarray) -> np.ndarray:
+        q = p - t[..., None] * v
+        q[..., 2] = p[:, 2] + t * relief
         return q
 
-    def inside(q: np.ndarray) -> bool:
-        return Polygon(polygon_at(d, float(q[2]))).contains(Point(q[:2]))
-
-    if inside(p):
-        return p
-    steps = np.linspace(0.0, reach, _SEARCH + 1)
-    first = next((i for i in range(1, len(steps)) if inside(at(steps[i]))), None)
-    if first is None:
-        return p
-    lo, hi = steps[first - 1], steps[first]
+    steps = np.linspace(0.0, 1.0, _SEARCH + 1)[:, None] * reach[None, :]  # (S + 1, N)
+    inside = _inside_body(d, at(steps).reshape(-1, 3)).reshape(steps.shape)
+    first = np.argmax(inside, axis=0)  # the first sample inside (0: p itself)
+    moved = (first > 0) & inside.any(axis=0)
+    cols = np.flatnonzero(moved)
+    lo, hi = steps[first[cols] - 1, cols], steps[first[cols], cols]
+    out = p.copy()
+    if not cols.size:
+        return out
+    p_sub = p[cols]
     for _ in range(_BISECTIONS):
         mid = (lo + hi) / 2
-        lo, hi = (lo, mid) if inside(at(mid)) else (mid, hi)
-    return at(hi)
+        q = p_sub - mid[:, None] * v
+        q[:, 2] = p_sub[:, 2] + mid * relief
+        ok = _inside_body(d, q)
+        lo, hi = np.where(ok, lo, mid), np.where(ok, mid, hi)
+    out[cols] = p_sub - hi[:, None] * v
+    out[cols, 2] = p_sub[:, 2] + hi * relief
+    return out
 
 
 def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
@@ -324,10 +377,16 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     ahead of a positive-rake side rake face) the edge is where the land plane meets the
     rake face, found by bisection along the land. Without `has_end`: `ball_end.end_edges`.
     """
+    return list(_end_edges(d, n_points))
+
+
+@functools.lru_cache(maxsize=16)
+def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
+    """`end_edges`, read-only, once per design (the preview and the full frame share them)."""
     if not has_end(d):
         from .ball_end import end_edges as ball_edges
 
-        return ball_edges(d, n_points)
+        return tuple(ball_edges(d, n_points))
     e = sizes(d)
     f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
     variants = {}
@@ -336,12 +395,15 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
         pts = x[:, None] * f.u[None, :]
         pts[:, 2] = e.z0 + (x_a - x) * e.dish
         reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
-        pts[1:] = [_onto_body(d, p, f.v, r) for p, r in zip(pts[1:], reach[1:], strict=True)]
+        pts[1:] = _onto_body(d, pts[1:], f.v, reach[1:])
         variants[to_centre] = pts
-    return [
+    out = tuple(
         edges.turned(variants[bool(c)], float(theta))
         for c, theta in zip(centre_cutting(d), edges.tooth_angles(d), strict=True)
-    ]
+    )
+    for curve in out:
+        curve.setflags(write=False)
+    return out
 
 
 def check(d: ToolDesign) -> None:

@@ -11,7 +11,8 @@ so that it is tangent to AB at B (P6 on the extension of AB), to the core circle
 P4 on the tangent at C) and to DE at D (P1 on the extension of ED); P2 and P3 are free
 (thesis eq. 3.8-3.13). B, C and D have weight 1; P_k has weight w_k (eq. 3.14).
 
-Automatic control points (a field left ``None``):
+Automatic control points (a field left ``None``; a free point P2 or P3 with one polar
+coordinate given keeps the automatic point's other coordinate):
 
 - the hook B → C: the tangents at B (along AB) and at C (along the core) meet at a corner K;
   P6 and P5 lie halfway from B and C to K and P3 = (B + 4K + C)/6, which is the quadratic
@@ -40,10 +41,8 @@ import numpy as np
 
 from .design import ToolDesign
 from .edges import turned
-from .errors import DesignError
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
-_EPS = 1e-9
 
 
 @dataclass(frozen=True)
@@ -141,7 +140,7 @@ def _auto_back(
     return h, h, free
 
 
-def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
+def thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
     """Points A-F, P1-P6, weights and the constraint lines, all in the thesis frame."""
     rk, n = d.reference_radius, d.flutes
     spacing = 2 * math.pi / n
@@ -168,9 +167,12 @@ def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
         return auto if value is None else value
 
     def given_point(radius, angle_deg, auto):
-        if radius is None or angle_deg is None:
+        # a coordinate left automatic is the automatic point's
+        if radius is None and angle_deg is None:
             return auto
-        return _polar(radius, math.radians(angle_deg))
+        r = float(np.linalg.norm(auto)) if radius is None else radius
+        phi = math.atan2(auto[1], auto[0]) if angle_deg is None else math.radians(angle_deg)
+        return _polar(r, phi)
 
     control = {
         "P1": dd + given(d.p1_distance, h1) * u_ed,
@@ -188,7 +190,7 @@ def _thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
 @functools.lru_cache(maxsize=256)
 def profile(d: ToolDesign) -> FluteProfile:
     """Points A-F, control points P1-P6 and weights of tooth 0's gap, in the tool frame."""
-    points, control, weights, lines = _thesis_profile(d)
+    points, control, weights, lines = thesis_profile(d)
     mirror = -1.0 if d.hand == "right" else 1.0
     flip = np.array([1.0, mirror])
     return FluteProfile(
@@ -330,136 +332,6 @@ def reference_polygon(
     return labelled_reference_polygon(d, tol, max_edge)[0]
 
 
-# --- validity --------------------------------------------------------------------------------
-_PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
-# the fields that shape the flute NURBS (named by errors about its shape)
-CONTROL_FIELDS = ("p1_distance", "p2_radius", "p2_angle", "p3_radius", "p3_angle",
-                  "p4_distance", "p5_distance", "p6_distance", "w1", "w2", "w3", "w4", "w5",
-                  "w6", "core_contact_angle")  # fmt: skip
-
-
-def _segments_cross(p: np.ndarray, q: np.ndarray, skip_adjacent: bool) -> bool:
-    """Whether any segment of polyline ``p`` properly crosses any segment of polyline ``q``.
-
-    Only pairs whose bounding boxes overlap are tested; touching at a shared end point is
-    not a crossing. ``skip_adjacent`` ignores neighbouring segments of one polyline.
-    """
-    a0, a1, b0, b1 = p[:-1], p[1:], q[:-1], q[1:]
-    alo, ahi = np.minimum(a0, a1), np.maximum(a0, a1)
-    blo, bhi = np.minimum(b0, b1), np.maximum(b0, b1)
-    boxes = (alo[:, None, 0] <= bhi[None, :, 0]) & (blo[None, :, 0] <= ahi[:, None, 0])
-    boxes &= (alo[:, None, 1] <= bhi[None, :, 1]) & (blo[None, :, 1] <= ahi[:, None, 1])
-    i, j = np.nonzero(boxes)
-    if skip_adjacent:
-        far = np.abs(i - j) > 1
-        i, j = i[far], j[far]
-    if not i.size:
-        return False
-
-    def orient(o, s, t):
-        return (s[:, 0] - o[:, 0]) * (t[:, 1] - o[:, 1]) - (s[:, 1] - o[:, 1]) * (t[:, 0] - o[:, 0])
-
-    d1, d2 = orient(a0[i], a1[i], b0[j]), orient(a0[i], a1[i], b1[j])
-    d3, d4 = orient(b0[j], b1[j], a0[i]), orient(b0[j], b1[j], a1[i])
-    return bool(np.any((d1 * d2 < 0) & (d3 * d4 < 0)))
-
-
-def _overlapping_gaps(chain: np.ndarray, n: int) -> list[int]:
-    """Gaps k (1 <= k <= n/2) whose polar-angle range can meet gap 0's (thesis frame).
-
-    Gaps in disjoint angular sectors cannot cross; gap n - k meets gap 0 as gap k does.
-    """
-    phi = np.unwrap(np.arctan2(chain[:, 1], chain[:, 0]))
-    span = float(phi.max() - phi.min())
-    turns = [(2 * math.pi * k / n) % (2 * math.pi) for k in range(1, n // 2 + 1)]
-    return [k for k, t in enumerate(turns, 1) if min(t, 2 * math.pi - t) <= span + _EPS]
-
-
-def check_profile(d: ToolDesign) -> None:
-    """Raise `DesignError` naming the fields to change if the gap profile cannot be built.
-
-    Checks, in order: E and D inside the tool circle, the core below B and D, the flute inside
-    the annulus r0 .. R_K, the gap progressing counter-clockwise without crossing itself,
-    neighbouring gaps not overlapping, and the neck's sections simple (`neck.check`). So every
-    section the body is built from is simple: the fluted ones are similar copies of the
-    reference section, the shank's is a circle.
-    """
-    points, control, weights, _ = _thesis_profile(d)
-    rk, r0 = d.reference_radius, d.core_radius
-    radius = {k: float(np.linalg.norm(v)) for k, v in points.items()}
-
-    if radius["E"] > rk + _EPS:
-        raise DesignError(
-            f"point E lies outside the tool circle (|OE| = {radius['E']:.3f} mm > R_K = "
-            f"{rk:.3f} mm); increase relief_angle (α2) or shorten land_length (l_EF)",
-            ("relief_angle", "land_length"),
-        )
-    if radius["D"] > rk + _EPS:
-        raise DesignError(
-            f"point D lies outside the tool circle (|OD| = {radius['D']:.3f} mm > R_K = "
-            f"{rk:.3f} mm); increase clearance_angle (α3) or shorten clearance_length (l_ED)",
-            ("clearance_angle", "clearance_length"),
-        )
-    if radius["B"] >= rk:
-        raise DesignError(
-            "point B lies outside the tool circle; decrease |rake_angle| (α1) or change "
-            "rake_length (l_AB)",
-            ("rake_angle", "rake_length"),
-        )
-    for name, length_field in (("B", "rake_length"), ("D", "clearance_length")):
-        if r0 >= radius[name] - _EPS:
-            raise DesignError(
-                f"core_radius (r0) = {r0:g} mm reaches point {name} (|O{name}| = "
-                f"{radius[name]:.3f} mm); make the core smaller or {length_field} shorter",
-                ("core_radius", length_field),
-            )
-    angle = {k: math.atan2(v[1], v[0]) for k, v in points.items()}
-    spacing = 2 * math.pi / d.flutes
-    if not angle["B"] < math.radians(d.core_contact_angle) < angle["D"]:
-        raise DesignError(
-            f"core_contact_angle (α0) = {d.core_contact_angle:g}° must lie between the polar "
-            f"angles of B ({math.degrees(angle['B']):.1f}°) and D "
-            f"({math.degrees(angle['D']):.1f}°)",
-            ("core_contact_angle",),
-        )
-    if not angle["D"] <= angle["E"] + _EPS or not angle["E"] <= spacing + _EPS:
-        raise DesignError(
-            "the clearance DE and land EF run backwards; increase relief_angle (α2) and "
-            "clearance_angle (α3) or shorten land_length and clearance_length",
-            ("relief_angle", "clearance_angle", "land_length", "clearance_length"),
-        )
-    ctrl_fields = CONTROL_FIELDS + ("core_radius",)
-    # the checks below run on the polyline that `reference_polygon` is made of (the same
-    # arguments as there, so that the cache serves both: lru_cache keys on the call's form)
-    gap, labels = gap_polyline(d, PROFILE_TOLERANCE, None)
-    chain = np.vstack([gap, points["F"][None]])  # thesis frame, A .. F
-    r = np.hypot(*chain[:-1][labels == FLUTE].T)
-    if r.min() < r0 * (1 - 1e-6) or r.max() > rk * (1 + 1e-9):
-        where = "into the core" if r.min() < r0 * (1 - 1e-6) else "outside the tool circle"
-        raise DesignError(
-            f"the flute NURBS runs {where} (radius {r.min():.3f} .. {r.max():.3f} mm, allowed "
-            f"{r0:g} .. {rk:.3f} mm); move the flute control points P1-P6, change their "
-            "weights or the core contact angle (α0)",
-            ctrl_fields,
-        )
-    if _segments_cross(chain, chain, skip_adjacent=True):
-        raise DesignError(
-            "the flute profile crosses itself; move the flute control points P1-P6 or change "
-            "the rake, clearance and land lengths",
-            ctrl_fields + ("rake_length", "clearance_length", "land_length"),
-        )
-    for k in _overlapping_gaps(chain, d.flutes):
-        if _segments_cross(chain, turned(chain, k * spacing), skip_adjacent=False):
-            raise DesignError(
-                f"neighbouring flutes overlap with {d.flutes} flutes; use fewer flutes, a "
-                "smaller rake_length or land_length, or move the control points",
-                ("flutes", "rake_length", "land_length") + _PROFILE_FIELDS,
-            )
-    from . import neck  # neck builds on this module's polygons
-
-    neck.check(d)
-
-
 def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
     """Field values that move control point ``name`` (``"P1"``..``"P6"``) toward ``xy``.
 
@@ -479,3 +351,12 @@ def control_point_fields(d: ToolDesign, name: str, xy) -> dict[str, float]:
         })  # fmt: skip
     origin, direction = line
     return d.fields_for(**{f"p{k}_distance": max(0.0, float((xy - origin) @ direction))})
+
+
+def automatic_value(d: ToolDesign, name: str) -> float:
+    """The value the automatic rule gives control-point field ``name`` (its unit: D or °).
+
+    E.g. ``automatic_value(d, "p1_distance_ratio")`` is P1's automatic distance from D / D.
+    """
+    point = "P" + name[1]
+    return control_point_fields(d, point, profile(d).control[point])[name]

@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, end_section, exports, section, solid
+from endmill_gui.model import ToolDesign, end_mesh, end_section, exports, section
 
 pytestmark = pytest.mark.gui
 
@@ -57,6 +57,40 @@ def test_viewport_png_scale_and_transparency(window, tmp_path, scale):
     alpha = img[..., 3]
     assert (alpha == 0).mean() > 0.2  # background is see-through
     assert (alpha == 255).mean() > 0.01  # the tool is opaque
+
+
+def _triad_pixels(img, scale):
+    """Letter pixels (#303030) and axis pixels (saturated) in the triad's corner, per scale²."""
+    h, w = img.shape[:2]
+    corner = img[h - int(0.2 * h) :, : int(0.16 * w), :3].astype(int)
+    letters = (corner.max(axis=2) < 90) & (np.ptp(corner, axis=2) < 30)
+    axes = np.ptp(corner, axis=2) > 60
+    return letters.sum() / scale**2, axes.sum() / scale**2
+
+
+def test_viewport_triad_scales_with_the_screenshot(window, tmp_path, monkeypatch):
+    # Export ▸ Viewport screenshot at x1 and x2 (the dialog's scale box): the triad's letters
+    # and axes cover the same share of the image; VTK's fitted captions came out twice as
+    # large at x2 (4x the letter pixels per scale²) and line shafts half as thick
+    w = window
+    shares = {}
+    for scale in (1, 2):
+
+        def options(dialog, scale=scale):
+            dialog.scale.setValue(scale)
+            return True
+
+        monkeypatch.setattr(export.ScreenshotOptions, "exec", options)
+        _save_as(monkeypatch, tmp_path / f"x{scale}.png")
+        export.viewport_dialog(w)
+        img = _pixels(tmp_path / f"x{scale}.png")
+        assert img.shape[0] == scale * w.viewport.plotter.interactor.height()
+        shares[scale] = _triad_pixels(img, scale)
+    (letters1, axes1), (letters2, axes2) = shares[1], shares[2]
+    assert letters1 > 20  # the triad is there
+    assert axes1 > 20
+    assert letters2 == pytest.approx(letters1, rel=0.35)
+    assert axes2 == pytest.approx(axes1, rel=0.35)
 
 
 def test_viewport_jpeg_is_opaque_and_not_blank(window, tmp_path):
@@ -120,10 +154,10 @@ def test_mesh_resolution_chosen_in_the_dialog(
     _save_as(monkeypatch, tmp_path / "tool.stl")
     _actions(window)["Mesh"].trigger()
     mesh = pv.read(tmp_path / "tool.stl")
-    expected = solid.body_mesh(window.controller.design, quality)
+    expected = end_mesh.tool_mesh(window.controller.design, quality)  # the end ground
     assert mesh.n_cells == len(expected.triangles)
     assert mesh.volume == pytest.approx(default_volume, rel=2e-3)
-    full = len(solid.body_mesh(window.controller.design, "full").triangles)
+    full = len(end_mesh.tool_mesh(window.controller.design, "full").triangles)
     if quality == "coarse":
         assert mesh.n_cells < 0.5 * full
 
@@ -132,7 +166,7 @@ def test_mesh_resolution_chosen_in_the_dialog(
 def test_edges_csv_and_json(window, tmp_path):
     d = window.controller.design
     rows = list(csv.reader(export.save_edges(window, tmp_path / "e.csv").open()))
-    assert rows[0] == ["tooth", "x", "y", "z"]
+    assert rows[0] == ["tooth", "x", "y", "z", "end"]  # end 1: the end cutting edges
     teeth = np.array([float(r[0]) for r in rows[1:]])
     assert sorted(set(teeth)) == list(range(d.flutes))
     z = np.array([float(r[3]) for r in rows[1:]])
@@ -142,6 +176,7 @@ def test_edges_csv_and_json(window, tmp_path):
     assert len(doc["teeth"]) == d.flutes
     n = doc["n_control_points"]
     assert len(doc["knots"]) == n + doc["degree"] + 1
+    assert [e["tooth"] for e in doc["end_edges"]] == list(range(d.flutes))
 
 
 # --- plots -------------------------------------------------------------------------------
@@ -154,6 +189,49 @@ def test_plot_png_and_svg(window, tmp_path, key):
     assert root.tag.endswith("svg")
     text = "".join(root.itertext())
     assert "mm" in text  # axis labels with units
+
+
+def _ink_bands(mask):
+    """(first, last) rows of each run of rows that hold ink."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    breaks = np.flatnonzero(np.diff(rows) > 1)
+    return list(zip(rows[np.r_[0, breaks + 1]], rows[np.r_[breaks, len(rows) - 1]], strict=True))
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1920, 1080)])
+def test_plot_legends_grow_with_the_export(window, qtbot, tmp_path, monkeypatch, size):
+    # Export ▸ Plots as PNG at two window sizes (plots of different sizes, so different
+    # scales to PLOT_WIDTH): the legend's text fills the legend's place in the image, as big
+    # against the plot as on screen (the old exporter drew it at screen size, a quarter)
+    w = window
+    w.resize(*size)
+    qtbot.wait(300)
+    for key in export.PLOTS:
+        frame = getattr(w, export.PLOTS[key]).plot
+        qtbot.waitUntil(lambda frame=frame: len(frame.legend.items) > 0, timeout=10000)
+
+        def choose(dialog, key=key):
+            dialog.which.setCurrentIndex(dialog.which.findData(key))
+            return True
+
+        monkeypatch.setattr(export.PlotChoice, "exec", choose)
+        _save_as(monkeypatch, tmp_path / f"{key}.png")
+        export.plots_dialog(w)
+        img = _pixels(tmp_path / f"{key}.png")[..., :3].astype(int)
+        plot = frame.ci.sceneBoundingRect()
+        ratio = img.shape[1] / plot.width()
+        legend = frame.legend.sceneBoundingRect().translated(-plot.topLeft())
+        top, bottom = int(legend.top() * ratio), int(legend.bottom() * ratio)
+        left, right = int(legend.left() * ratio), int(legend.right() * ratio)
+        crop = img[top:bottom, left:right]
+        ink = (crop.max(axis=2) < 110) & (np.ptp(crop, axis=2) < 30)  # text, #303030
+        cols = np.flatnonzero(ink.any(axis=0))
+        bands = _ink_bands(ink)
+        assert bands, key
+        assert bands[-1][1] - bands[0][0] > 0.5 * ink.shape[0], (key, bands, ink.shape)
+        assert cols[-1] - cols[0] > 0.4 * ink.shape[1], (key, cols[[0, -1]], ink.shape)
+        heights = [b - a + 1 for a, b in bands]
+        assert min(heights) >= 14, (key, heights)  # letters of >= 14 px in a 1600 px image
 
 
 def test_plot_csv_columns_and_rows(window, tmp_path):

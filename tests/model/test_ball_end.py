@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point
+from test_solid import integrated_volume
 
 from endmill_gui.model import (
     DesignError,
@@ -18,7 +19,6 @@ from endmill_gui.model import (
     end_geometry,
     end_mesh,
     end_section,
-    envelope,
     section,
     solid,
 )
@@ -163,13 +163,27 @@ def _integral_of_removed(d: ToolDesign, n: int) -> float:
     return float((z[1] - z[0]) / 3 * w @ np.array(diff))
 
 
-def test_ball_mesh_volume_is_the_integral_of_the_clipped_sections():
-    d = ToolDesign.preset("ball")
-    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
-    removed = _integral_of_removed(d, 200)
-    assert removed > 1e-4 * body.volume  # the ball's clearance takes something off
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
-    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+@pytest.mark.parametrize("quality", ["preview", "full"])
+@pytest.mark.parametrize("name", BALLS)
+def test_ball_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
+    d = ToolDesign.preset(name)
+    _check_volume(d, quality, 200)
+
+
+def _check_volume(d: ToolDesign, quality: str, n: int) -> None:
+    """Mesh volume = ∫A dz of the clipped sections: 0.2 % full, 1 % preview (issue 12).
+
+    The removed volume alone within 40 % (full): the tip zone (here the whole corner) is meshed
+    coarser (`end_mesh.tip_stride`), which loses about 0.5 mm³ of a Ø10 ball to its chords
+    (0.04 mm³ of the Ø4 tapered one).
+    """
+    body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
+    removed = _integral_of_removed(d, n)
+    assert removed > 3e-5 * body.volume  # the centre and the flank take something off
+    reference = integrated_volume(d) - removed
+    assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
+    if quality == "full":
+        assert body.volume - tool.volume == pytest.approx(removed, rel=0.4)
 
 
 @settings(max_examples=4, deadline=None, derandomize=True)
@@ -211,8 +225,8 @@ def _corner_edge_depth(d: ToolDesign, n: int = 1500, start: float = -math.pi / 2
     return worst
 
 
-@pytest.mark.parametrize("corner", [0.5, 1.0, 2.0, 3.0, 4.0])
-def test_the_end_edge_runs_on_into_the_corner_edge_for_every_corner(corner):
+@pytest.mark.parametrize("corner", [2.0, 3.0, 4.0])
+def test_the_end_edge_runs_on_into_the_corner_edge_for_every_large_corner(corner):
     d = ToolDesign.preset("bull-nose").with_changes(corner_radius=corner)
     tol = 1e-3 * d.diameter
     assert _corner_edge_depth(d) < tol  # no cut grinds the corner edge
@@ -237,11 +251,8 @@ def test_the_end_edge_runs_on_into_the_corner_edge_for_every_corner(corner):
 def test_large_corner_meshes_are_closed_and_their_volume_is_the_sections(corner):
     d = ToolDesign.preset("bull-nose").with_changes(corner_radius=corner)
     assert not end_geometry.has_end(d)  # a ground centre, no end teeth
-    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
-    _closed_outward_one_piece(tool)
-    removed = _integral_of_removed(d, 150)
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.03)
-    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+    _closed_outward_one_piece(end_mesh.tool_mesh(d, "full"))
+    _check_volume(d, "full", 150)
 
 
 def test_the_flank_blends_from_the_end_relief_into_the_side_relief():
@@ -258,13 +269,44 @@ def test_the_flank_blends_from_the_end_relief_into_the_side_relief():
     )
 
 
-def test_a_gash_stops_where_the_core_outgrows_the_end():
-    d = ToolDesign.preset("bull-nose").with_changes(core_ratio=0.85, rake_length_ratio=0.05)
-    top = corner_end.gash_top(d)
-    assert d.tip_z < top < d.tip_z + d.gash_depth_ratio * d.diameter
-    core = d.core_radius * float(envelope.radius(d, top)) / d.reference_radius
-    assert core == pytest.approx(d.fillet_center_radius, rel=1e-9)
-    for cut in end_geometry.cuts(d):
-        if cut.kind == "gash":
-            assert end_mesh.cut_vertices(cut)[:, 2].max() <= top + 1e-9
-    assert math.isinf(corner_end.gash_top(ToolDesign.preset("bull-nose")))
+# the cut lists of the ends with end teeth before ball and large-corner ends came (main at
+# 73e22ce): (number of cuts, Σ|normals| + Σ_i i·offset_i over the cuts, zone_top mm), for
+# the mesh's overlap and OpenCascade's 0
+_ENDS_BEFORE = {
+    ("default", 1e-6): (18, 5109.766699733989, 4.710301743892),
+    ("default", 0.0): (18, 5109.76566773399, 4.710301743892),
+    ("thesis-table-4.3", 1e-6): (18, 7966.345975370297, 6.792516044361),
+    ("thesis-table-4.3", 0.0): (18, 7966.344255370298, 6.792516044361),
+    ("flat", 1e-6): (13, 2989.862130701123, 4.356468440531),
+    ("flat", 0.0): (13, 2989.8615507011227, 4.356468440531),
+    ("bull-nose", 1e-6): (18, 4258.425013736933, 3.32154767104),
+    ("bull-nose", 0.0): (18, 4258.424153736933, 3.32154767104),
+}
+
+
+@pytest.mark.parametrize(("name", "overlap"), list(_ENDS_BEFORE))
+def test_ends_with_end_teeth_keep_their_cuts_exactly(name, overlap):
+    """Ball and large-corner ends add no cut to the default (flat, small corner) designs."""
+    d = ToolDesign.preset(name)
+    assert end_geometry.has_end(d)
+    cuts = end_geometry.cuts(d, overlap=overlap)
+    total = sum(
+        np.abs(c.normals).sum() + c.offsets @ np.arange(1, len(c.offsets) + 1) for c in cuts
+    )
+    count, checksum, top = _ENDS_BEFORE[name, overlap]
+    assert len(cuts) == count
+    assert total == pytest.approx(checksum, rel=1e-12)
+    assert end_geometry.zone_top(d) == pytest.approx(top, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["ball", "tapered-ball", "thesis-table-2.1"])
+def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name):
+    """Chord tolerance: the sag R·Δη²/8 within the land's drop b1·tan β1, ≤ 6 pieces."""
+    d = ToolDesign.preset(name)
+    e = end_geometry.sizes(d)
+    eta = corner_end.meridian_angles(d, math.asin(ball_end.centre_z(d) / d.corner_radius))
+    step = eta[1] - eta[0]
+    assert d.corner_radius * step**2 / 8 <= e.land * e.relief * (1 + 1e-9) or len(eta) == 7
+    assert 3 <= len(eta) <= corner_end.MAX_PIECES + 1
+    pieces = 2 * (len(eta) - 1) + 3  # land and clearance per piece, the centre's three
+    assert len(end_geometry.cuts(d)) == d.flutes * pieces

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from shapely.geometry import Point, Polygon
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from shapely import STRtree
+from shapely.geometry import LineString, Point, Polygon
+from test_solid import check_closed_manifold, integrated_volume, slice_polyline
 
 from endmill_gui.model import (
     DesignError,
@@ -74,29 +78,38 @@ def test_end_edges_lie_on_the_cut_faces_and_in_the_section(name):
 
 
 def _mesh_slice_area(mesh: solid.BodyMesh, z: float) -> float:
-    """Area of the mesh's slice at ``z``: Green's theorem over the triangles' chords there.
+    return slice_polyline(mesh, z)[1]
 
-    Each triangle that crosses z contributes its chord, oriented by its outward normal; this
-    is the mesh's own slice (manifold3d's `slice` re-meshes on import and can differ from it
-    near the slivers of a ground end).
+
+def _slice_crossings(mesh: solid.BodyMesh, z: float) -> int:
+    """How many pairs of the mesh's slice segments at ``z`` cross (interior to interior).
+
+    Each edge's crossing point is computed once (from its lower-numbered vertex), so the
+    segments of neighbouring triangles share their ends exactly. The slice of a mesh that
+    does not intersect itself has none (its rings may touch at a vertex: the centre-cutting
+    teeth meet on the axis).
     """
-    p = mesh.points[mesh.triangles] - [0.0, 0.0, z]
-    above = p[..., 2] > 0.0
-    crossing = above.any(axis=1) & ~above.all(axis=1)
-    p, above = p[crossing], above[crossing]
-    ends = []
-    for i in range(3):
-        a, b = p[:, i], p[:, (i + 1) % 3]
-        t = a[:, 2] / np.where(above[:, i] != above[:, (i + 1) % 3], a[:, 2] - b[:, 2], 1.0)
-        ends.append((above[:, i] != above[:, (i + 1) % 3], a + t[:, None] * (b - a)))
-    crosses = np.array([c for c, _ in ends]).T
-    points = np.array([q for _, q in ends]).transpose(1, 0, 2)
-    first = points[np.arange(len(p)), crosses.argmax(axis=1)]
-    second = points[np.arange(len(p)), 2 - crosses[:, ::-1].argmax(axis=1)]
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    flip = np.einsum("ij,ij->i", np.cross(normal, [0.0, 0.0, 1.0]), second - first) < 0
-    first[flip], second[flip] = second[flip], first[flip].copy()
-    return float(-0.5 * (first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]).sum())
+    tri = mesh.triangles
+    h = mesh.points[:, 2] - z
+    below = h[tri] < 0
+    crossing = below.any(axis=1) & ~below.all(axis=1)
+    segments = []
+    for t in tri[crossing]:
+        ends = []
+        for i in range(3):
+            a, b = sorted((t[i], t[(i + 1) % 3]))
+            if (h[a] < 0) != (h[b] < 0):
+                pa, pb = mesh.points[a, :2], mesh.points[b, :2]
+                ends.append(tuple(pa + h[a] / (h[a] - h[b]) * (pb - pa)))
+        segments.append(LineString(ends))
+    pairs = STRtree(segments).query(segments, predicate="crosses")
+    count = 0
+    for i, j in pairs[:, pairs[0] < pairs[1]].T:
+        at = segments[i].intersection(segments[j])
+        ends = [Point(c) for c in (*segments[i].coords, *segments[j].coords)]
+        # a vertex on another segment within rounding (a T-junction) is no crossing
+        count += min(at.distance(e) for e in ends) > 1e-9 * (1.0 + abs(z))
+    return count
 
 
 @pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
@@ -108,11 +121,18 @@ def test_mesh_slices_in_the_tip_zone_are_the_clipped_sections(name):
         z = d.tip_z + frac * (end_geometry.zone_top(d) - d.tip_z)
         clipped = end_section.properties_at(d, z).area
         uncut = section.properties(section.polygon_at(d, z)).area
-        assert clipped < uncut or frac == 0.9
+        assert clipped < uncut or frac >= 0.5  # the cuts reach high only in the flute
         # the rings are joined by straight quads: the narrow lands left near the end are
         # off by up to ~1 % of their area, the full sections by far less
         assert _mesh_slice_area(body, z) == pytest.approx(uncut, rel=5e-3)
         assert _mesh_slice_area(mesh, z) == pytest.approx(clipped, rel=1.5e-2)
+
+
+def _check_simple_slices(d: ToolDesign, mesh: solid.BodyMesh) -> None:
+    """The slices through the tip zone and the band that joins it on do not cross."""
+    top = mesh.ring_z[0]  # the first fine ring above the band
+    for z in np.linspace(d.tip_z, top, 15)[1:]:
+        assert _slice_crossings(mesh, float(np.nextafter(z, -np.inf))) == 0, z
 
 
 def _removed_by_sections(d: ToolDesign, n: int = 400) -> float:
@@ -131,14 +151,20 @@ def _removed_by_sections(d: ToolDesign, n: int = 400) -> float:
     return float((z[1] - z[0]) / 3 * w @ np.array(diff))
 
 
-@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat"])
-def test_mesh_volume_is_the_integral_of_the_clipped_sections(name):
+@pytest.mark.parametrize("quality", ["preview", "full"])
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "flat", "bull-nose"])
+def test_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
     d = ToolDesign.preset(name)
-    body, tool = solid.body_mesh(d, "full"), end_mesh.tool_mesh(d, "full")
+    body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
     removed = _removed_by_sections(d)
     assert removed > 0.005 * body.volume
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.02)
-    assert tool.volume == pytest.approx(body.volume - removed, rel=2e-3)
+    # ∫A dz over the whole tool, the tip zone's sections clipped by the cuts
+    reference = integrated_volume(d) - removed
+    assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
+    # the tip zone's coarser rings (end_mesh.TIP_STRIDE) err most on what the cuts remove
+    assert body.volume - tool.volume == pytest.approx(
+        removed, rel=0.02 if quality == "full" else 0.05
+    )
 
 
 @pytest.mark.parametrize("name", ENDED)
@@ -146,11 +172,9 @@ def test_tool_mesh_is_closed_outward_and_labelled(name):
     d = ToolDesign.preset(name)
     mesh = end_mesh.tool_mesh(d, "preview")
     tri = mesh.triangles
-    halfedges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    forward = {tuple(e) for e in halfedges}
-    assert len(forward) == len(halfedges)  # no edge used twice in one direction
-    assert all((b, a) in forward for a, b in halfedges)  # each edge has its twin
+    check_closed_manifold(mesh)
     assert mesh.volume > 0.0
+    _check_simple_slices(d, mesh)
     counts = np.bincount(mesh.regions, minlength=len(solid.REGION_NAMES))
     for region in (solid.END_LAND, solid.END_CLEARANCE, solid.GASH):
         assert counts[region] > 0
@@ -161,6 +185,11 @@ def test_tool_mesh_is_closed_outward_and_labelled(name):
     volumes = sorted(piece.volume() for piece in m.decompose())
     # one tool; slivers pinched on at an end edge's vertex (README) hold < 1e-8 of it
     assert sum(volumes[:-1]) < 1e-8 * volumes[-1]
+    # and no loose slivers: the triangles hang together (through vertices at least)
+    edges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]]])
+    n = len(mesh.points)
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    assert connected_components(graph, directed=False)[0] == 1
 
 
 def test_two_centre_cutting_teeth_make_the_end_two_fold():
@@ -172,15 +201,28 @@ def test_two_centre_cutting_teeth_make_the_end_two_fold():
     assert abs(two.i1 - two.i2) > 1e-4 * two.i1  # two long teeth: Ix ≠ Iy
 
 
-def test_table_4_3_gash_rows_rise_to_the_flank_section():
-    # thesis Table 4.3: Ix 1995 at z = 1 rising to 3116 at z = 5.5, flank 3120
+# thesis Table 4.3: the gash rows (z, Ix, Iy in mm⁴) of the Ø20 flat 4-flute tool; flank 3120
+TABLE_4_3_GASH = [
+    (1.0, 1995, 1837), (1.5, 2791, 2578), (2.0, 2944, 2734), (2.5, 3028, 2834),
+    (3.0, 3081, 2924), (3.5, 3057, 2938), (4.0, 3112, 3040), (4.5, 3091, 3050),
+    (5.0, 3134, 3129), (5.5, 3116, 3116),
+]  # fmt: skip
+TABLE_4_3_FLANK = 3120.0
+
+
+def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
+    # our flank section is larger than the thesis's (its profile is not fully given): compare
+    # each gash row relative to the flank section. The thesis's own rows scatter by up to 0.03
+    # of the flank (3081, 3057, 3112, 3091 at z = 3 .. 4.5: its 100 x 1000 element sums),
+    # hence the tolerance. The preset's end geometry is our assumption (README).
     d = ToolDesign.preset("thesis-table-4.3")
-    ix = [end_section.properties_at(d, z).ix for z in (1.0, 2.0, 3.0, 4.0, 5.0, 5.5)]
     flank = section.properties(section.polygon_at(d, 6.0)).ix
-    assert np.all(np.diff(ix) > 0)
-    assert ix[0] < 0.7 * flank
-    assert ix[-1] < flank  # the gash reaches 5.5 mm up the flute (gash_depth_ratio 0.275)
     assert end_section.properties_at(d, 5.51).ix == pytest.approx(flank, rel=1e-12)
+    for z, ix, _ in TABLE_4_3_GASH:
+        ours = end_section.properties_at(d, z).i1 / flank
+        assert ours == pytest.approx(ix / TABLE_4_3_FLANK, abs=0.03), z
+    # the end clipped at z = 1 keeps 64 % of the flank's Ix, not the uncut section's 100 %
+    assert end_section.properties_at(d, 1.0).i1 < 0.66 * flank
 
 
 @pytest.mark.parametrize(
@@ -218,11 +260,44 @@ def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
         centre_teeth=centre,
         flutes=flutes,
     )
-    body, tool = solid.body_mesh(d, "preview"), end_mesh.tool_mesh(d, "preview")
-    tri = tool.triangles
-    halfedges = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    forward = {tuple(e) for e in halfedges}
-    assert len(forward) == len(halfedges)
-    assert all((b, a) in forward for a, b in halfedges)
+    tool = end_mesh.tool_mesh(d, "preview")
+    check_closed_manifold(tool)
+    _check_simple_slices(d, tool)
     removed = _removed_by_sections(d, 120)
-    assert body.volume - tool.volume == pytest.approx(removed, rel=0.05)
+    assert tool.volume == pytest.approx(integrated_volume(d) - removed, rel=1e-2)
+
+
+@pytest.mark.parametrize("name", ["default", "thesis-table-4.3", "bull-nose"])
+def test_the_centre_web_keeps_the_material_at_the_axis_one_piece(name):
+    """2 of 4 centre-cutting: the short teeth's centre holes stop w short of the axis.
+
+    Centre cuts ending on the axis leave the long teeth's material meeting itself along it
+    (sectors touching at a point in every section): no solid has that (`cad.body.check`).
+    """
+    d = ToolDesign.preset(name)
+    e = end_geometry.sizes(d)
+    assert e.web == pytest.approx(end_geometry.WEB * d.diameter)
+    core = d.core_radius * d.fillet_center_radius / d.reference_radius
+    floor = e.z0 + e.gash_depth - core * e.gash_slope  # the gash floor at the axis
+    low = max(floor, e.z0 + e.outer * e.dish)
+    for z in np.linspace(low + 0.05, e.z0 + e.gash_depth - 0.05, 5):
+        shape = end_section.shape_at(d, float(z))
+        near = Point(0.0, 0.0).buffer(0.99 * e.web, quad_segs=64)
+        assert shape.contains(near), z  # a web across the axis, not a point
+        hole = Point(0.0, 0.0).buffer(0.5 * (e.web + e.gap), quad_segs=64)
+        assert hole.difference(shape).area > 0.1 * hole.area  # the centre holes are there
+
+
+@pytest.mark.parametrize("name", ENDED)
+def test_clipped_sections_have_no_zero_width_spikes_or_rings(name):
+    """Cuts sharing a mid-gap plane leave no spike along it (flat, z = 0.2: one 3.9 mm long)."""
+    d = ToolDesign.preset(name)
+    for z in np.linspace(d.tip_z + 0.05, end_geometry.zone_top(d), 9):
+        for ring in end_section.rings_at(d, float(z)):
+            x, y = ring.T
+            assert abs(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1))) > 1e-9, z
+            a, b = np.roll(ring, 1, axis=0) - ring, np.roll(ring, -1, axis=0) - ring
+            cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+            length = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+            reversal = (np.abs(cross) <= 1e-9 * length) & ((a * b).sum(axis=1) > 0.0)
+            assert not reversal.any(), (z, ring[reversal])

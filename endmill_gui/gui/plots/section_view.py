@@ -17,11 +17,11 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPointF, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QPolygonF
-from PySide6.QtWidgets import QGraphicsPolygonItem, QVBoxLayout, QWidget
+from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QPainterPath
+from PySide6.QtWidgets import QGraphicsPathItem, QVBoxLayout, QWidget
 
-from ...model import flute
+from ...model import end_section, flute, section
 from ..controller import DesignController
 from ..rebuild import Frame, placement_matrix, reference_profile_at, to_reference
 from . import style
@@ -34,6 +34,8 @@ _RING = tuple(
     for gap in (5, 16, 30, 46)
     for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
 )
+_ADJACENT = 12.0  # px: a label farther from its point than this gets a leader line
+_MISLEADING = 2.0  # px²: a label nearer to another point costs as much as a sliver of overlap
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
 
 
@@ -42,6 +44,12 @@ def _overlap(a: tuple, b: tuple) -> float:
     w = min(a[2], b[2]) - max(a[0], b[0])
     h = min(a[3], b[3]) - max(a[1], b[1])
     return w * h if w > 0 and h > 0 else 0.0
+
+
+def _nearer_to_another(c: np.ndarray, name: str, screen: dict[str, np.ndarray]) -> bool:
+    """Whether a label centred at ``c`` (pixels) is nearer to another point than to its own."""
+    own = np.hypot(*(c - screen[name]))
+    return any(np.hypot(*(c - p)) < own for n, p in screen.items() if n != name)
 
 
 def _circle(radius: float, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
@@ -67,7 +75,7 @@ class SectionView(QWidget):
         layout.addWidget(self.plot)
         item = self.plot.getPlotItem()
         item.setAspectLocked(True)
-        self.fill = QGraphicsPolygonItem()
+        self.fill = QGraphicsPathItem()
         self.fill.setBrush(QBrush(QColor(0, 114, 178, 45)))
         self.fill.setPen(pg.mkPen(None))
         item.addItem(self.fill)
@@ -97,6 +105,8 @@ class SectionView(QWidget):
             label.setFont(label_font)
             item.addItem(label)
             self.point_labels[name] = label
+        # thin lines from a point to a label a reader could pair with another point
+        self.leaders = item.plot(pen=style.pen("#9a9a9a", 1))
         self.handles: dict[str, pg.TargetItem] = {}
         for name in CONTROL_NAMES:
             handle = pg.TargetItem(
@@ -125,10 +135,23 @@ class SectionView(QWidget):
     def show_frame(self, frame: Frame) -> None:
         """Draw ``frame``'s section, points, control polygon and principal axes."""
         self._frame = frame
-        poly, props = frame.section, frame.properties
-        closed = np.vstack([poly, poly[:1]])
-        self.outline.setData(closed[:, 0], closed[:, 1])
-        self.fill.setPolygon(QPolygonF([QPointF(x, y) for x, y in poly]))
+        rings, props = [frame.section], frame.properties
+        if end_section.is_clipped(frame.design, frame.z):  # the gash zone: the cut section
+            rings, props = end_section.section_at(frame.design, frame.z)
+            props = props or section.SectionProperties(*[0.0] * len(section.PROPERTY_FIELDS))
+        gap = np.full((1, 2), np.nan)  # between the outline's rings, each closed
+        pieces = [p for i, r in enumerate(rings) for p in ([gap] if i else []) + [r, r[:1]]]
+        outline = np.vstack(pieces or [gap])
+        self.outline.setData(outline[:, 0], outline[:, 1], connect="finite")
+        path = QPainterPath()
+        path.setFillRule(Qt.FillRule.OddEvenFill)  # holes stay open
+        for ring in rings:
+            fill = pg.functions.create_qpolygonf(len(ring))  # filled from the array, not per point
+            pg.functions.ndarray_from_qpolygonf(fill)[:] = ring
+            path.addPolygon(fill)
+            path.closeSubpath()
+        self.fill.setPath(path)
+        poly = frame.section  # the envelope and the frame follow the uncut section
         radius = float(np.max(np.hypot(poly[:, 0], poly[:, 1])))
         self.envelope.setData(*_circle(radius))
         length = 1.1 * radius
@@ -139,12 +162,21 @@ class SectionView(QWidget):
                 [props.cy - length * s, props.cy + length * s],
             )
         item = self.plot.getPlotItem()
-        item.setTitle(f"Section at z = {frame.z:.2f} mm", size=style.TITLE_SIZE)
-        legend = self.plot.legend
-        legend.getLabel(self.outline).setText(f"A = {props.area:.2f} mm²")
-        legend.getLabel(self.major).setText(f"i1 = {props.i1:.1f} mm⁴")
-        legend.getLabel(self.minor).setText(f"i2 = {props.i2:.1f} mm⁴")
-        self.plot.fit_legend()
+        title = f"Section at z = {frame.z:.2f} mm"
+        if item.titleLabel.text != title:
+            item.setTitle(title, size=style.TITLE_SIZE)
+        legend, resized = self.plot.legend, False
+        for curve, text in (
+            (self.outline, f"A = {props.area:.2f} mm²"),
+            (self.major, f"i1 = {props.i1:.1f} mm⁴"),
+            (self.minor, f"i2 = {props.i2:.1f} mm⁴"),
+        ):
+            label = legend.getLabel(curve)
+            if label.text != text:
+                resized |= len(label.text) != len(text)
+                label.setText(text)
+        if resized or frame.quality == "full":  # a preview step keeps the legend's layout
+            self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):
             self._radius = radius  # re-frame only when the tool size changes: keep user zoom
@@ -158,6 +190,7 @@ class SectionView(QWidget):
             thing.setVisible(visible)
         for label in self.point_labels.values():
             label.setVisible(labelled)
+        self.leaders.setVisible(labelled)
         for handle in self.handles.values():
             handle.setVisible(visible)
         if not visible:
@@ -189,8 +222,10 @@ class SectionView(QWidget):
 
         Greedy, in screen pixels: for every point the first of sixteen positions on a near
         ring around it, then on a far one (`_RING`, starting away from the gap's centre), that
-        covers no marker and no placed label and stays inside the plot; failing that the one
-        that covers and sticks out least.
+        covers no marker and no placed label, stays inside the plot and is nearer to its own
+        point than to any other (so that a reader pairs them right); failing that the one
+        that covers, sticks out and misleads least. A label that ends up away from its point
+        or nearer to another is joined to its own by a thin leader line (`leaders`).
         """
         if not self._anchors:
             return
@@ -205,6 +240,7 @@ class SectionView(QWidget):
         taken = [(*(p - 6), *(p + 6)) for p in screen.values()]
         r = view.viewRect()
         inside = (r.left() / px, -r.bottom() / py, r.right() / px, -r.top() / py)
+        placed = {}
         for name in names:
             p = screen[name]
             size = self.point_labels[name].boundingRect()  # pixels: the text ignores zoom
@@ -218,6 +254,8 @@ class SectionView(QWidget):
                 box = (c[0] - w / 2, c[1] - h / 2, c[0] + w / 2, c[1] + h / 2)
                 overlap = sum(_overlap(box, other) for other in taken)
                 overlap += w * h - _overlap(box, inside)  # the part outside the plot
+                if _nearer_to_another(c, name, screen):  # a reader would pair it wrongly
+                    overlap += _MISLEADING
                 if overlap < best_overlap:
                     best, best_overlap = (c, box), overlap
                 if overlap == 0:
@@ -226,6 +264,16 @@ class SectionView(QWidget):
             c, box = best
             taken.append(box)
             self.point_labels[name].setPos(c[0] * px, -c[1] * py)
+            placed[name] = (c, box)
+        # 4. a label away from its point, or nearer to another, gets a leader line to its own
+        ends = []
+        for name, (c, box) in placed.items():
+            p = screen[name]
+            edge = np.clip(p, box[:2], box[2:])  # the box's point nearest to the anchor
+            if np.hypot(*(edge - p)) > _ADJACENT or _nearer_to_another(c, name, screen):
+                ends += [p, edge]
+        pairs = np.array(ends).reshape(-1, 2) * np.array([px, -py])
+        self.leaders.setData(pairs[:, 0], pairs[:, 1], connect="pairs")
 
     # --- dragging ------------------------------------------------------------------------
     def _handle_moved(self, name: str, handle: pg.TargetItem) -> None:

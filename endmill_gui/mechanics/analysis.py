@@ -236,7 +236,9 @@ def with_torsion(d: ToolDesign, op: Operation, a: CutAnalysis) -> CutAnalysis:
     peak = int(np.argmax(np.abs(f.torque)))
     per_slice = f.slice_torque[peak]  # N·mm, sign of the tool's own hand
     carried = (per_slice[None, :] * (f.slice_z[None, :] < a.z[:, None])).sum(axis=1)
-    j, tau = torsion_module.along_z(d_right, a.z)
+    # above the ground tool's lowest point (`_bending_stress`): a ball's J is 0 at its tip,
+    # where nothing is carried (0/0)
+    j, tau = torsion_module.along_z(d_right, np.maximum(a.z, ball_end.lowest_z(d) + 1e-3))
     rate = carried / (op.shear_modulus * j)
     twist = float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(a.z)))
     return dataclasses.replace(a, shear_stress=np.abs(carried) * tau, twist=twist)

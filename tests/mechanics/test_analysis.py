@@ -137,14 +137,18 @@ def test_versus_study_reports_each_value_and_invalid_ones():
         study.versus(d, op, "hand", [1.0])
 
 
-def test_twist_is_the_integral_of_the_carried_torque_over_gj():
-    """θ = ∫ T(z) / (G J(z)) dz, T(z) the torque of the slices below z (quadrature)."""
+@pytest.mark.parametrize("name", ["thesis-table-4.3", "ball"])
+def test_twist_is_the_integral_of_the_carried_torque_over_gj(name):
+    """θ = ∫ T(z) / (G J(z)) dz, T(z) the torque of the slices below z (quadrature).
+
+    A ball's J is 0 at its tip, where it carries nothing: the twist is finite.
+    """
     from scipy.integrate import quad
 
     from endmill_gui.mechanics import torsion
 
-    d = ToolDesign.preset("thesis-table-4.3")
-    op = Operation(radial_depth=3.0, axial_depth=10.0, stickout=60.0)
+    d = ToolDesign.preset(name)
+    op = Operation(radial_depth=0.3 * d.diameter, axial_depth=10.0, stickout=60.0)
     a = analyse(d, op, n_z=600)
     f = a.forces
     per_slice = f.slice_torque[int(np.argmax(np.abs(f.torque)))]
@@ -155,6 +159,9 @@ def test_twist_is_the_integral_of_the_carried_torque_over_gj():
         return carried / (op.shear_modulus * torsion.along_z(d, [z], ref)[0][0])
 
     points = [d.flute_end, d.neck_end]
-    expected, _ = quad(rate, d.tip_z, d.tip_z + op.stickout, points=points, limit=400)
+    start = d.tip_z + 1e-3  # J > 0 above a ball's tip point
+    expected, _ = quad(rate, start, d.tip_z + op.stickout, points=points, limit=400)
     assert a.twist == pytest.approx(expected, rel=2e-3)
+    assert np.isfinite(a.shear_stress).all()
+    assert a.shear_stress[0] == 0.0  # nothing below the tip
     assert a.twist > 0

@@ -310,3 +310,41 @@ def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name):
     assert 3 <= len(eta) <= corner_end.MAX_PIECES + 1
     pieces = 2 * (len(eta) - 1) + 3  # land and clearance per piece, the centre's three
     assert len(end_geometry.cuts(d)) == d.flutes * pieces
+
+
+@pytest.mark.parametrize(
+    ("name", "changes", "fields"),
+    [
+        ("ball", {"ball_centre_ratio": 0.5}, {"ball_centre_ratio"}),
+        ("ball", {"ball_centre_ratio": 0.001}, {"ball_centre_ratio"}),
+        ("ball", {"end_relief_angle": 15.0, "end_clearance_angle": 10.0}, {"end_clearance_angle"}),
+        (
+            "thesis-table-2.1",
+            {"end_relief_angle": 12.0, "end_clearance_angle": 11.0},
+            {"end_relief_angle"},
+        ),
+    ],
+)
+def test_invalid_ball_and_corner_ends_name_the_fields(name, changes, fields):
+    """The chisel's and the flank's land must fall away less steeply than their clearance."""
+    with pytest.raises(DesignError) as info:
+        ToolDesign.preset(name).with_changes(**changes)
+    assert fields <= set(info.value.fields)
+
+
+@settings(max_examples=3, deadline=None, derandomize=True)
+@given(
+    corner=st.floats(1.2, 4.5),
+    flutes=st.integers(2, 4),
+    helix=st.floats(15.0, 45.0),
+    relief=st.floats(3.0, 12.0),
+)
+def test_swept_large_corners_give_closed_meshes_with_the_sections_volume(
+    corner, flutes, helix, relief
+):
+    d = ToolDesign.preset("bull-nose").with_changes(
+        corner_radius=corner, flutes=flutes, helix_angle=helix, end_relief_angle=relief
+    )
+    assert not end_geometry.has_end(d)
+    _closed_outward_one_piece(end_mesh.tool_mesh(d, "preview"))
+    _check_volume(d, "preview", 60)

@@ -299,17 +299,20 @@ def test_ends_with_end_teeth_keep_their_cuts_exactly(name, overlap):
     assert end_geometry.zone_top(d) == pytest.approx(top, abs=1e-9)
 
 
-@pytest.mark.parametrize("name", ["ball", "tapered-ball", "thesis-table-2.1"])
-def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name):
-    """Chord tolerance: the sag R·Δη²/8 within the land's drop b1·tan β1, ≤ 6 pieces."""
+@pytest.mark.parametrize(
+    ("name", "pieces"), [("ball", 6), ("tapered-ball", 6), ("thesis-table-2.1", 4)]
+)
+def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name, pieces):
+    """Chord tolerance: the sag R·Δη²/8 within the land's drop b1·tan β1 (≤ 6 pieces)."""
     d = ToolDesign.preset(name)
     e = end_geometry.sizes(d)
     eta = corner_end.meridian_angles(d, math.asin(ball_end.centre_z(d) / d.corner_radius))
-    step = eta[1] - eta[0]
-    assert d.corner_radius * step**2 / 8 <= e.land * e.relief * (1 + 1e-9) or len(eta) == 7
-    assert 3 <= len(eta) <= corner_end.MAX_PIECES + 1
-    pieces = 2 * (len(eta) - 1) + 3  # land and clearance per piece, the centre's three
-    assert len(end_geometry.cuts(d)) == d.flutes * pieces
+    sag = d.corner_radius * (eta[1] - eta[0]) ** 2 / 8
+    assert len(eta) - 1 == pieces
+    assert sag <= e.land * e.relief or pieces == 6  # the cap, else the tolerance holds
+    fewer = d.corner_radius * (eta[-1] - eta[0]) ** 2 / (8 * (pieces - 1) ** 2)
+    assert fewer > e.land * e.relief  # and one piece fewer would not
+    assert len(end_geometry.cuts(d)) == d.flutes * (3 + 2 * pieces)  # centre's 3, 2 a piece
 
 
 @pytest.mark.parametrize(

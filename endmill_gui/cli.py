@@ -33,6 +33,7 @@ from .mechanics.operation import PRESETS as OPERATION_PRESETS
 from .mechanics.operation import preset_design
 from .mechanics.tables import write_forces
 from .model import (
+    ball_end,
     edge_spline,
     edges,
     end_edge_spline,
@@ -119,8 +120,15 @@ def report_data(d: ToolDesign) -> dict:
 
 def _end_report(d) -> dict:
     """The end teeth and gash of the report (`end_geometry`), in mm and degrees."""
-    if not end_geometry.has_end(d):
-        return {"end_teeth": "none (the corner is the end)"}
+    if not end_geometry.has_end(d):  # the corner is the end (`ball_end`)
+        return {
+            "end_teeth": "none (the corner is the end: a ground centre and flank)",
+            "centre_radius": ball_end.centre_radius(d),
+            "chisel_z": ball_end.centre_z(d),
+            "web_thickness": ball_end.web_thickness(d),
+            "flank_pieces_per_tooth": ball_end.flank_pieces(d),
+            "tip_zone_top": end_geometry.zone_top(d),
+        }
     e = end_geometry.sizes(d)
     splines = end_edge_spline.fit(d, d.spline_tolerance)
     return {

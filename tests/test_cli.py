@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 
 import pytest
 
@@ -19,6 +20,16 @@ def test_report_runs_on_every_preset(name, capsys):
     assert data["sizes"]["diameter"] == pytest.approx(d.diameter)
     assert data["edge_spline"]["max_error"] <= d.spline_tolerance * (1 + 1e-9)
     assert data["mesh"]["volume"] > 0
+
+
+def test_report_lists_the_ball_s_end_geometry(capsys):
+    assert cli.main(["report", "--preset", "ball", "--json"]) == 0
+    end = json.loads(capsys.readouterr().out)["end_geometry"]
+    d = ToolDesign.preset("ball")  # Ø10, R = 5, ball_centre_ratio 0.04, 2 flutes, r0 = 2.5
+    assert end["centre_radius"] == pytest.approx(0.2)  # 0.04·D / 2
+    assert end["chisel_z"] == pytest.approx(-math.sqrt(5.0**2 - 0.2**2))
+    assert end["web_thickness"] == pytest.approx(2 * d.core_radius * 0.2 / 5.0)
+    assert end["flank_pieces_per_tooth"] == 6
 
 
 def test_text_report(capsys):

@@ -66,6 +66,16 @@ def lowest_z(d: ToolDesign) -> float:
     return centre_z(d) if d.is_ball else d.tip_z
 
 
+def flank_start(d: ToolDesign) -> float:
+    """η_c (rad): the meridian angle of A_c, where the flank pieces start (z_c = R·sin η_c)."""
+    return math.asin(centre_z(d) / d.corner_radius)
+
+
+def flank_pieces(d: ToolDesign) -> int:
+    """How many flank pieces each tooth has (`corner_end.meridian_angles`)."""
+    return len(corner_end.meridian_angles(d, flank_start(d))) - 1
+
+
 def web_thickness(d: ToolDesign) -> float:
     """Core diameter between the flutes at the chisel, 2·r0·r_c/R_K (mm)."""
     return 2.0 * d.core_radius * centre_radius(d) / d.reference_radius
@@ -92,7 +102,7 @@ def _tooth_cuts(d: ToolDesign, overlap: float) -> tuple:
     z_c = float(a_c[2])
     u, v = _frame(d, angle)
     up = np.array([0.0, 0.0, 1.0])
-    first = corner_end.station(d, math.asin(z_c / d.corner_radius), 0.0)
+    first = corner_end.station(d, flank_start(d), 0.0)
     meridian = first.m
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
     bound = [
@@ -137,8 +147,7 @@ def cuts(d: ToolDesign, overlap: float) -> list[end_geometry.Cut]:
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         for kind, normals, offsets in _tooth_cuts(d, overlap):
             out.append(end_geometry.Cut(kind, k, normals @ turn.T, offsets))
-    start = math.asin(centre_z(d) / d.corner_radius)
-    return out + corner_end.flank_cuts(d, start, overlap)
+    return out + corner_end.flank_cuts(d, flank_start(d), overlap)
 
 
 def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:

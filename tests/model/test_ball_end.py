@@ -306,7 +306,8 @@ def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name, pieces):
     """Chord tolerance: the sag R·Δη²/8 within the land's drop b1·tan β1 (≤ 6 pieces)."""
     d = ToolDesign.preset(name)
     e = end_geometry.sizes(d)
-    eta = corner_end.meridian_angles(d, math.asin(ball_end.centre_z(d) / d.corner_radius))
+    eta = corner_end.meridian_angles(d, ball_end.flank_start(d))
+    assert ball_end.flank_pieces(d) == pieces
     sag = d.corner_radius * (eta[1] - eta[0]) ** 2 / 8
     assert len(eta) - 1 == pieces
     assert sag <= e.land * e.relief or pieces == 6  # the cap, else the tolerance holds

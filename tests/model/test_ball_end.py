@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point
+from test_end_geometry import _removed_by_sections
 from test_solid import integrated_volume
 
 from endmill_gui.model import (
-    DesignError,
     ToolDesign,
     ball_end,
     corner_end,
@@ -147,22 +147,6 @@ def test_the_ball_s_flank_is_ground_up_the_ball_and_not_above_it(name):
     assert end_section.shape_at(d, z).area == pytest.approx(uncut, rel=1e-12)
 
 
-def _integral_of_removed(d: ToolDesign, n: int) -> float:
-    """∫(A_uncut - A_cut) dz over the tip zone (Simpson), sections from `polygon_at`."""
-    z = np.linspace(d.tip_z, end_geometry.zone_top(d), 2 * n + 1)
-    diff = []
-    for h in z:
-        uncut = section.properties(section.polygon_at(d, h)).area if h > d.tip_z else 0.0
-        try:
-            cut = end_section.properties_at(d, h).area
-        except DesignError:
-            cut = 0.0
-        diff.append(uncut - cut)
-    w = np.ones(len(z))
-    w[1:-1:2], w[2:-1:2] = 4, 2
-    return float((z[1] - z[0]) / 3 * w @ np.array(diff))
-
-
 @pytest.mark.parametrize("quality", ["preview", "full"])
 @pytest.mark.parametrize("name", BALLS)
 def test_ball_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality):
@@ -178,7 +162,7 @@ def _check_volume(d: ToolDesign, quality: str, n: int) -> None:
     (0.04 mm³ of the Ø4 tapered one).
     """
     body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
-    removed = _integral_of_removed(d, n)
+    removed = _removed_by_sections(d, n)
     assert removed > 3e-5 * body.volume  # the centre and the flank take something off
     reference = integrated_volume(d) - removed
     assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
@@ -314,26 +298,6 @@ def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name, pieces):
     fewer = d.corner_radius * (eta[-1] - eta[0]) ** 2 / (8 * (pieces - 1) ** 2)
     assert fewer > e.land * e.relief  # and one piece fewer would not
     assert len(end_geometry.cuts(d)) == d.flutes * (3 + 2 * pieces)  # centre's 3, 2 a piece
-
-
-@pytest.mark.parametrize(
-    ("name", "changes", "fields"),
-    [
-        ("ball", {"ball_centre_ratio": 0.5}, {"ball_centre_ratio"}),
-        ("ball", {"ball_centre_ratio": 0.001}, {"ball_centre_ratio"}),
-        ("ball", {"end_relief_angle": 15.0, "end_clearance_angle": 10.0}, {"end_clearance_angle"}),
-        (
-            "thesis-table-2.1",
-            {"end_relief_angle": 12.0, "end_clearance_angle": 11.0},
-            {"end_relief_angle"},
-        ),
-    ],
-)
-def test_invalid_ball_and_corner_ends_name_the_fields(name, changes, fields):
-    """The chisel's and the flank's land must fall away less steeply than their clearance."""
-    with pytest.raises(DesignError) as info:
-        ToolDesign.preset(name).with_changes(**changes)
-    assert fields <= set(info.value.fields)
 
 
 @settings(max_examples=3, deadline=None, derandomize=True)

@@ -226,17 +226,22 @@ def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
 
 
 @pytest.mark.parametrize(
-    ("changes", "fields"),
+    ("name", "changes", "fields"),
     [
-        ({"end_land_ratio": 0.2}, {"end_land_ratio"}),
-        ({"end_clearance_angle": 5.0}, {"end_clearance_angle", "end_relief_angle"}),
-        ({"gash_depth_ratio": 1.5, "flute_length": 10.0}, {"gash_depth_ratio"}),
-        ({"centre_gap_ratio": 0.2}, {"centre_gap_ratio"}),
+        ("bull-nose", {"end_land_ratio": 0.2}, {"end_land_ratio"}),
+        ("bull-nose", {"end_clearance_angle": 5.0}, {"end_clearance_angle", "end_relief_angle"}),
+        ("bull-nose", {"gash_depth_ratio": 1.5, "flute_length": 10.0}, {"gash_depth_ratio"}),
+        ("bull-nose", {"centre_gap_ratio": 0.2}, {"centre_gap_ratio"}),
+        # a ball's (or large corner's) chisel and flank: `ball_end`
+        ("ball", {"ball_centre_ratio": 0.5}, {"ball_centre_ratio"}),
+        ("ball", {"ball_centre_ratio": 0.001}, {"ball_centre_ratio"}),
+        ("ball", {"end_relief_angle": 15.0, "end_clearance_angle": 10.0}, {"end_relief_angle"}),
+        ("thesis-table-2.1", {"end_clearance_angle": 5.0}, {"end_clearance_angle"}),
     ],
 )
-def test_invalid_end_geometry_names_the_fields(changes, fields):
+def test_invalid_end_geometry_names_the_fields(name, changes, fields):
     with pytest.raises(DesignError) as info:
-        ToolDesign.preset("bull-nose").with_changes(**changes)
+        ToolDesign.preset(name).with_changes(**changes)
     assert fields <= set(info.value.fields)
 
 

@@ -16,7 +16,7 @@ from probes import area_integral, design_sweep
 from test_body import check_sections
 
 from endmill_gui.cad import body, exchange
-from endmill_gui.model import DesignError, ToolDesign, end_mesh, solid
+from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_mesh, solid
 from endmill_gui.model.solid import REGION_NAMES
 
 SWEEP = design_sweep(4, 7)
@@ -57,13 +57,17 @@ def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
     path = exchange.write_step(brep, tmp_path / "tool.step")
     shape, names = exchange.read_step(path)
     body.check(shape, expected_faces=len(brep.faces))  # valid, one closed solid
-    volume = body.volume(shape)  # the end ground where the design has end teeth
-    assert volume == pytest.approx(area_integral(d, end_cuts=True), rel=1e-3)
-    assert volume == pytest.approx(end_mesh.tool_mesh(d, "full").volume, rel=1e-3)
+    # the end ground where the design has end teeth; a ball's or a large corner's B-rep
+    # stays the swept one (README, "Ball ends and large corners")
+    ground = end_geometry.has_end(d)
+    volume = body.volume(shape)
+    assert volume == pytest.approx(area_integral(d, end_cuts=ground), rel=1e-3)
+    mesh = end_mesh.tool_mesh(d, "full") if ground else solid.body_mesh(d, "full")
+    assert volume == pytest.approx(mesh.volume, rel=1e-3)
     assert sorted(names) == sorted(brep.names)
     _check_names_by_place(d, shape, names)
     rng = np.random.default_rng(len(names))
-    check_sections(d, shape, body.DEFAULT_TOLERANCE, rng, count=2, end_cuts=True)
+    check_sections(d, shape, body.DEFAULT_TOLERANCE, rng, count=2, end_cuts=ground)
 
 
 def test_step_file_is_ap214_in_mm_with_colours(tmp_path):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..model import edges, inertia, section
+from ..model import ball_end, edges, inertia, section
 from ..model.design import ToolDesign
 from . import deflection as bending
 from . import torsion as torsion_module
@@ -132,7 +132,9 @@ def _compliance(beam, slice_z, z) -> np.ndarray:
 
 def _bending_stress(d: ToolDesign, op: Operation, z, slice_z, loads) -> np.ndarray:
     """Largest |σ| = |p·J⁻¹ m| (MPa) over each section at ``z`` for tool-frame ``loads``."""
-    z = np.maximum(z, d.tip_z + 1e-3)  # a ball's tip section is a point
+    # no section below the ground tool's lowest point (a ball's chisel, r_c²/(2R) above its
+    # tip): the stress there is the lowest section's, where the moment is already ~0
+    z = np.maximum(z, ball_end.lowest_z(d) + 1e-3)
     beam = bending.tool_beam(d, op, slice_z)
     m = beam.moment(beam.z_clamp - z, beam.z_clamp - slice_z, loads)  # (Q, 2)
     rec = inertia.along_z(d, z)
@@ -234,7 +236,9 @@ def with_torsion(d: ToolDesign, op: Operation, a: CutAnalysis) -> CutAnalysis:
     peak = int(np.argmax(np.abs(f.torque)))
     per_slice = f.slice_torque[peak]  # N·mm, sign of the tool's own hand
     carried = (per_slice[None, :] * (f.slice_z[None, :] < a.z[:, None])).sum(axis=1)
-    j, tau = torsion_module.along_z(d_right, a.z)
+    # above the ground tool's lowest point (`_bending_stress`): a ball's J is 0 at its tip,
+    # where nothing is carried (0/0)
+    j, tau = torsion_module.along_z(d_right, np.maximum(a.z, ball_end.lowest_z(d) + 1e-3))
     rate = carried / (op.shear_modulus * j)
     twist = float(np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(a.z)))
     return dataclasses.replace(a, shear_stress=np.abs(carried) * tau, twist=twist)

@@ -39,9 +39,9 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
   The teeth that do not cut to the centre stop at least 2w short of it (`check`).
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
-end with a large corner (R > `MAX_CORNER` · D), has no cuts here (`has_end`): the corner is
-the end (the ball's S-shaped end edges and the gash of large corners are not modelled yet;
-with a large torus the planar gash tunnels under the corner).
+end with a large corner (R > `MAX_CORNER` · D), has no end teeth (`has_end`): the corner is
+the end, and its cuts are `ball_end`'s (a ground centre, and the corner's flank pieces of
+`corner_end`), so that the tip is not a singular point.
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ _MARGIN = 0.05  # box margin, a fraction of D
 # booleans want the opposite: the same plane exactly (`cuts(d, overlap=0.0)`), since slabs
 # of overlap that thin break them.
 OVERLAP = 1e-6
-MAX_CORNER = 0.1  # R / D above which the corner is the end (no end teeth)
+MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`ball_end`)
 WEB = 0.002  # web half-width w at the centre, a fraction of D (at most half the centre gap)
 
 
@@ -157,7 +157,12 @@ def zone_top(d: ToolDesign) -> float:
     """Top of the tip zone (mm): no cut reaches above it."""
     e = sizes(d)
     rise = e.outer * e.dish + e.land * e.relief + d.top_radius * 2.0 * e.clearance
-    return e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+    top = e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+    if not has_end(d):  # the ball's (or large corner's) flank pieces
+        from .corner_end import flank_top
+
+        top = max(top, flank_top(d))
+    return top
 
 
 def _box(d: ToolDesign) -> tuple[np.ndarray, np.ndarray]:
@@ -261,12 +266,15 @@ def centre_hole(d: ToolDesign) -> Cut:
 
 
 def has_end(d: ToolDesign) -> bool:
-    """Whether the tool has end teeth: not a ball, and R <= `MAX_CORNER` · D."""
+    """Whether the tool has end teeth: not a ball, and R <= `MAX_CORNER` · D.
+
+    The others' ends are a ground centre and flank (`ball_end`).
+    """
     return not d.is_ball and d.corner_radius <= MAX_CORNER * d.diameter
 
 
 def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
-    """All cut volumes of the end (module docstring); empty without `has_end`.
+    """All cut volumes of the end (module docstring); without `has_end`, `ball_end.cuts`.
 
     ``overlap``: how far (a fraction of D) neighbouring teeth's cuts reach past their common
     mid-gap plane: `OVERLAP` for the mesh and the sections, 0 for OpenCascade (`OVERLAP`).
@@ -277,16 +285,19 @@ def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
 @functools.lru_cache(maxsize=32)
 def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
     """`cuts`, built once per design (the sections of the tip zone ask for them per height)."""
-    if not has_end(d):
-        return ()
-    centre = centre_cutting(d)
-    out = tuple(
-        cut
-        for k, theta in enumerate(edges.tooth_angles(d))
-        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
-    )
-    if not centre.any() and sizes(d).gap > 0.0:
-        out += (centre_hole(d),)
+    if has_end(d):
+        centre = centre_cutting(d)
+        out = tuple(
+            cut
+            for k, theta in enumerate(edges.tooth_angles(d))
+            for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
+        )
+        if not centre.any() and sizes(d).gap > 0.0:
+            out += (centre_hole(d),)
+    else:
+        from .ball_end import cuts as ball_cuts
+
+        out = tuple(ball_cuts(d, overlap))
     for cut in out:
         cut.normals.setflags(write=False)
         cut.offsets.setflags(write=False)
@@ -352,7 +363,7 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     Tooth k's runs on y' = 0, z = z_e(x') from A (the side or corner edge's end at z = -R)
     to the axis or the centre-gap radius; where that line lies in the flute (just inside A,
     ahead of a positive-rake side rake face) the edge is where the land plane meets the
-    rake face, found by bisection along the land. Empty without `has_end`.
+    rake face, found by bisection along the land. Without `has_end`: `ball_end.end_edges`.
     """
     return list(_end_edges(d, n_points))
 
@@ -361,7 +372,9 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
 def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
     """`end_edges`, read-only, once per design (the preview and the full frame share them)."""
     if not has_end(d):
-        return ()
+        from .ball_end import end_edges as ball_edges
+
+        return tuple(ball_edges(d, n_points))
     e = sizes(d)
     f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
     variants = {}
@@ -383,8 +396,6 @@ def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
 
 def check(d: ToolDesign) -> None:
     """The end geometry's buildability; raises `DesignError` naming the fields to change."""
-    if not has_end(d):
-        return
     e = sizes(d)
     if d.end_clearance_angle < d.end_relief_angle:
         raise DesignError(
@@ -393,6 +404,8 @@ def check(d: ToolDesign) -> None:
             "as steeply as the land",
             ("end_clearance_angle", "end_relief_angle"),
         )
+    if not has_end(d):
+        return
     half_pitch = 0.5 * e.outer * math.sin(math.pi / d.flutes)
     if e.land >= half_pitch:
         raise DesignError(

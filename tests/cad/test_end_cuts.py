@@ -55,12 +55,13 @@ def test_each_cut_is_a_closed_solid_of_its_convex_hull(name):
         assert body.volume(made) == pytest.approx(hull, rel=1e-9, abs=1e-12)
 
 
-def test_a_ball_end_has_no_cuts_and_is_unchanged():
-    d = ToolDesign.preset("ball")
-    assert not end_geometry.cuts(d)
-    assert body.tool_solid(d).volume == pytest.approx(
-        tool_solid(d, end_cuts=False).volume, rel=1e-12
-    )
+def test_a_ball_end_is_ground_in_the_mesh_but_swept_in_the_b_rep():
+    """The documented fallback: OCC's cut of a ball's centre and flank leaves slivers."""
+    d = ToolDesign.preset("ball")  # `ball_end`: the chisel's land, clearance and face, the flank
+    assert {c.kind for c in end_geometry.cuts(d)} == {"land", "clearance", "front"}
+    brep = tool_solid(d)
+    assert not {END_LAND, END_CLEARANCE, GASH} & set(brep.regions)
+    assert brep.volume == pytest.approx(area_integral(d), rel=1e-4)  # the swept ball
 
 
 def _check_ground(d: ToolDesign, brep: body.ToolSolid, rel: float) -> None:

@@ -7,16 +7,20 @@ window). Measures, as medians over repeats:
     in the viewport, each step started from an idle window;
 (b) the longest UI-thread block during a 100-step drag (one step every 8 ms, like mouse moves):
     the largest gap between ticks of a 1 ms QTimer heartbeat;
-(c) the release -> the full frame painted in the viewport, and -> everything shown (plots and
-    the edge-spline table, whose fits come last).
+(c) the release -> the full frame painted in the viewport, -> its studies shown (versus plot
+    and edge-spline table), -> the Cutting dock's analysis shown (torsion included), and ->
+    everything shown (all three); then -> the Cutting dock's versus study shown; and the
+    longest UI-thread block from the release to everything shown (heartbeat as in (b)).
 
-Then where the UI thread's time went over the whole run (medians per call, ms): the viewport's
-frame (swap and render) for preview and full frames, the panel's refresh, the section view's
-update, the plots' update, and the worker's preview `compute_frame`.
+Then where the time went over the whole run (medians per call, ms): on the UI thread the
+viewport's frame (swap and render) for preview and full frames, the panel's refresh, the
+section view's update, the plots' update; on the worker thread the preview `compute_frame`;
+in the worker processes (`gui.jobs`) each job, by function.
 """
 
 import collections
 import functools
+import os
 import statistics
 import sys
 import time
@@ -48,6 +52,7 @@ def main() -> dict:
     from PySide6.QtWidgets import QApplication
 
     app = QApplication.instance() or QApplication([])
+    from endmill_gui.gui import jobs
     from endmill_gui.gui.main_window import MainWindow
     from endmill_gui.gui.parameter_panel import ParameterPanel
     from endmill_gui.gui.plots.section_view import SectionView
@@ -58,6 +63,16 @@ def main() -> dict:
     _timed(stages, ParameterPanel, "_refresh_now", lambda *_a: "panel refresh")
     _timed(stages, SectionView, "show_frame", lambda *_a: "section view update")
     _timed(stages, MainWindow, "_apply_plots", lambda *_a: "plots update (section included)")
+    submit = jobs.submit
+
+    def timed_submit(lane, callback, fn, *args, **kwargs):
+        def record(outcome):
+            stages[f"process {lane}: {fn.__name__}"].append(1000 * outcome.seconds)
+            callback(outcome)
+
+        return submit(lane, record, fn, *args, **kwargs)
+
+    jobs.submit = timed_submit
 
     w = MainWindow()
     w.confirm_discard = lambda: True
@@ -82,6 +97,11 @@ def main() -> dict:
         wait(settled)
         wait(lambda: False, 0.05)  # let queued paints finish
 
+    def cutting_shown():
+        return w.cutting.shown == (w.controller.design, w.cutting.controller.operation) and not (
+            w.cutting.busy
+        )
+
     def painted(quality=None):
         return lambda: (
             shown
@@ -90,6 +110,7 @@ def main() -> dict:
         )
 
     wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
+    wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
     w.viewport.frameShown.connect(
         lambda f: (
             f.quality == "preview"
@@ -140,39 +161,63 @@ def main() -> dict:
     loop.exec()
     heartbeat.stop()
     drag_frames = len({id(f) for f in shown})
+    drag_block = max(gaps[1:])
 
-    # (c) release -> full frame painted, -> spline fits shown (helix changes: no cache hit)
-    full_ms, all_ms, compute_ms = [], [], []
+    # (c) release -> full frame painted, -> studies, -> Cutting analysis (helix: no cache hit)
+    release = collections.defaultdict(list)
+    compute_ms, release_gaps = [], []
     for k in range(RELEASES):
         idle()
+        wait(lambda: not w.cutting.study_busy, 120.0)
         if k:
             slider.setSliderDown(True)
             slider.setValue(36.0 + k)
             wait(painted("preview"))
             idle()
         shown.clear()
-        t = time.perf_counter()
+        marks = {}
+        heartbeat.start()
+        t = last[0] = time.perf_counter()
+        gaps.clear()
         slider.setSliderDown(False)
-        wait(painted("full"))
-        full_ms.append(1000 * (time.perf_counter() - t))
-        wait(lambda: settled() and w.frame.splines is not None)
-        all_ms.append(1000 * (time.perf_counter() - t))
+        while len(marks) < 4:
+            app.processEvents()
+            time.sleep(0.0005)
+            for name, done in (
+                ("full frame painted", painted("full")),
+                ("studies shown", lambda: settled() and w.frame.splines is not None),
+                ("cutting analysis shown", cutting_shown),
+            ):
+                if name not in marks and done():
+                    marks[name] = 1000 * (time.perf_counter() - t)
+            if len(marks) == 3:
+                marks["everything shown"] = 1000 * (time.perf_counter() - t)
+                release_gaps.append(max(gaps[1:], default=0.0))
+        heartbeat.stop()
+        wait(lambda: not w.cutting.study_busy, 120.0)
+        marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
+        for name, ms in marks.items():
+            release[name].append(ms)
         compute_ms.append(1000 * w.frame.seconds)
 
     result = {
         "preview_latency_median_ms": statistics.median(latencies),
         "preview_latency_max_ms": max(latencies),
-        "drag_ui_block_max_ms": max(gaps[1:]),
+        "drag_ui_block_max_ms": drag_block,
         "drag_frames_shown": drag_frames,
-        "release_full_frame_median_ms": statistics.median(full_ms),
-        "release_all_shown_median_ms": statistics.median(all_ms),
+        **{
+            f"release_{name.replace(' ', '_')}_median_ms": statistics.median(ms)
+            for name, ms in release.items()
+        },
+        "release_ui_block_max_ms": max(release_gaps),
         "full_compute_worker_median_ms": statistics.median(compute_ms),
         "preview_triangles": preview_triangles,
         "full_triangles": len(w.frame.body.triangles),
     }
     for key, value in result.items():
-        print(f"{key:32s} {value:8.1f}")
-    print("per call, ms: median (max, calls); all on the UI thread but compute_frame")
+        print(f"{key:40s} {value:8.1f}")
+    print(f"{'load average (1 min)':40s} {os.getloadavg()[0]:8.2f}")
+    print("per call, ms: median (max, calls); on the UI thread but compute_frame and processes")
     for key, values in stages.items():
         print(f"  {key:38s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
     w.close()

@@ -2,39 +2,28 @@
 
 `CuttingDock` holds the `OperationController` (on the window's undo stack), the
 `OperationPanel` and the `CuttingPlot`. It analyses every full frame's design with the
-current conditions off the UI thread (superqt ``thread_worker``): first everything but
-torsion (tens of ms), then, with a busy bar, the finite-element torsion constant of the
-section, which is cached per section shape. A newer request makes an older worker stop at
-its next step; results of stale requests are dropped.
+current conditions in the "cutting" worker process (`jobs`), off the UI thread's interpreter
+lock: first everything but torsion (`mechanics.analyse` without it), then, with a busy bar, the
+finite-element torsion of the section (`with_torsion`, cached per section shape in that
+process), then the versus study (`mechanics.study.versus`). Each is one `jobs.Slot`: a
+newer request waits for the step running (it cannot be stopped), replacing any older one
+that waits; results of stale requests are dropped.
 """
 
 from __future__ import annotations
 
+import functools
+
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QScrollArea, QSplitter, QWidget
-from superqt.utils import WorkerBase, thread_worker
 
-from ..mechanics import Operation, analyse, study
+from ..mechanics import analyse, study
 from ..mechanics.analysis import with_torsion
 from ..model import DesignError, ToolDesign
-from . import rebuild
+from . import jobs, rebuild
 from .operation_controller import OperationController
 from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
-
-
-@thread_worker(start_thread=False, ignore_errors=True)  # errors go to `_failed`
-def _analysis_steps(d: ToolDesign, op: Operation):
-    """Yield the analysis without torsion, then return it with torsion."""
-    fast = analyse(d, op, torsion=False)
-    yield fast
-    return with_torsion(d, op, fast)
-
-
-@thread_worker(start_thread=False, ignore_errors=True)  # `study.versus` reports, never raises
-def _study(d: ToolDesign, op: Operation, field: str, values: tuple[float, ...]):
-    """Peak force and tip deflection at each value of ``field`` (`mechanics.study.versus`)."""
-    return study.versus(d, op, field, values)
 
 
 class CuttingDock(QSplitter):
@@ -58,12 +47,13 @@ class CuttingDock(QSplitter):
         self._design: ToolDesign | None = None
         self._asked: tuple | None = None
         self._serial = 0
-        self._worker = None
+        self._steps = jobs.Slot("cutting")  # the analysis, then its torsion
         self.busy = False
         self.shown: tuple | None = None  # (design, operation) of the analysis on screen
+        self.pids: dict[str, int] = {}  # the worker process each kind of step last ran in
         self._study_asked: tuple | None = None
         self._study_serial = 0
-        self._study_worker = None
+        self._study = jobs.Slot("cutting")
         self.study_busy = False
         controller.operationChanged.connect(lambda _op: self.request())
         self.plot.versus.fieldChosen.connect(lambda _field: self.request_study())
@@ -78,26 +68,29 @@ class CuttingDock(QSplitter):
         if job == self._asked:
             return
         self._asked = job
-        if self._worker is not None:
-            self._worker.quit()
         self._serial += 1
-        serial = self._serial
-        worker = _analysis_steps(*job)
-        worker.yielded.connect(lambda a: self._show(a, job, serial, final=False))
-        worker.returned.connect(lambda a: self._show(a, job, serial, final=True))
-        worker.errored.connect(lambda exc: self._failed(exc, serial))
-        self._worker = worker
         self.busy = True
-        worker.start()
+        self._submit(job, self._serial, "analysis", analyse, *job, torsion=False)
 
-    def _show(self, a, job: tuple, serial: int, final: bool) -> None:
+    def _submit(self, job: tuple, serial: int, step: str, fn, *args, **kwargs) -> None:
+        done = functools.partial(self._step_done, job, serial, step)
+        self._steps.submit(done, fn, *args, **kwargs)
+
+    def _step_done(self, job: tuple, serial: int, step: str, outcome: jobs.Outcome) -> None:
         if serial != self._serial:
             return
+        if outcome.error is not None:
+            self._failed(outcome.error)
+            return
+        self.pids[step] = outcome.pid
+        final = step == "torsion"
+        if not final:  # the torsion step starts before the UI thread draws the first numbers
+            self._submit(job, serial, "torsion", with_torsion, *job, outcome.value)
         self.shown = job
-        self.plot.show_analysis(a)
+        self.plot.show_analysis(outcome.value)
         self.plot.set_busy(not final)
         self.busy = not final
-        self.analysed.emit(a)
+        self.analysed.emit(outcome.value)
         if final:  # the sweep after the numbers of the tool itself
             self.request_study()
 
@@ -116,37 +109,39 @@ class CuttingDock(QSplitter):
             return
         self._study_asked = job
         self._study_serial += 1
-        serial = self._study_serial
-        worker = _study(*job)
-        worker.returned.connect(lambda points: self._show_study(points, job, serial))
-        self._study_worker = worker
+        done = functools.partial(self._show_study, job, self._study_serial)
+        self._study.submit(done, study.versus, *job)
         self.study_busy = True
-        worker.start()
 
-    def _show_study(self, points: list, job: tuple, serial: int) -> None:
+    def _show_study(self, job: tuple, serial: int, outcome: jobs.Outcome) -> None:
         if serial != self._study_serial:
             return
         self.study_busy = False
-        d, _, field, _ = job
-        self.plot.versus.show_points(d, field, points)
-
-    def _failed(self, exc: Exception, serial: int) -> None:
-        if serial != self._serial:
+        if outcome.error is not None:  # `study.versus` reports refusals; this is a failure
+            self.plot.show_error(_message(outcome.error))
             return
+        self.pids["study"] = outcome.pid
+        d, _, field, _ = job
+        self.plot.versus.show_points(d, field, outcome.value)
+
+    def _failed(self, exc: BaseException) -> None:
         self.busy = False
         self.plot.set_busy(False)
-        message = str(exc) if isinstance(exc, DesignError) else f"{type(exc).__name__}: {exc}"
-        self.plot.show_error(message)
+        self.plot.show_error(_message(exc))
 
     def shutdown(self) -> None:
-        """Stop the analysis and wait for the workers (window closing); later results drop."""
+        """Drop the analysis (window closing): waiting steps cancelled, later results ignored."""
         self._serial += 1
         self._study_serial += 1
         self._asked = self._study_asked = None
-        if self._worker is not None:
-            self._worker.quit()
-        WorkerBase.await_workers()
+        self._steps.cancel()
+        self._study.cancel()
         self.plot.close()
+
+
+def _message(exc: BaseException) -> str:
+    """What the plot says of a failure: a `DesignError`'s own words, else its type too."""
+    return str(exc) if isinstance(exc, DesignError) else f"{type(exc).__name__}: {exc}"
 
 
 def install(window) -> CuttingDock:

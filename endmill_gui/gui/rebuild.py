@@ -4,13 +4,14 @@
 height), so it runs on a worker thread; it also builds the viewport's
 display PolyData (`render.scene.scene_data`), so the UI thread only swaps data into existing
 actors and curves. `Rebuilder` schedules it: while a slider is dragged it computes `preview`
-frames at most every `PREVIEW_INTERVAL_MS` (the latest request wins, stale ones are dropped);
-after the drag a `full` frame, and then, unless a newer request is waiting, the studies of
-that frame (`with_studies`: inertia versus a parameter and the edge-spline fits), the slowest
-part and the one that changes least.
+frames, one at a time (a step while the worker is idle starts at once; steps while it is busy
+replace one another and the latest starts when it is free); after the drag a `full` frame.
+Once that frame is painted, its studies (`studies.studies`: inertia versus a parameter and
+the edge-spline fits, the slowest part and the one that changes least) run in a worker
+process (`jobs`), so they never hold the interpreter lock the UI thread needs.
 
-Work whose inputs did not change is skipped: the spline fits are cached by the fields they
-depend on (`SPLINE_FIELDS`), the versus study by every field except the swept one.
+Work whose inputs did not change is skipped: the studies' results are kept by what they
+depend on (`studies.sweep_key`, `studies.spline_key`).
 """
 
 from __future__ import annotations
@@ -19,26 +20,20 @@ import dataclasses
 import functools
 import math
 import time
-from dataclasses import dataclass, field
+from collections import OrderedDict
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QObject, QThread, QTimer, Signal, Slot
+from PySide6.QtCore import QObject, QThread, Signal, Slot
 
-from ..model import DesignError, ToolDesign, edge_spline, edges, flute, inertia, section
+from ..model import ToolDesign, edges, flute, inertia, section
 from ..render.scene import SceneData, scene_data
+from . import jobs, studies
 
-PREVIEW_INTERVAL_MS = 30
 ALONG_Z_SAMPLES = 400
 EDGE_SAMPLES = {"preview": 120, "full": 400}
-SPLINE_METHODS = ("taylor", "interpolate", "lsq")
-# what the edge fits read: the envelope, the helix and edge law, and the conversion settings
-SPLINE_FIELDS = (
-    *ToolDesign.fields_in_group("Envelope"),
-    *ToolDesign.fields_in_group("Helix & edges"),
-    "spline_tolerance",
-    "taylor_order",
-)
+STUDIES_KEPT = 32  # results of studies kept for designs seen again
 
 
 @dataclass(frozen=True)
@@ -78,12 +73,14 @@ class Frame:
         ``None`` on a preview frame (the curves along z follow on the full frame).
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
-        ``None`` until computed (`with_studies`).
+        ``None`` until computed (`studies.versus`).
     splines : dict of str to dict or None
         Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``;
-        ``None`` until computed (`with_studies`).
+        ``None`` until computed (`studies.splines`).
     seconds : float
-        Time spent computing the frame.
+        Time spent computing the frame (its studies included once they are in).
+    studies_pid : int or None
+        The worker process the studies ran in (``None``: not run for this frame, e.g. kept).
     """
 
     design: ToolDesign
@@ -99,7 +96,7 @@ class Frame:
     sweep: dict | None = None
     splines: dict | None = None
     seconds: float = 0.0
-    extra: dict = field(default_factory=dict)
+    studies_pid: int | None = None
 
 
 def current_value(d: ToolDesign, name: str) -> float:
@@ -167,71 +164,10 @@ def _along_z(d: ToolDesign) -> dict[str, np.ndarray]:
     return out
 
 
-class _Seen:
-    """A design seen through some of its fields: hashed and compared by their values only."""
-
-    __slots__ = ("design", "key")
-
-    def __init__(self, d: ToolDesign, names: tuple[str, ...], extra: Any = None):
-        self.design = d
-        self.key = (names, tuple(getattr(d, n) for n in names), extra)
-
-    def __hash__(self) -> int:
-        return hash(self.key)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Seen) and self.key == other.key
-
-
-def _sweep(d: ToolDesign, spec: SweepSpec) -> dict:
-    """Inertia versus ``spec.field``, cached by every other field (the swept one is replaced)."""
-    names = tuple(n for n in ToolDesign.field_names() if n != spec.field)
-    return _cached_sweep(_Seen(d, names, spec))
-
-
-@functools.lru_cache(maxsize=32)
-def _cached_sweep(seen: _Seen) -> dict:
-    d, spec = seen.design, seen.key[2]
-    points = inertia.versus(d, spec.field, list(spec.values))
-    i1 = [p.properties.i1 if p.valid else math.nan for p in points]
-    i2 = [p.properties.i2 if p.valid else math.nan for p in points]
-    errors = [p.error or "" for p in points]
-    return {
-        "field": spec.field,
-        "values": np.array(spec.values, dtype=float),
-        "i1": np.array(i1),
-        "i2": np.array(i2),
-        "errors": errors,
-    }
-
-
-def _splines(d: ToolDesign) -> dict:
-    """Every fit method's result for ``d``, cached by `SPLINE_FIELDS`."""
-    return _cached_splines(_Seen(d, SPLINE_FIELDS))
-
-
-@functools.lru_cache(maxsize=32)
-def _cached_splines(seen: _Seen) -> dict:
-    d = seen.design
-    out = {}
-    for method in SPLINE_METHODS:
-        try:
-            fit = edge_spline.fit(d, d.spline_tolerance, method)
-        except DesignError as exc:
-            out[method] = {"error": str(exc)}
-            continue
-        out[method] = {
-            "n_control_points": fit.n_control_points,
-            "max_error": fit.max_error,
-            "pieces": (fit.pieces_torus, fit.pieces_cone),
-        }
-    return out
-
-
 def compute_frame(d: ToolDesign, quality: str, z: float, previous=None):
     """Build the `Frame` of ``d`` at ``quality``; runs on the worker thread.
 
-    A full frame's studies (sweep, spline fits) stay ``None``: `with_studies` adds them. A
+    A full frame's studies (sweep, spline fits) stay ``None``: `Rebuilder` adds them. A
     preview frame reuses those of ``previous`` (the last frame), which the views keep showing.
     """
     start = time.perf_counter()
@@ -256,18 +192,6 @@ def compute_frame(d: ToolDesign, quality: str, z: float, previous=None):
     return frame
 
 
-def with_studies(frame: Frame, sweep: SweepSpec) -> Frame:
-    """``frame`` with its versus study over ``sweep`` and its edge-spline fits (worker thread)."""
-    start = time.perf_counter()
-    d = frame.design
-    return dataclasses.replace(
-        frame,
-        sweep=_sweep(d, sweep),
-        splines=_splines(d),
-        seconds=frame.seconds + time.perf_counter() - start,
-    )
-
-
 def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
     """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
     scale, turn = placement
@@ -288,7 +212,7 @@ def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
 
 
 class _Worker(QObject):
-    """Lives on the worker thread; one frame per job: `compute_frame` or `with_studies`."""
+    """Lives on the worker thread; one `compute_frame` per job."""
 
     done = Signal(object, int)
     failed = Signal(object, int)
@@ -296,26 +220,36 @@ class _Worker(QObject):
     @Slot(object, int)
     def run(self, job, serial):
         try:
-            frame = with_studies(*job) if isinstance(job[0], Frame) else compute_frame(*job)
+            frame = compute_frame(*job)
         except Exception as exc:  # the exception itself, its traceback kept: reported, logged
             self.failed.emit(exc, serial)
             return
         self.done.emit(frame, serial)
 
 
-class Rebuilder(QObject):
-    """Schedules `compute_frame` on a worker thread; latest request wins.
+class _Kept(OrderedDict):
+    """The last `STUDIES_KEPT` results of studies, by what they depend on."""
 
-    A full frame comes twice: first without its studies, then (unless a newer request is
-    waiting) the same frame with them; `busy` until the second.
+    def keep(self, key: tuple, value) -> None:
+        self[key] = value
+        self.move_to_end(key)
+        while len(self) > STUDIES_KEPT:
+            self.popitem(last=False)
+
+
+class Rebuilder(QObject):
+    """Schedules `compute_frame` on a worker thread and the studies in a process; latest wins.
+
+    A full frame comes twice: first without its studies, then (unless a newer frame was
+    started meanwhile) the same frame with them; `busy` until the second.
 
     Signals
     -------
     frameReady(Frame)
         A frame for the latest design (or an intermediate one during a drag) is ready.
     rebuildFailed(Exception)
-        The computation raised (the exception, with its ``__traceback__``); the views keep
-        the last frame.
+        The computation raised (the exception, with its ``__traceback__`` or, from a worker
+        process, its remote traceback as ``__cause__``); the views keep the last frame.
     """
 
     frameReady = Signal(object)
@@ -324,6 +258,7 @@ class Rebuilder(QObject):
 
     def __init__(self, parent: QObject | None = None):
         super().__init__(parent)
+        jobs.start()
         self._thread = QThread()
         self._thread.setObjectName("endmill-rebuild")
         self._worker = _Worker()
@@ -336,52 +271,91 @@ class Rebuilder(QObject):
         self._sweep: SweepSpec | None = None  # of the full frame being computed
         self._busy = False
         self._serial = 0
-        self._clock = QElapsedTimer()
-        self._timer = QTimer(self)
-        self._timer.setSingleShot(True)
-        self._timer.timeout.connect(self._start_pending)
+        self._kept = _Kept()
+        self._running: tuple | None = None  # (keys, future) of the studies job in its process
+        self._waiting: tuple | None = None  # (frame, keys) whose studies are awaited
         self.last: Frame | None = None
 
     @property
     def busy(self) -> bool:
-        """Whether a frame is being computed or waiting to be."""
-        return self._busy or self._pending is not None
+        """Whether a frame or its studies are being computed or waiting to be."""
+        return self._busy or self._pending is not None or self._waiting is not None
 
     def request(self, d: ToolDesign, quality: str, z: float, sweep: SweepSpec) -> None:
-        """Ask for a frame; previews are throttled, a newer request replaces a waiting one."""
+        """Ask for a frame: it starts at once on an idle worker, else when the worker is free.
+
+        A newer request replaces one that is waiting.
+        """
         self._pending = (d, quality, z, sweep)
-        if self._busy:
-            return
-        wait = 0
-        if quality == "preview" and self._clock.isValid():
-            wait = max(0, PREVIEW_INTERVAL_MS - self._clock.elapsed())
-        if wait == 0:
+        if not self._busy:
             self._start_pending()
-        elif not self._timer.isActive():
-            self._timer.start(wait)
 
     def _start_pending(self) -> None:
-        if self._busy or self._pending is None:
-            return
         d, quality, z, self._sweep = self._pending
         self._pending = None
         self._busy = True
+        self._waiting = None  # the last frame's studies: stale once a newer frame is on its way
         self._serial += 1
-        self._clock.start()
         self._job.emit((d, quality, z, self.last), self._serial)
 
     def _finished(self, frame: Frame, _serial: int) -> None:
+        self._busy = False
         self.last = frame
-        # the studies run on the worker while the UI thread draws this frame
-        studies = frame.quality == "full" and frame.splines is None and self._pending is None
-        if studies:
-            self._serial += 1
-            self._job.emit((frame, self._sweep), self._serial)
-        else:
-            self._busy = False
-        self.frameReady.emit(frame)
-        if not studies:
-            self._next()
+        full = frame.quality == "full" and self._pending is None
+        if full:
+            self._waiting = (frame, None)  # busy until the studies are in
+        self.frameReady.emit(frame)  # the viewport paints it before the studies start
+        if full and self._waiting is not None and self._waiting[0] is frame:
+            self._start_studies(frame, self._sweep)
+        self._next()
+
+    def _start_studies(self, frame: Frame, spec: SweepSpec) -> None:
+        """Give ``frame`` its studies: kept ones at once, the others from the studies process."""
+        d = frame.design
+        keys = (studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d))
+        sweep, splines = (self._kept.get(k) for k in keys)
+        if sweep is not None and splines is not None:
+            self._waiting = None
+            self._show_studies(frame, sweep, splines, 0.0, None)
+            return
+        self._waiting = (frame, keys)
+        if self._running is not None and self._running[0] == keys:
+            return  # the same studies are already running (e.g. only the section moved)
+        if self._running is not None:
+            self._running[1].cancel()  # stale; a running job's result is kept on arrival
+        future = jobs.submit(
+            "studies",
+            functools.partial(self._studies_done, keys),
+            studies.studies,
+            d,
+            (spec.field, spec.values) if sweep is None else None,
+            splines is None,
+        )
+        self._running = (keys, future)
+
+    def _studies_done(self, keys: tuple, outcome: jobs.Outcome) -> None:
+        if self._running is not None and self._running[0] == keys:
+            self._running = None
+        if outcome.error is None:
+            for key, value in zip(keys, outcome.value, strict=True):
+                if value is not None:
+                    self._kept.keep(key, value)
+        if self._waiting is None or self._waiting[1] != keys:
+            return  # a newer frame started since: dropped (the results are kept)
+        frame = self._waiting[0]
+        self._waiting = None
+        if outcome.error is not None:
+            self.rebuildFailed.emit(outcome.error)
+            return
+        sweep, splines = (self._kept.get(k) for k in keys)
+        self._show_studies(frame, sweep, splines, outcome.seconds, outcome.pid)
+
+    def _show_studies(self, frame: Frame, sweep, splines, seconds: float, pid) -> None:
+        studied = dataclasses.replace(
+            frame, sweep=sweep, splines=splines, seconds=frame.seconds + seconds, studies_pid=pid
+        )
+        self.last = studied
+        self.frameReady.emit(studied)
 
     def _failed(self, error: Exception, _serial: int) -> None:
         self._busy = False
@@ -389,17 +363,13 @@ class Rebuilder(QObject):
         self._next()
 
     def _next(self) -> None:
-        if self._pending is None:
-            return
-        if self._pending[1] == "full":
+        if self._pending is not None and not self._busy:
             self._start_pending()
-        else:
-            wait = max(0, PREVIEW_INTERVAL_MS - self._clock.elapsed())
-            self._timer.start(wait)
 
     def shutdown(self) -> None:
-        """Stop the worker thread (waits for the frame in progress)."""
-        self._timer.stop()
-        self._pending = None
+        """Stop the worker thread (waits for the frame in progress); studies results drop."""
+        self._pending = self._waiting = None
+        if self._running is not None:
+            self._running[1].cancel()
         self._thread.quit()
         self._thread.wait()

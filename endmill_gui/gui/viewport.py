@@ -91,8 +91,9 @@ class Viewport(QWidget):
     def show_frame(self, frame: Frame) -> None:
         """Swap ``frame``'s scene data into the actors and render (camera kept)."""
         self.frame = frame
-        self.scene.show(frame.scene, render=False)
+        # first the render size: the scene frames its first frame for it, shown yet or not
         self.set_resolution(PREVIEW_SCALE if frame.quality == "preview" else 1.0)
+        self.scene.show(frame.scene, render=False)
         size = tool_size(frame.scene.body)
         if self._framed_size is None:
             self._framed()
@@ -137,11 +138,16 @@ class Viewport(QWidget):
         QTimer.singleShot(0, self, self._refit_untouched)
 
     def _refit_untouched(self) -> None:
+        """Frame the last preset again for the new shape, its orientation chosen anew.
+
+        A preset lays the tool along the longer side of the viewport (`scene.view`); the
+        viewport may still have been portrait when the first frame was framed at start-up.
+        """
         if self.frame is None or not self.auto_frame:
             return
         if self._camera_state() != self._framed_camera:
             return  # the user turned, zoomed or panned: keep their view
-        self.scene.refit(self._framed_view)
+        self.scene.view(self._framed_view)
         self._framed()
         self.plotter.render()
 

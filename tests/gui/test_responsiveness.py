@@ -3,6 +3,7 @@ preview frames at reduced resolution, the panel following a drag at most every
 `DRAG_REFRESH_MS`, the section view updating only what changed, and all of it showing the
 current design once the drag ends."""
 
+import os
 import time
 
 import numpy as np
@@ -170,3 +171,160 @@ def test_the_section_view_shows_each_preview_frames_numbers_and_fill(window, qtb
         np.testing.assert_allclose(fill[-1], frame.section[0])
         slider.setSliderDown(False)
         settle(w)
+
+
+# --- where the slow work runs: worker processes (`gui.jobs`) -------------------------------
+
+
+def _parent_pid(pid: int) -> int:
+    with open(f"/proc/{pid}/stat") as stat:
+        return int(stat.read().rsplit(")", 1)[1].split()[1])
+
+
+def _outcome(qtbot, lane, fn, *args, **kwargs):
+    from endmill_gui.gui import jobs
+
+    outcomes = []
+    jobs.submit(lane, outcomes.append, fn, *args, **kwargs)
+    qtbot.waitUntil(lambda: bool(outcomes), timeout=60000)
+    return outcomes[0]
+
+
+def test_the_studies_and_the_cutting_analysis_run_in_child_processes(window, qtbot, settle):
+    from endmill_gui.gui import studies
+
+    w = window
+    d = settle(w).design
+    qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
+    qtbot.waitUntil(lambda: "study" in w.cutting.pids and not w.cutting.study_busy, timeout=90000)
+    me = os.getpid()
+    pids = {w.frame.studies_pid, *w.cutting.pids.values()}
+    assert me not in pids
+    assert None not in pids
+    assert {_parent_pid(pid) for pid in pids} == {me}  # our own children
+    # one process for the studies, one for the cutting steps (it keeps their caches)
+    assert len(pids) == 2
+    assert w.cutting.pids["analysis"] == w.cutting.pids["torsion"]
+    spec = w.versus.sweep(d)
+    expected = studies.versus(d, spec.field, spec.values)
+    np.testing.assert_allclose(w.frame.sweep["i1"], expected["i1"], rtol=1e-12)
+    assert w.frame.splines == studies.splines(d)
+
+
+def test_a_refused_design_keeps_its_fields_across_the_process(qtbot):
+    from endmill_gui.mechanics import Operation
+    from endmill_gui.mechanics.errors import OperationError
+    from endmill_gui.mechanics.operation import check_fits
+    from endmill_gui.model import ToolDesign
+
+    outcome = _outcome(qtbot, "cutting", check_fits, ToolDesign(), Operation(radial_depth=40.0))
+    assert isinstance(outcome.error, OperationError)
+    assert outcome.error.fields == ("radial_depth",)
+    assert "radial_depth (a_e) = 40 mm" in str(outcome.error)
+    assert "check_fits" in str(outcome.error.__cause__)  # the worker's traceback comes along
+
+
+def test_the_ui_thread_keeps_running_while_the_cutting_analysis_computes(window, qtbot, settle):
+    """The analysis of a new cut (seconds of work) costs the window's process little CPU."""
+    from PySide6.QtCore import QTimer
+
+    from endmill_gui.gui import jobs
+
+    w = window
+    settle(w)
+    qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
+    seconds = []  # the worker's time of each step
+    submit = jobs.submit
+
+    def timed(lane, callback, fn, *args, **kwargs):
+        def record(outcome):
+            seconds.append(outcome.cpu_seconds)
+            callback(outcome)
+
+        return submit(lane, record, fn, *args, **kwargs)
+
+    gaps, last = [], [time.perf_counter()]
+
+    def tick():
+        now = time.perf_counter()
+        gaps.append(now - last[0])
+        last[0] = now
+
+    heartbeat = QTimer()
+    heartbeat.timeout.connect(tick)
+    jobs.submit = timed
+    try:
+        op = w.cutting.controller.operation
+        cpu = time.process_time()
+        heartbeat.start(5)
+        w.cutting.controller.set_field("feed_per_tooth", op.feed_per_tooth * 1.5)
+        qtbot.waitUntil(lambda: len(seconds) >= 3 and not w.cutting.study_busy, timeout=90000)
+        cpu = time.process_time() - cpu
+        heartbeat.stop()
+    finally:
+        jobs.submit = submit
+    worker_cpu = sum(seconds)  # analysis, torsion, study
+    assert worker_cpu > 0.2
+    assert cpu < 0.3 * worker_cpu
+    assert max(gaps) < 0.5 * worker_cpu
+
+
+def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
+    from endmill_gui.gui import studies
+    from endmill_gui.model import ToolDesign
+
+    w = window
+    settle(w)
+    old, new = ToolDesign(diameter=10.0), ToolDesign(diameter=11.0)
+    w.controller.load(old)
+    qtbot.waitUntil(lambda: w.rebuilder._waiting is not None, timeout=60000)  # old's studies
+    assert w.frame.design == old
+    w.controller.load(new)
+    d = settle(w).design
+    qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
+    spec = w.versus.sweep(d)
+    assert d == new
+    expected = studies.versus(d, spec.field, spec.values)
+    np.testing.assert_allclose(w.frame.sweep["i2"], expected["i2"], rtol=1e-12)
+    assert w.frame.splines == studies.splines(new) != studies.splines(old)
+    qtbot.waitUntil(lambda: w.cutting.shown == (new, w.cutting.controller.operation), timeout=90000)
+    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=90000)
+    shown = []
+    w.cutting.analysed.connect(lambda a: shown.append(a.diameter))
+    w.cutting.request(old)  # then at once the new one again: the old analysis is dropped
+    w.cutting.request(new)
+    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=90000)
+    assert shown == [11.0, 11.0]  # its two steps: without torsion, then with it
+
+
+def test_closing_the_window_while_a_job_runs_returns_at_once(qtbot, monkeypatch):
+    from endmill_gui.gui.main_window import MainWindow
+
+    monkeypatch.setattr(MainWindow, "confirm_discard", lambda self: True)
+    w = MainWindow()
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitUntil(lambda: w.cutting.study_busy, timeout=90000)  # seconds of work
+    future = w.cutting._study._running
+    assert future.running()
+    start = time.perf_counter()
+    w.close()
+    elapsed = time.perf_counter() - start
+    assert elapsed < 1.0, elapsed
+    qtbot.waitUntil(future.done, timeout=90000)
+    qtbot.wait(50)  # its result reaches a closed window: dropped without a trace
+
+
+def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
+    from concurrent.futures.process import BrokenProcessPool
+
+    from endmill_gui.gui import jobs
+
+    first = _outcome(qtbot, "studies", os.getpid)
+    died = _outcome(qtbot, "studies", os._exit, 3)
+    assert isinstance(died.error, BrokenProcessPool)
+    second = _outcome(qtbot, "studies", os.getpid)
+    assert second.value != first.value
+    assert _parent_pid(second.value) == os.getpid()
+    jobs.shutdown()  # the application quits: no process is left behind
+    assert not os.path.exists(f"/proc/{second.value}")

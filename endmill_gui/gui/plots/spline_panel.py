@@ -18,7 +18,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..rebuild import SPLINE_METHODS, Frame
+from ..rebuild import Frame
+from ..studies import SPLINE_METHODS
 
 METHOD_LABELS = {
     "taylor": "Taylor (thesis)",

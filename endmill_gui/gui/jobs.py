@@ -1,0 +1,166 @@
+"""Slow pure work in worker processes, off the UI thread's interpreter lock.
+
+Python threads share one interpreter lock, so a study computed on a thread holds up the UI
+thread (and the rebuild worker) for as long as it runs. The window's studies
+(`studies.studies`) and the Cutting dock's analysis run in worker processes instead: one
+process per `LANES` entry, shared by every window of the application, started with
+multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is unsafe) and warmed
+by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
+caches of the work it runs (the torsion constant per section shape, the beam per design) stay
+warm across jobs; two lanes let the studies and the analysis use the machine's two cores.
+
+`submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
+the UI thread through a queued Qt signal. A cancelled job delivers nothing. A running job
+cannot be stopped, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
+requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten).
+`shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs and joins
+the processes.
+"""
+
+from __future__ import annotations
+
+import atexit
+import multiprocessing
+from collections.abc import Callable
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Any
+
+from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
+
+from . import worker_process
+
+LANES = ("studies", "cutting")
+START_METHOD = "spawn"
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a job gave: ``value`` or ``error`` (the exception, remote traceback as its cause).
+
+    ``pid`` is the worker process it ran in (``None`` if it failed), ``seconds`` its wall
+    time and ``cpu_seconds`` the CPU time it took there.
+    """
+
+    value: Any = None
+    error: BaseException | None = None
+    pid: int | None = None
+    seconds: float = 0.0
+    cpu_seconds: float = 0.0
+
+
+class _Relay(QObject):
+    """Lives on the UI thread: carries a finished future from the pool's thread to its callback."""
+
+    finished = Signal(object, object, str)
+
+    def __init__(self):
+        super().__init__()
+        self.finished.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
+
+    def _deliver(self, callback: Callable[[Outcome], None], future: Future, lane: str) -> None:
+        try:
+            pid, seconds, cpu_seconds, value = future.result()
+        except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
+            if isinstance(exc, BrokenProcessPool):  # the process died: the next job gets a new one
+                _drop(lane)
+            callback(Outcome(error=exc))
+            return
+        callback(Outcome(value, None, pid, seconds, cpu_seconds))
+
+
+_executors: dict[str, ProcessPoolExecutor] = {}
+_relay: _Relay | None = None
+
+
+def start() -> None:
+    """Start every lane's process now (each warms up on its own); later calls do nothing."""
+    global _relay
+    if _relay is None:
+        _relay = _Relay()
+        app = QCoreApplication.instance()
+        if app is not None:
+            app.aboutToQuit.connect(shutdown)
+        atexit.register(shutdown)
+    for lane in LANES:
+        _executor(lane)
+
+
+def _executor(lane: str) -> ProcessPoolExecutor:
+    executor = _executors.get(lane)
+    if executor is None:
+        executor = ProcessPoolExecutor(
+            1, multiprocessing.get_context(START_METHOD), initializer=worker_process.warm
+        )
+        executor.submit(int)  # starts the process, which warms up before its first job
+        _executors[lane] = executor
+    return executor
+
+
+def _drop(lane: str) -> None:
+    executor = _executors.pop(lane, None)
+    if executor is not None:
+        executor.shutdown(wait=False, cancel_futures=True)
+
+
+def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) -> Future:
+    """Run ``fn(*args, **kwargs)`` in ``lane``'s process; ``callback(Outcome)`` on the UI thread.
+
+    ``fn`` and the arguments must pickle (module-level functions, frozen dataclasses, arrays).
+    Call from the UI thread.
+    """
+    start()
+    future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
+
+    def finished(f: Future) -> None:
+        if not f.cancelled():
+            _relay.finished.emit(callback, f, lane)
+
+    future.add_done_callback(finished)
+    return future
+
+
+class Slot:
+    """One job at a time of one kind in ``lane``: a request while one runs waits, latest wins."""
+
+    def __init__(self, lane: str):
+        self.lane = lane
+        self._running: Future | None = None
+        self._waiting: tuple | None = None
+
+    @property
+    def busy(self) -> bool:
+        """Whether a job of this slot runs or waits."""
+        return self._running is not None or self._waiting is not None
+
+    def submit(self, callback: Callable[[Outcome], None], fn, *args, **kwargs) -> None:
+        """`submit` ``fn`` now if the slot is free, else after the running job.
+
+        A request waiting is replaced; ``callback`` gets its `Outcome` as `submit`'s does.
+        """
+        self._waiting = (callback, fn, args, kwargs)
+        if self._running is None:
+            self._next()
+
+    def cancel(self) -> None:
+        """Forget the waiting request; the running job's outcome is still delivered."""
+        self._waiting = None
+
+    def _next(self) -> None:
+        callback, fn, args, kwargs = self._waiting
+        self._waiting = None
+
+        def done(outcome: Outcome) -> None:
+            self._running = None
+            if self._waiting is not None:
+                self._next()
+            callback(outcome)
+
+        self._running = submit(self.lane, done, fn, *args, **kwargs)
+
+
+def shutdown() -> None:
+    """Cancel the jobs still waiting, let the running ones finish, end the processes."""
+    for lane in list(_executors):
+        _executors.pop(lane).shutdown(wait=True, cancel_futures=True)

@@ -10,7 +10,8 @@ caches of the work it runs (the torsion constant per section shape, the beam per
 warm across jobs; two lanes let the studies and the analysis use the machine's two cores.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
-the UI thread through a queued Qt signal. A cancelled job delivers nothing. A running job
+the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
+whose callback is a method of a QObject deleted meanwhile (a window gone). A running job
 cannot be stopped, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
 requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten).
 `shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs and joins
@@ -27,6 +28,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
+import shiboken6
 from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from . import worker_process
@@ -60,6 +62,8 @@ class _Relay(QObject):
         self.finished.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
 
     def _deliver(self, callback: Callable[[Outcome], None], future: Future, lane: str) -> None:
+        if not _alive(callback):
+            return
         try:
             pid, seconds, cpu_seconds, value = future.result()
         except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
@@ -68,6 +72,12 @@ class _Relay(QObject):
             callback(Outcome(error=exc))
             return
         callback(Outcome(value, None, pid, seconds, cpu_seconds))
+
+
+def _alive(callback) -> bool:
+    """Whether the QObject a callback is a method of (a `functools.partial` of) still exists."""
+    owner = getattr(getattr(callback, "func", callback), "__self__", None)
+    return not isinstance(owner, QObject) or shiboken6.isValid(owner)
 
 
 _executors: dict[str, ProcessPoolExecutor] = {}
@@ -155,7 +165,8 @@ class Slot:
             self._running = None
             if self._waiting is not None:
                 self._next()
-            callback(outcome)
+            if _alive(callback):
+                callback(outcome)
 
         self._running = submit(self.lane, done, fn, *args, **kwargs)
 

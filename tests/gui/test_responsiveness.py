@@ -328,3 +328,29 @@ def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
     assert _parent_pid(second.value) == os.getpid()
     jobs.shutdown()  # the application quits: no process is left behind
     assert not os.path.exists(f"/proc/{second.value}")
+
+
+def test_after_a_release_the_full_frame_is_painted_before_the_slow_work_starts(
+    window, qtbot, settle, monkeypatch
+):
+    from endmill_gui.gui import jobs
+
+    w = window
+    settle(w)
+    qtbot.waitUntil(lambda: not w.rebuilder.busy and not w.cutting.busy, timeout=90000)
+    events = []
+    submit = jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        events.append(fn.__name__)
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    w.viewport.frameShown.connect(lambda f: events.append(f"painted {f.quality}"))
+    slider = _preview(w, qtbot, 37.0)
+    slider.setSliderDown(False)
+    settle(w)
+    qtbot.waitUntil(lambda: not w.rebuilder.busy and not w.cutting.busy, timeout=90000)
+    painted = events.index("painted full")
+    assert {"studies", "analyse", "with_torsion"} <= set(events[painted:])
+    assert not {"studies", "analyse", "with_torsion"} & set(events[:painted])

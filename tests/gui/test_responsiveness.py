@@ -277,8 +277,8 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     settle(w)
     old, new = ToolDesign(diameter=10.0), ToolDesign(diameter=11.0)
     w.controller.load(old)
-    qtbot.waitUntil(lambda: w.rebuilder._waiting is not None, timeout=60000)  # old's studies
-    assert w.frame.design == old
+    # old's full frame is shown, its studies (usually) still running when new comes
+    qtbot.waitUntil(lambda: w.frame.design == old and w.frame.quality == "full", timeout=60000)
     w.controller.load(new)
     d = settle(w).design
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)

@@ -14,8 +14,8 @@ the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor 
 whose callback is a method of a QObject deleted meanwhile (a window gone). A running job
 cannot be stopped, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
 requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten).
-`shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs and joins
-the processes.
+`shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs, stops the
+running ones and joins the processes.
 """
 
 from __future__ import annotations
@@ -172,6 +172,16 @@ class Slot:
 
 
 def shutdown() -> None:
-    """Cancel the jobs still waiting, let the running ones finish, end the processes."""
+    """Cancel the waiting jobs, stop the running ones and end the processes.
+
+    The jobs are pure work (nothing is lost), so quitting never waits for a study of seconds.
+    """
     for lane in list(_executors):
-        _executors.pop(lane).shutdown(wait=True, cancel_futures=True)
+        executor = _executors.pop(lane)
+        # no public way to stop a pool's workers before Python 3.14's terminate_workers
+        processes = list((executor._processes or {}).values())  # noqa: SLF001
+        executor.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.terminate()
+        for process in processes:
+            process.join(5.0)

@@ -157,9 +157,9 @@ def test_ball_mesh_volume_is_the_integral_of_the_clipped_sections(name, quality)
 def _check_volume(d: ToolDesign, quality: str, n: int) -> None:
     """Mesh volume = ∫A dz of the clipped sections: 0.2 % full, 1 % preview (issue 12).
 
-    The removed volume alone within 40 % (full): the tip zone (here the whole corner) is meshed
-    coarser (`end_mesh.tip_stride`), which loses about 0.5 mm³ of a Ø10 ball to its chords
-    (0.04 mm³ of the Ø4 tapered one).
+    The removed volume alone (full) within what the tip zone's chords can lose: it (here the
+    whole corner) is meshed coarser (`end_mesh.tip_rings`, within `Quality.tip_tolerance`),
+    which loses at most its surface times that tolerance (about 0.5 mm³ of a Ø10 ball).
     """
     body, tool = solid.body_mesh(d, quality), end_mesh.tool_mesh(d, quality)
     removed = _removed_by_sections(d, n)
@@ -167,7 +167,13 @@ def _check_volume(d: ToolDesign, quality: str, n: int) -> None:
     reference = integrated_volume(d) - removed
     assert tool.volume == pytest.approx(reference, rel=2e-3 if quality == "full" else 1e-2)
     if quality == "full":
-        assert body.volume - tool.volume == pytest.approx(removed, rel=0.4)
+        p = body.points[body.triangles]
+        tip = (p[..., 2] < end_geometry.zone_top(d)).all(axis=1)
+        surface = 0.5 * np.linalg.norm(
+            np.cross(p[tip, 1] - p[tip, 0], p[tip, 2] - p[tip, 0]), axis=1
+        )
+        chords = surface.sum() * solid.quality_of(quality).tip_tolerance
+        assert body.volume - tool.volume == pytest.approx(removed, abs=chords)
 
 
 @settings(max_examples=4, deadline=None, derandomize=True)

@@ -58,7 +58,7 @@ from .errors import DesignError
 
 KINDS = ("land", "clearance", "gash", "front", "centre")
 _SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
-_BISECTIONS = 24  # bisection steps placing it on the rake face
+_REFINEMENTS = 5  # rounds of as many samples again placing it on the rake face (16⁻⁶ of the reach)
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
 # the cuts of neighbouring teeth overlap by this fraction of D across their common mid-gap
@@ -326,32 +326,34 @@ def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: np.ndarray) -
     """Points ``p`` (N, 3) moved behind (-v) on the land plane onto the fluted body.
 
     Each moves at most ``reach`` (N,) mm.
-    Per point the first of `_SEARCH` samples inside the section, then bisection (all points
-    at once); a point itself where it lies on the body or no sample does.
+    Per point the first of `_SEARCH` samples inside the section, then `_REFINEMENTS` rounds
+    that sample the bracket again as finely (all points at once, one `_inside_body` call a
+    round: its cost is per call, not per point), keeping the first sample inside; a point
+    itself where it lies on the body or no sample does.
     """
     relief = sizes(d).relief
+    fractions = np.linspace(0.0, 1.0, _SEARCH + 1)[:, None]
 
-    def at(t: np.ndarray) -> np.ndarray:
+    def inside(p: np.ndarray, t: np.ndarray) -> np.ndarray:
         q = p - t[..., None] * v
         q[..., 2] = p[:, 2] + t * relief
-        return q
+        return _inside_body(d, q.reshape(-1, 3)).reshape(t.shape)
 
-    steps = np.linspace(0.0, 1.0, _SEARCH + 1)[:, None] * reach[None, :]  # (S + 1, N)
-    inside = _inside_body(d, at(steps).reshape(-1, 3)).reshape(steps.shape)
-    first = np.argmax(inside, axis=0)  # the first sample inside (0: p itself)
-    moved = (first > 0) & inside.any(axis=0)
-    cols = np.flatnonzero(moved)
-    lo, hi = steps[first[cols] - 1, cols], steps[first[cols], cols]
+    steps = fractions * reach[None, :]  # (S + 1, N)
+    hit = inside(p, steps)
+    first = np.argmax(hit, axis=0)  # the first sample inside (0: p itself)
+    cols = np.flatnonzero((first > 0) & hit.any(axis=0))
     out = p.copy()
     if not cols.size:
         return out
     p_sub = p[cols]
-    for _ in range(_BISECTIONS):
-        mid = (lo + hi) / 2
-        q = p_sub - mid[:, None] * v
-        q[:, 2] = p_sub[:, 2] + mid * relief
-        ok = _inside_body(d, q)
-        lo, hi = np.where(ok, lo, mid), np.where(ok, mid, hi)
+    lo, hi = steps[first[cols] - 1, cols], steps[first[cols], cols]
+    every = np.arange(cols.size)
+    for _ in range(_REFINEMENTS):  # lo outside, hi inside
+        grid = lo[None, :] + fractions * (hi - lo)[None, :]
+        hit = inside(p_sub, grid[1:-1])
+        j = 1 + np.argmax(np.vstack([hit, np.ones((1, cols.size), bool)]), axis=0)
+        lo, hi = grid[j - 1, every], grid[j, every]
     out[cols] = p_sub - hi[:, None] * v
     out[cols, 2] = p_sub[:, 2] + hi * relief
     return out

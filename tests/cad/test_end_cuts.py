@@ -145,7 +145,7 @@ def test_the_unground_body_is_still_there_on_request():
 
 
 @settings(
-    max_examples=2,
+    max_examples=1,  # and the two pinned examples: seconds each
     deadline=None,
     derandomize=True,
     database=None,

@@ -18,7 +18,7 @@ from endmill_gui.cad import body, exchange
 from endmill_gui.model import DesignError, ToolDesign, end_geometry, end_mesh, solid
 from endmill_gui.model.solid import REGION_NAMES
 
-SWEEP = design_sweep(3, 7)  # a default, a flat and a ball end
+SWEEP = design_sweep(2, 7)  # a default and a flat end (a ball's B-rep is the swept one)
 CASES = [ToolDesign.preset(n) for n in ToolDesign.preset_names()] + SWEEP
 
 
@@ -45,7 +45,7 @@ def _check_names_by_place(d, shape, names) -> None:
         assert z1 <= hi, name
 
 
-@pytest.mark.parametrize("d", CASES, ids=[*ToolDesign.preset_names(), "r1", "r2", "r3"])
+@pytest.mark.parametrize("d", CASES, ids=[*ToolDesign.preset_names(), "r1", "r2"])
 def test_step_reads_back_as_the_same_named_solid(d, tmp_path):
     brep = tool_solid(d)
     path = exchange.write_step(brep, tmp_path / "tool.step")

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from . import edges, end_geometry, envelope, flute, solid
+from . import cut_slices, edges, end_geometry, envelope, flute, solid
 from .design import ToolDesign
 from .errors import DesignError
 
@@ -79,36 +79,9 @@ def tip_rings(d: ToolDesign, q: solid.Quality, z: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-@functools.lru_cache(maxsize=8)
-def _triples(count: int) -> np.ndarray:
-    """All index triples of ``count`` planes, (C, 3)."""
-    return np.array(list(itertools.combinations(range(count), 3)))
-
-
-def _corners(normals: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Corners of K polyhedra {p : normals p <= offsets}: normals (K, P, 3), offsets (K, P).
-
-    Returns (K, C, 3) points and a (K, C) mask of the feasible ones: every triple of planes
-    solved by Cramer's rule (cross products), kept where it is regular and inside every plane.
-    """
-    t = _triples(normals.shape[1])
-    a, b, c = (normals[:, t[:, j]] for j in range(3))
-    bc, ca, ab = np.cross(b, c), np.cross(c, a), np.cross(a, b)
-    det = np.einsum("kci,kci->kc", a, bc)
-    off = offsets[:, t]
-    regular = np.abs(det) > 1e-9
-    with np.errstate(all="ignore"):
-        x = (off[..., :1] * bc + off[..., 1:2] * ca + off[..., 2:] * ab) / det[..., None]
-    scale = 1e-7 * (1.0 + np.abs(offsets).max(axis=1))
-    side = np.einsum("kci,kpi->kcp", np.where(regular[..., None], x, 0.0), normals)
-    feasible = regular & (side <= offsets[:, None, :] + scale[:, None, None]).all(axis=2)
-    return x, feasible
-
-
 def cut_vertices(cut: end_geometry.Cut) -> np.ndarray:
-    """Corners (N, 3) of a cut's convex polyhedron: the feasible triple plane intersections."""
-    x, feasible = _corners(cut.normals[None], cut.offsets[None])
-    return x[0][feasible[0]]
+    """Corners (N, 3) of a cut's convex polyhedron (`cut_slices.polyhedra`)."""
+    return cut_slices.polyhedra([cut.normals], [cut.offsets]).vertices
 
 
 def _cut_key(cuts: list[end_geometry.Cut]) -> tuple:
@@ -128,19 +101,16 @@ def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, st
 @functools.lru_cache(maxsize=8)
 def _cut_union(key: tuple) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
     """`_cut_solids` of the cuts ``key`` describes (`_cut_key`)."""
-    by_size: dict[int, list] = {}
-    for kind, normals, offsets in key:
-        n, b = np.frombuffer(normals).reshape(-1, 3), np.frombuffer(offsets)
-        by_size.setdefault(len(b), []).append((kind, n, b))
+    cuts = [(kind, np.frombuffer(n).reshape(-1, 3), np.frombuffer(b)) for kind, n, b in key]
+    shapes = cut_slices.polyhedra([n for _, n, _ in cuts], [b for *_, b in cuts])
     solids, kinds = [], {}
-    for group in by_size.values():
-        x, feasible = _corners(np.stack([n for _, n, _ in group]), np.stack([b for *_, b in group]))
-        for (kind, *_), points, ok in zip(group, x, feasible, strict=True):
-            if ok.sum() < 4:
-                continue
-            solid_ = manifold3d.Manifold.hull_points(points[ok]).as_original()
-            solids.append(solid_)
-            kinds[solid_.original_id()] = kind
+    for k, (kind, *_) in enumerate(cuts):
+        points = shapes.vertices[shapes.owner == k]
+        if len(points) < 4:
+            continue
+        solid_ = manifold3d.Manifold.hull_points(points).as_original()
+        solids.append(solid_)
+        kinds[solid_.original_id()] = kind
     if not solids:
         return None, kinds
     union = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)

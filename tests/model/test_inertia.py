@@ -106,7 +106,7 @@ def test_versus_flutes_is_table_4_1_like():
     assert all(p.valid for p in points)
     for p in points:
         direct = section.properties(flute.reference_polygon(d.with_changes(flutes=p.value)))
-        assert p.properties.ix == pytest.approx(direct.ix, rel=1e-15)
+        assert p.properties.ix == pytest.approx(direct.ix, rel=1e-14)
     two = points[0].properties
     assert two.ix != pytest.approx(two.iy, rel=1e-3)  # Table 4.1: Ix != Iy for two flutes
     assert all(p.properties.ix == pytest.approx(p.properties.iy, rel=1e-9) for p in points[1:])

@@ -24,13 +24,17 @@ def test_body_polydata_is_closed_with_outward_normals(name):
     body = mesh.body_polydata(d, "preview")
     assert body.n_open_edges == 0
     assert body.is_manifold
-    assert body.volume > 0
-    # vtk's own consistent outward normals agree with ours
-    vtk_normals = body.compute_normals(
-        cell_normals=False, split_vertices=False, auto_orient_normals=True
+    # the winding is outward: the divergence theorem's signed volume is vtk's (unsigned) one
+    p, f = body.points.astype(float), body.faces.reshape(-1, 4)[:, 1:]
+    signed = np.einsum("ij,ij->i", p[f[:, 0]], np.cross(p[f[:, 1]], p[f[:, 2]])).sum() / 6.0
+    assert signed == pytest.approx(body.volume, rel=1e-9)
+    # our point normals agree with the winding's (vtk's auto-orientation is no reference: from
+    # 9.7 on it turns this whole table-4.3 body inward, starting from a sharp corner point)
+    winding = body.compute_normals(
+        cell_normals=False, split_vertices=False, consistent_normals=False
     ).point_data["Normals"]
     ours = body.point_data["Normals"]
-    assert np.median(np.einsum("ij,ij->i", vtk_normals, ours)) > 0.99
+    assert np.median(np.einsum("ij,ij->i", winding, ours)) > 0.99
     names = {solid.REGION_NAMES[r] for r in np.unique(body.cell_data["region"])}
     assert {"rake face", "flute", "land", "shank", "end face"} <= names
 

@@ -137,6 +137,7 @@ def _end_report(d) -> dict:
         "end_land_width": e.land,
         "centre_gap_radius": e.gap,
         "gash_depth": e.gash_depth,
+        **({"long_gash_depth": e.long_gash_depth} if d.centre_teeth > 0 else {}),
         "tip_zone_top": end_geometry.zone_top(d),
         "end_edge_control_points": [f.n_control_points for f in splines],
         "end_edge_max_error": max(f.max_error for f in splines),
@@ -148,7 +149,7 @@ REPORT_UNITS = {
     **dict.fromkeys(
         ("reference_radius", "diameter", "top_radius", "tangency_offset", "flute_end",
          "neck_end", "overall_length", "z_weakest", "tolerance", "max_error",
-         "end_land_width", "centre_gap_radius", "gash_depth", "tip_zone_top",
+         "end_land_width", "centre_gap_radius", "gash_depth", "long_gash_depth", "tip_zone_top",
          "end_edge_max_error"),
         "mm",
     ),

@@ -9,8 +9,9 @@ Nothing here names a field: ranges, units, choices, "auto" and defaults come fro
   by one common tool size (similar tools), every angle and weight moved on its own, integer
   and choice fields over their whole range, control points automatic or moved from the
   automatic rule's value. Most draws are valid designs; `designs()` keeps those.
-- `end_designs(bases)`: presets with end teeth, their end fields (teeth, dish, reliefs,
-  gash, centre gap) drawn over the ranges a grinder uses; the valid ones.
+- `end_designs(bases)`: presets with end teeth, their end fields (teeth, dish, reliefs, the
+  short and long teeth's gash depths, centre gap) drawn over the ranges a grinder uses; the
+  valid ones.
 """
 
 from __future__ import annotations
@@ -117,6 +118,7 @@ def end_designs(draw, bases: tuple[str, ...] = ("flat",)) -> ToolDesign:
         "gash_rake_angle": draw(st.floats(-10.0, 20.0)),
         "gash_angle": draw(st.floats(30.0, 70.0)),
         "gash_depth_ratio": draw(st.floats(0.15, 0.4)),
+        "long_gash_depth_ratio": draw(st.floats(0.15, 0.4)),
         "centre_gap_ratio": draw(st.floats(0.0, 0.08)),
     }
     try:

@@ -217,7 +217,15 @@ class ToolDesign(FieldTable):
     gash_depth_ratio: float = num(
         0.275, "Gash depth", "h_g", "D", 0.02, 1.5, 0.005, _END,
         "Axial reach of the gash up the flute (at the core), above the end of the tool, as "
-        "a multiple of D.",
+        "a multiple of D: of the teeth that do not cut to the centre (of every tooth when "
+        "none does); the centre-cutting teeth take the long-tooth gash depth.",
+    )  # fmt: skip
+    long_gash_depth_ratio: float = num(
+        0.275, "Long-tooth gash depth", "h_gL", "D", 0.02, 1.5, 0.005, _END,
+        "Axial reach of the gash of the centre-cutting (long) teeth up the flute, at the "
+        "core, as a multiple of D. Deeper than h_g it opens chip room at the centre, and an "
+        "end with 2 of 4 teeth cutting to the centre becomes two-fold (Ix ≠ Iy, as in the "
+        "thesis's Table 4.3). No effect without centre-cutting teeth.",
     )  # fmt: skip
     gash_rake_angle: float = num(
         5.0, "Gash rake angle", "γ", "deg", -10.0, 20.0, 0.5, _END,

@@ -22,7 +22,8 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
   plane at π/n ahead, below z0 + h_g and below the floor z = z0 + h_g - (r0 - x')/tan φ
   (φ from the axis, r0 the core radius at the end), and not beyond x' = x_A: the gash
   wheel enters from the flute, reaching h_g up it at the core, and its floor runs down
-  toward the centre;
+  toward the centre. A centre-cutting (long) tooth's gash reaches its own depth h_gL
+  (`EndSizes.gash_of`): with 2 of 4 long teeth gashed deeper the end is two-fold;
 - ``front``: ahead of the edge within the core radius below the plane
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
   floor has run out;
@@ -118,9 +119,14 @@ class EndSizes:
     land: float  # b1 (mm)
     gap: float  # centre-gap radius (mm)
     web: float  # web half-width w (mm): no centre cut comes nearer the axis
-    gash_depth: float  # h_g (mm)
+    gash_depth: float  # h_g (mm), of the teeth that do not cut to the centre
+    long_gash_depth: float  # h_gL (mm), of the centre-cutting (long) teeth
     gash_slope: float  # 1 / tan φ
     rake: float  # tan γ
+
+    def gash_of(self, to_centre: bool) -> float:
+        """The gash depth (mm) of a tooth that cuts to the centre (h_gL) or not (h_g)."""
+        return self.long_gash_depth if to_centre else self.gash_depth
 
 
 def sizes(d: ToolDesign) -> EndSizes:
@@ -137,9 +143,22 @@ def sizes(d: ToolDesign) -> EndSizes:
         # no centre-cutting tooth, no material to join: one centre hole (`centre_hole`)
         web=min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter) * (d.centre_teeth > 0),
         gash_depth=d.gash_depth_ratio * d.diameter,
+        long_gash_depth=d.long_gash_depth_ratio * d.diameter,
         gash_slope=1.0 / t(math.radians(d.gash_angle)),
         rake=t(math.radians(d.gash_rake_angle)),
     )
+
+
+def deepest_gash_ratio(d: ToolDesign) -> float:
+    """The deepest gash of the end's teeth, a multiple of D: h_gL only where a tooth is long."""
+    if d.centre_teeth > 0:
+        return max(d.gash_depth_ratio, d.long_gash_depth_ratio)
+    return d.gash_depth_ratio
+
+
+def deepest_gash(d: ToolDesign) -> float:
+    """The deepest gash of the end's teeth (mm), `deepest_gash_ratio` · D."""
+    return deepest_gash_ratio(d) * d.diameter
 
 
 def cutting_side(d: ToolDesign) -> float:
@@ -157,7 +176,7 @@ def zone_top(d: ToolDesign) -> float:
     """Top of the tip zone (mm): no cut reaches above it."""
     e = sizes(d)
     rise = e.outer * e.dish + e.land * e.relief + d.top_radius * 2.0 * e.clearance
-    top = e.z0 + max(e.gash_depth, rise) + _MARGIN * d.diameter
+    top = e.z0 + max(deepest_gash(d), rise) + _MARGIN * d.diameter
     if not has_end(d):  # the ball's (or large corner's) flank pieces
         from .corner_end import flank_top
 
@@ -214,6 +233,7 @@ def tooth_cuts(
     c, s = math.cos(math.pi / d.flutes), math.sin(math.pi / d.flutes)
     ahead = f.plane(-s, c, 0.0, overlap * d.diameter)  # behind the mid-gap plane at π/n ahead
     core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
+    gash = e.gash_of(to_centre)
     planes = {
         "land": [f.plane(e.dish, e.relief, 1.0, edge_height), *behind],
         "clearance": [
@@ -222,8 +242,8 @@ def tooth_cuts(
         ],
         "gash": [  # ahead of the face: -y' - tanγ·(z - z_e(x')) <= 0
             f.plane(e.rake * e.dish, -1.0, -e.rake, -e.rake * edge_height),
-            f.plane(-e.gash_slope, 0.0, 1.0, e.z0 + e.gash_depth - core * e.gash_slope),
-            f.plane(0.0, 0.0, 1.0, e.z0 + e.gash_depth),
+            f.plane(-e.gash_slope, 0.0, 1.0, e.z0 + gash - core * e.gash_slope),
+            f.plane(0.0, 0.0, 1.0, e.z0 + gash),
             f.plane(1.0, 0.0, 0.0, x_a),  # not beyond the edge's outer end
             ahead,
         ],
@@ -429,9 +449,13 @@ def check(d: ToolDesign) -> None:
             ("centre_gap_ratio", "corner_radius"),
         )
     fluted = d.flute_end - d.tip_z
-    if e.gash_depth >= fluted:
-        raise DesignError(
-            f"gash_depth_ratio: the gash ({e.gash_depth:.3f} mm) reaches above the flutes "
-            f"({fluted:.3f} mm long); make it shallower",
-            ("gash_depth_ratio", "flute_length"),
-        )
+    depths = {"gash_depth_ratio": ("the gash", e.gash_depth)}
+    if d.centre_teeth > 0:
+        depths["long_gash_depth_ratio"] = ("the long teeth's gash", e.long_gash_depth)
+    for name, (what, depth) in depths.items():
+        if depth >= fluted:
+            raise DesignError(
+                f"{name}: {what} ({depth:.3f} mm) reaches above the flutes ({fluted:.3f} mm "
+                "long); make it shallower",
+                (name, "flute_length"),
+            )

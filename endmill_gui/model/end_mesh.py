@@ -273,7 +273,9 @@ def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.
     k_rings, m = s.rings.shape[:2]
     top = int(np.searchsorted(s.z, end_geometry.zone_top(d), side="right"))
     if top >= k_rings - 2:
-        raise DesignError("the gash reaches above the flutes", ("gash_depth_ratio",))
+        raise DesignError(
+            "the gash reaches above the flutes", ("gash_depth_ratio", "long_gash_depth_ratio")
+        )
     # 1. the tip zone, closed
     points, triangles, lower_regions, keep = _tip_zone(d, q, s, top)
     n_lower = len(lower_regions)

@@ -4,7 +4,7 @@ With the diameter D an input, the flute profile (given at R_K = D / 2) does not 
 end type; what follows is the corner radius (0 for a flat end, R_K / cos α for a ball, a
 catalogue-like D / 24 when a corner appears), the edge law (a ball needs constant lead, since
 the constant-helix lag angle is infinite at a ball tip), the flute length (at least R) and,
-where the new end has teeth (`end_geometry.has_end`), the gash depth (below the end of the
+where the new end has teeth (`end_geometry.has_end`), the gash depths (below the end of the
 flutes).
 """
 
@@ -86,10 +86,11 @@ def with_end_type(d: ToolDesign, end_type: str) -> tuple[ToolDesign, list[str]]:
     length = changes.get("flute_length", d.flute_length)
     fluted = length + radius * (1.0 - math.sin(d.taper_rad))
     ended = end_type != "ball" and radius <= end_geometry.MAX_CORNER * d.diameter
-    if ended and d.gash_depth_ratio * d.diameter >= fluted:
-        step = ToolDesign.field_info("gash_depth_ratio").step
-        changes["gash_depth_ratio"] = math.floor(0.9 * fluted / d.diameter / step) * step
-        reasons["gash_depth_ratio"] = " (the gash stays below the end of the flutes)"
+    for name in ("gash_depth_ratio", "long_gash_depth_ratio"):
+        if ended and getattr(d, name) * d.diameter >= fluted:
+            step = ToolDesign.field_info(name).step
+            changes[name] = math.floor(0.9 * fluted / d.diameter / step) * step
+            reasons[name] = " (the gash stays below the end of the flutes)"
     try:
         new = d.with_changes(**changes)
     except DesignError as exc:

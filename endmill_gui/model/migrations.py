@@ -5,7 +5,9 @@ profile in mm. Version 2 adds an optional top-level ``"operation"`` object (cutt
 conditions); its design fields are version 1's. Version 3 makes the cutting diameter D and the
 end type inputs and gives the profile's radial sizes as multiples of D (`fields.SIZES`).
 `fields_from_sizes` is the conversion, also offered as `ToolDesign.fields_for`. Version 4 adds
-the end teeth and gash (`end_geometry`); older files get the default end.
+the end teeth and gash (`end_geometry`); older files get the default end. Version 5 gives the
+centre-cutting (long) teeth a gash depth of their own (``long_gash_depth_ratio``); older files
+get their gash depth there, so that every tooth keeps its gash.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Any
 from .errors import DesignError
 from .fields import SIZES
 
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
 # version 4's new fields and their defaults (those of `ToolDesign`)
 END_DEFAULTS = {
     "dish_angle": 2.0,
@@ -108,14 +110,27 @@ def _v2_to_v3(doc: dict) -> dict:
 
 
 def _v3_to_v4(doc: dict) -> dict:
-    """The end teeth and gash fields (`END_FIELDS`) at their defaults where a file lacks them."""
+    """The end teeth and gash fields (`END_DEFAULTS`) at their defaults where a file lacks them."""
     design = doc.get("design")
     if isinstance(design, dict):
         design = {**END_DEFAULTS, **design}
     return {**doc, "version": 4, "design": design}
 
 
-MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2, 2: _v2_to_v3, 3: _v3_to_v4}
+def _v4_to_v5(doc: dict) -> dict:
+    """The long teeth's gash depth: the file's gash depth, where it has one."""
+    design = doc.get("design")
+    if isinstance(design, dict) and "gash_depth_ratio" in design:
+        design = {"long_gash_depth_ratio": design["gash_depth_ratio"], **design}
+    return {**doc, "version": 5, "design": design}
+
+
+MIGRATIONS: dict[int, Callable[[dict], dict]] = {
+    1: _v1_to_v2,
+    2: _v2_to_v3,
+    3: _v3_to_v4,
+    4: _v4_to_v5,
+}
 """Version k -> the function that turns a version-k document into a version k+1 one."""
 
 

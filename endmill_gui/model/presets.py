@@ -72,6 +72,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "shank_length": 40.0,
         # the thesis gives no end geometry: fitted to its gash rows (README, "Where we differ")
         "gash_depth_ratio": 0.15,
+        "long_gash_depth_ratio": 0.225,  # its Iy rows: the two long teeth gashed deeper
         "gash_angle": 20.0,
         "end_clearance_angle": 15.0,
     },

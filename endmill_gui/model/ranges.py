@@ -39,7 +39,7 @@ def _corner_radius(d: ToolDesign) -> Limits:
         (d.ball_radius, True) if d.ball_radius <= d.flute_length else (d.flute_length, False)
     )
     # the gash below the end of the flutes: h_g < L + R·(1 - sin α), where the end has teeth
-    lo = (d.gash_depth_ratio * d.diameter - d.flute_length) / (1.0 - math.sin(d.taper_rad))
+    lo = (end_geometry.deepest_gash(d) - d.flute_length) / (1.0 - math.sin(d.taper_rad))
     return max(lo, 0.0), hi, True, hi_open
 
 
@@ -57,7 +57,7 @@ def _diameter(d: ToolDesign) -> Limits:
     # the gash below the end of the flutes, h_g < L + R - Ls, unless the corner is the end
     fluted = d.flute_length + d.corner_radius - d.tangency_offset
     no_end = d.corner_radius / end_geometry.MAX_CORNER
-    gash_hi = max(fluted / d.gash_depth_ratio, no_end)
+    gash_hi = max(fluted / end_geometry.deepest_gash_ratio(d), no_end)
     hi, hi_open = (gash_hi, True) if gash_hi < hi else (hi, False)
     if d.end_type == "corner-radius":
         return 2.0 * d.corner_radius * cos_a, hi, True, hi_open
@@ -83,10 +83,23 @@ def _flute_length(d: ToolDesign) -> Limits:
         if tan_a == 0.0
         else (_runout_radius(d) + d.flute_length * tan_a - d.reference_radius) / tan_a
     )
-    gash = d.gash_depth_ratio * d.diameter - d.corner_radius + d.tangency_offset
+    gash = end_geometry.deepest_gash(d) - d.corner_radius + d.tangency_offset
     if end_geometry.has_end(d) and gash >= d.corner_radius:
         return gash, hi, True, False
     return d.corner_radius, hi, False, False
+
+
+def _gash_depth(d: ToolDesign, applies: bool = True) -> Limits:
+    """A gash below the end of the flutes, h < L + R - Ls, where the end has teeth."""
+    if not (applies and end_geometry.has_end(d)):
+        return 0.0, _INF, False, False
+    fluted = d.flute_length + d.corner_radius - d.tangency_offset
+    return 0.0, fluted / d.diameter, False, True
+
+
+def _long_gash_depth(d: ToolDesign) -> Limits:
+    """As `_gash_depth`, where some tooth cuts to the centre (else h_gL is not used)."""
+    return _gash_depth(d, d.centre_teeth > 0)
 
 
 def _runout(d: ToolDesign) -> Limits:
@@ -138,6 +151,8 @@ RULES: dict[str, Callable[[ToolDesign], Limits]] = {
     "clearance_length_ratio": _clearance_length,
     "land_length_ratio": _land_length,
     "neck_runout_length": _runout,
+    "gash_depth_ratio": _gash_depth,
+    "long_gash_depth_ratio": _long_gash_depth,
 }
 """Field -> its limits for a design, for the fields the rest of the design bounds."""
 CONTROL_POINTS = tuple(n for n in CONTROL_FIELDS if n != "core_contact_angle")

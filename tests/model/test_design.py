@@ -188,7 +188,7 @@ def test_presets_load_and_round_trip(name, tmp_path):
     assert ToolDesign.from_dict(json.loads(json.dumps(d.to_dict()))) == d
     path = d.to_json(tmp_path / f"{name}.json")
     assert ToolDesign.from_json(path) == d
-    assert json.loads(path.read_text())["version"] == 4
+    assert json.loads(path.read_text())["version"] == 5
 
 
 def test_required_presets_exist():

@@ -21,6 +21,7 @@ from endmill_gui.model import (
     end_geometry,
     end_mesh,
     end_section,
+    inertia,
     section,
     solid,
 )
@@ -32,7 +33,32 @@ ENDED = [n for n in ToolDesign.preset_names() if end_geometry.has_end(ToolDesign
 def test_version_4_defaults_are_the_designs():
     d = ToolDesign()
     assert END_DEFAULTS == {name: getattr(d, name) for name in END_DEFAULTS}
-    assert set(END_DEFAULTS) == set(ToolDesign.fields_in_group("End teeth & gash"))
+    group = set(ToolDesign.fields_in_group("End teeth & gash"))
+    assert set(END_DEFAULTS) == group - {"long_gash_depth_ratio"}  # version 5's
+    assert d.long_gash_depth_ratio == d.gash_depth_ratio  # by default every tooth alike
+
+
+def test_a_version_4_file_keeps_one_gash_for_every_tooth():
+    d = ToolDesign.preset("thesis-table-4.3").with_changes(long_gash_depth_ratio=0.15)
+    doc = json.loads(d.to_json_text())
+    doc["version"] = 4
+    del doc["design"]["long_gash_depth_ratio"]
+    assert ToolDesign.from_json_text(json.dumps(doc)) == d
+
+
+def test_only_the_long_teeth_gash_reaches_the_long_depth():
+    d = ToolDesign.preset("thesis-table-4.3")  # h_g 3 mm, h_gL 4.5 mm, teeth 0 and 2 long
+    e = end_geometry.sizes(d)
+    gashes = {c.tooth: c for c in end_geometry.cuts(d) if c.kind == "gash"}
+    long = end_geometry.centre_cutting(d)
+    assert long.tolist() == [True, False, True, False]
+    for z, reached in ((e.z0 + 2.9, [True] * 4), (e.z0 + 3.1, long), (e.z0 + 4.6, [False] * 4)):
+        assert [gashes[k].slice_at(z) is not None for k in range(4)] == list(reached), z
+    # a long gash above every other cut still cuts the sections up to its depth
+    deep = ToolDesign().with_changes(long_gash_depth_ratio=0.6)  # 7.2 mm, the rest below 5
+    z = deep.tip_z + 7.0
+    cut, uncut = (inertia.along_z(deep, [z], end_cuts=c).area[0] for c in (True, False))
+    assert cut < 0.99 * uncut
 
 
 def test_a_version_3_file_opens_with_the_default_end(tmp_path):
@@ -200,6 +226,9 @@ def test_two_centre_cutting_teeth_make_the_end_two_fold():
     four = end_section.properties_at(d.with_changes(centre_teeth=0), z)
     assert abs(four.ix - four.iy) < 1e-9 * four.ix  # all teeth alike: 4-fold, isotropic
     assert abs(two.i1 - two.i2) > 1e-4 * two.i1  # two long teeth: Ix ≠ Iy
+    # their gash 1.5 times deeper (the preset's): 6 % apart, the thesis's 8 % (1995 / 1837)
+    deeper = end_section.properties_at(ToolDesign.preset("thesis-table-4.3"), z)
+    assert 1.05 < deeper.i1 / deeper.i2 < 1.10
 
 
 # thesis Table 4.3: the gash rows (z, Ix, Iy in mm⁴) of the Ø20 flat 4-flute tool; flank 3120
@@ -219,9 +248,11 @@ def test_table_4_3_gash_rows_follow_the_thesis_relative_to_the_flank():
     d = ToolDesign.preset("thesis-table-4.3")
     flank = section.properties(section.polygon_at(d, 6.0)).ix
     assert end_section.properties_at(d, 5.51).ix == pytest.approx(flank, rel=1e-12)
-    for z, ix, _ in TABLE_4_3_GASH:
-        ours = end_section.properties_at(d, z).i1 / flank
-        assert ours == pytest.approx(ix / TABLE_4_3_FLANK, abs=0.03), z
+    for z, ix, iy in TABLE_4_3_GASH:
+        ours = end_section.properties_at(d, z)
+        assert ours.i1 / flank == pytest.approx(ix / TABLE_4_3_FLANK, abs=0.03), z
+        # Iy: the two long (centre-cutting) teeth gashed deeper make the end two-fold
+        assert ours.i2 / flank == pytest.approx(iy / TABLE_4_3_FLANK, abs=0.03), z
     # the end clipped at z = 1 keeps 64 % of the flank's Ix, not the uncut section's 100 %
     assert end_section.properties_at(d, 1.0).i1 < 0.66 * flank
 
@@ -244,6 +275,11 @@ def test_without_a_centre_cutting_tooth_one_hole_clears_the_centre():
         ("bull-nose", {"end_land_ratio": 0.2}, {"end_land_ratio"}),
         ("bull-nose", {"end_clearance_angle": 5.0}, {"end_clearance_angle", "end_relief_angle"}),
         ("bull-nose", {"gash_depth_ratio": 1.5, "flute_length": 10.0}, {"gash_depth_ratio"}),
+        (
+            "bull-nose",
+            {"long_gash_depth_ratio": 1.2, "flute_length": 10.0},
+            {"long_gash_depth_ratio"},
+        ),
         ("bull-nose", {"centre_gap_ratio": 0.2}, {"centre_gap_ratio"}),
         ("bull-nose", {"centre_gap_ratio": 0.0}, {"centre_gap_ratio", "centre_teeth"}),
         ("flat", {"centre_gap_ratio": 0.003, "centre_teeth": 0}, {"centre_gap_ratio"}),
@@ -268,9 +304,10 @@ def test_invalid_end_geometry_names_the_fields(name, changes, fields):
     rake=st.floats(-10.0, 20.0),
     centre=st.integers(0, 2),
     flutes=st.integers(2, 6),
+    long_gash=st.floats(0.15, 0.4),
 )
 def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
-    dish, relief, extra, rake, centre, flutes
+    dish, relief, extra, rake, centre, flutes, long_gash
 ):
     d = ToolDesign.preset("flat").with_changes(
         dish_angle=dish,
@@ -279,6 +316,7 @@ def test_swept_end_geometry_gives_closed_meshes_with_the_sections_volume(
         gash_rake_angle=rake,
         centre_teeth=centre,
         flutes=flutes,
+        long_gash_depth_ratio=long_gash,
     )
     tool = end_mesh.tool_mesh(d, "preview")
     check_closed_manifold(tool)

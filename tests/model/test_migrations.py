@@ -64,7 +64,7 @@ def test_version_2_files_are_read_and_the_current_version_is_written(tmp_path):
     path.write_text(json.dumps(doc))
     d = ToolDesign.from_json(path)
     assert d == ToolDesign.from_json(V1 / "bull-nose.json")
-    assert json.loads(d.to_json_text())["version"] == SCHEMA_VERSION == 4
+    assert json.loads(d.to_json_text())["version"] == SCHEMA_VERSION == 5
     assert sorted(MIGRATIONS) == list(range(1, SCHEMA_VERSION))
 
 

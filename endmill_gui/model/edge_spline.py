@@ -36,6 +36,7 @@ edge points but strays between them or overshoots the edge's ends does not pass.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from functools import partial
@@ -57,6 +58,7 @@ _LSQ_DATA = 400  # data points of the least-squares fits (more for many control 
 _LSQ_ROUNDS = 6  # parameter-correction / Lawson rounds of an improved lsq fit
 _LSQ_GAIN = 4.0  # improvement is tried where the plain fit misses ε by at most this factor
 _MAX_CONTROL_POINTS = 5000
+_FIRST_STRIDE = 16  # every 16th reference point is measured before the bounds (`_error_above`)
 
 
 @dataclass(frozen=True)
@@ -156,20 +158,27 @@ def _surfaces(d: ToolDesign) -> list[tuple[bool, float, float]]:
 
 
 # --- error ---------------------------------------------------------------------------------
+@functools.lru_cache(maxsize=4)
 def _reference(d: ToolDesign) -> tuple[np.ndarray, np.ndarray, cKDTree]:
-    """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree."""
+    """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree.
+
+    Cached (the three methods of one design share it); the arrays are read-only.
+    """
     u = np.linspace(0.0, 1.0, N_REFERENCE)
     points = _edge_at(d, u)
+    u.setflags(write=False)
+    points.setflags(write=False)
     return u, points, cKDTree(points)
 
 
-def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray) -> np.ndarray:
+def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray, offset=None) -> np.ndarray:
     """Distances (mm) from ``points`` to the curve, starting at parameters ``u``.
 
     One Gauss-Newton step toward the closest point; the smaller of the two distances to
     actual curve points is kept, so the result is an upper bound of the true distance.
+    ``offset`` is S(u) - points (N, 3) when already evaluated.
     """
-    offset = spline(u) - points
+    offset = spline(u) - points if offset is None else offset
     tangent = spline(u, nu=1)
     step = np.einsum("ij,ij->i", offset, tangent) / np.maximum(
         np.einsum("ij,ij->i", tangent, tangent), 1e-300
@@ -186,10 +195,52 @@ def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
     (`_distances`), and the distance from `N_SPLINE_SAMPLES` spline points (evenly spaced in
     u) to the reference polyline, whose chords lie within 1e-9 mm of the edge (module doc).
     """
+    return _error_above(spline, reference, u_start, 0.0, math.inf)
+
+
+def _exceeds(spline: BSpline, reference: tuple, limit: float) -> bool:
+    """Whether ``_max_error(spline, reference) > limit``, at a fraction of its cost."""
+    return _error_above(spline, reference, None, limit, limit) > limit
+
+
+def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop: float) -> float:
+    """max(``floor``, `_max_error`), or an error > ``stop`` as soon as one is found.
+
+    Every distance of `_max_error` has a cheap upper bound: |S(u_i) - H_i| for a reference
+    point (`_distances` keeps the smaller of it and the refined one), and for a spline sample
+    its distance to the nearer of the two reference points around its parameter
+    (`_to_polyline` measures to the chords at the nearest vertex, never farther than that
+    vertex). Every `_FIRST_STRIDE`-th reference point is measured first; then only the points
+    whose bound exceeds the largest distance found so far (or ``floor``) are.
+    """
     u, points, tree = reference
-    to_spline = float(np.max(_distances(spline, points, u if u_start is None else u_start)))
-    samples = spline(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES))
-    return max(to_spline, float(np.max(_to_polyline(samples, points, tree))))
+    start = u if u_start is None else u_start
+    every = slice(None, None, _FIRST_STRIDE)
+    found = max(floor, float(np.max(_distances(spline, points[every], start[every]))))
+    if found > stop:
+        return found
+    offset = spline(start) - points
+    chosen = np.flatnonzero(_squared(offset) > found * found)
+    if chosen.size:
+        exact = _distances(spline, points[chosen], start[chosen], offset[chosen])
+        found = max(found, float(np.max(exact)))
+    if found > stop:
+        return found
+    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
+    samples = spline(t)
+    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
+    bound = np.sqrt(
+        np.minimum(_squared(samples - points[near]), _squared(samples - points[near + 1]))
+    )
+    chosen = np.flatnonzero(bound > found)
+    if chosen.size:
+        found = max(found, float(np.max(_to_polyline(samples[chosen], points, tree))))
+    return found
+
+
+def _squared(v: np.ndarray) -> np.ndarray:
+    """Squared lengths (N,) of the vectors ``v`` (N, 3)."""
+    return np.einsum("ij,ij->i", v, v)
 
 
 def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:
@@ -330,20 +381,26 @@ def _fit_taylor(d: ToolDesign, tol: float, k: int):
 
 # --- interpolate (the conventional method) ---------------------------------------------------
 def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
-    """Smallest N (doubling, then bisection) whose interpolating spline meets ε."""
+    """Smallest N (doubling, then bisection) whose interpolating spline meets ε.
+
+    Each attempt is decided by `_exceeds`; only the chosen spline's error is measured.
+    """
     cache = {}
 
     def attempt(n):
         if n not in cache:
             u = np.linspace(0.0, 1.0, n)
-            spline = make_interp_spline(u, _edge_at(d, u), k=k)
-            cache[n] = (spline, _max_error(spline, reference))
+            cache[n] = make_interp_spline(u, _edge_at(d, u), k=k)
         return cache[n]
 
     n = _smallest_passing(
-        lambda n: attempt(n)[1] <= tol, k + 1, lambda n: 2 * n, tol, "interpolated points"
+        lambda n: not _exceeds(attempt(n), reference, tol),
+        k + 1,
+        lambda n: 2 * n,
+        tol,
+        "interpolated points",
     )
-    return attempt(n)
+    return attempt(n), _max_error(attempt(n), reference)
 
 
 def _smallest_passing(passes, start: int, grow, tol: float, what: str) -> int:

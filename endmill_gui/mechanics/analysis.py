@@ -120,16 +120,6 @@ class CutAnalysis:
         return out
 
 
-def _compliance(beam, slice_z, z) -> np.ndarray:
-    """Deflection at ``z`` per unit slice load, (len(z), K, 2, 2): u_q = Σ_k C[q, k] F_k."""
-    k = len(slice_z)
-    unit = np.zeros((2 * k, k, 2))
-    unit[np.arange(k), np.arange(k), 0] = 1.0
-    unit[k + np.arange(k), np.arange(k), 1] = 1.0
-    u = beam.deflection(z, slice_z, unit)  # (2K, Q, 2)
-    return u.reshape(2, k, len(z), 2).transpose(2, 1, 3, 0)
-
-
 def _bending_stress(d: ToolDesign, op: Operation, z, slice_z, loads) -> np.ndarray:
     """Largest |σ| = |p·J⁻¹ m| (MPa) over each section at ``z`` for tool-frame ``loads``."""
     # no section below the ground tool's lowest point (a ball's chisel, r_c²/(2R) above its
@@ -187,7 +177,7 @@ def analyse(
     beam = bending.tool_beam(d_right, op, f.slice_z)
     # 1. tip and wall deflection from the compliance of the slices, any angle at once
     probe = np.concatenate([[d.tip_z], f.slice_z])
-    c = _compliance(beam, f.slice_z, probe)  # tool frame
+    c = beam.compliance(probe, f.slice_z)  # tool frame
     body = bending.slice_loads(f)  # (A, K, 2) tool frame
     tip = bending.turned(np.einsum("kcd,akd->ac", c[0], body), np.pi / 2 - f.angles)
     wall = 0.0 if op.mode == "up" else math.pi

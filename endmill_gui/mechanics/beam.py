@@ -112,6 +112,42 @@ class Beam:
         shear_step = (hh * self.shear_flexibility[:, None]) * shear
         return bending, slope, np.concatenate([zero, np.cumsum(shear_step, axis=-2)], axis=-2)
 
+    def compliance(self, z, load_z) -> np.ndarray:
+        """Deflection (mm) at heights ``z`` (Q,) per unit load (N) at ``load_z`` (P,).
+
+        Returns (Q, P, 2, 2): u_q = Σ_p C[q, p] F_p, the `deflection` of the 2P unit loads
+        (the same integration as `nodes`, done for all of them at once, interval first).
+        """
+        s, h = self.s, np.diff(self.s)
+        load_s = self.z_clamp - np.asarray(load_z, dtype=float)
+        arm = np.maximum(load_s[None, :] - s[:, None], 0.0)  # m(s_i) of a unit load at s_p
+        # curvature (E J)⁻¹ m of each unit load at the ends of each interval: (K, P, 2, 2)
+        k_left = arm[:-1, :, None, None] * self.flexibility[:, None]
+        k_right = arm[1:, :, None, None] * self.flexibility[:, None]
+        hh = h[:, None, None, None]
+        zero = np.zeros((1, *k_left.shape[1:]))
+        slope = np.concatenate([zero, np.cumsum(hh * (k_left + k_right) / 2, axis=0)])
+        bend_step = hh * slope[:-1] + hh**2 * (2 * k_left + k_right) / 6
+        bending = np.concatenate([zero, np.cumsum(bend_step, axis=0)])
+        mid = 0.5 * (s[:-1] + s[1:])
+        shear_step = (h * self.shear_flexibility)[:, None] * (load_s[None, :] > mid[:, None])
+        shear = np.concatenate([np.zeros((1, len(load_s))), np.cumsum(shear_step, axis=0)])
+        i, t, h = self._spans(z)
+        t, h = t[:, :, None, None], h[:, :, None, None]
+        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
+        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
+        u = (h00 * bending[i] + h10 * h * slope[i]
+             + h01 * bending[i + 1] + h11 * h * slope[i + 1])  # fmt: skip
+        t = t[:, :, 0, 0]
+        return u + (shear[i] + t * (shear[i + 1] - shear[i]))[..., None, None] * np.eye(2)
+
+    def _spans(self, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Interval i (Q,) of each height ``z``, its fraction t (Q, 1) and length h (Q, 1)."""
+        sq = np.clip(self.z_clamp - np.asarray(z, dtype=float), 0.0, self.length)
+        i = np.clip(np.searchsorted(self.s, sq, side="right") - 1, 0, len(self.s) - 2)
+        h = (self.s[i + 1] - self.s[i])[:, None]
+        return i, (sq - self.s[i])[:, None] / h, h
+
     def deflection(self, z, load_z, loads) -> np.ndarray:
         """Deflection (mm) of the axis at heights ``z`` under ``loads`` (N) at ``load_z``.
 
@@ -129,10 +165,7 @@ class Beam:
         (..., Q, 2) ndarray
         """
         bending, slope, shear = self.nodes(self.z_clamp - np.asarray(load_z, dtype=float), loads)
-        sq = np.clip(self.z_clamp - np.asarray(z, dtype=float), 0.0, self.length)
-        i = np.clip(np.searchsorted(self.s, sq, side="right") - 1, 0, len(self.s) - 2)
-        h = (self.s[i + 1] - self.s[i])[:, None]
-        t = (sq - self.s[i])[:, None] / h
+        i, t, h = self._spans(z)
         h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
         h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
         u = (h00 * bending[..., i, :] + h10 * h * slope[..., i, :]

@@ -70,6 +70,40 @@ def test_anisotropic_section_bends_across_an_off_axis_load():
     assert abs(tip[1]) > 0.1 * abs(tip[0])
 
 
+def test_compliance_of_an_anisotropic_shaft_matches_the_closed_form():
+    """C(z, s_p) = J⁻¹/E·x²(3a − x)/6 + x/(κGA) for x <= a (a = load's, x = point's arm)."""
+    length = 30.0
+    j = np.array([[900.0, 300.0], [300.0, 400.0]])
+    beam = Beam.from_sections(length, np.linspace(0.0, length, 7), np.full(6, 100.0),
+                              np.repeat(j[None], 6, axis=0), E, G, KAPPA)  # fmt: skip
+    load_z, z = np.array([0.0, 10.0]), np.array([0.0, 5.0, 10.0, 20.0, 30.0, 31.0])
+    c = beam.compliance(z, load_z)
+    assert c.shape == (6, 2, 2, 2)
+    a = length - load_z[None, :]
+    x = np.minimum(np.clip(length - z, 0.0, None)[:, None], a)
+    rest = np.clip(length - z, 0.0, None)[:, None] - x  # beyond the load: straight on
+    bend = x**2 * (3 * a - x) / 6 + rest * (a * x - x**2 / 2)
+    expected = bend[..., None, None] * np.linalg.inv(j) / E
+    expected += (x / (KAPPA * G * 100.0))[..., None, None] * np.eye(2)
+    np.testing.assert_allclose(c, expected, rtol=1e-12, atol=1e-18)
+
+
+def test_compliance_is_the_deflection_of_unit_loads():
+    """Varying anisotropic sections, loads on and off nodes, heights anywhere."""
+    rng = np.random.default_rng(7)
+    s = np.sort(np.concatenate([[0.0, 50.0], rng.uniform(0.0, 50.0, 30)]))
+    a = rng.uniform(50.0, 80.0, 31)
+    ixy = rng.uniform(-50.0, 50.0, 31)
+    beam = Beam.from_sections(50.0, s, a, tensor(rng.uniform(400, 900, 31),
+                              rng.uniform(400, 900, 31), ixy), E, G, KAPPA)  # fmt: skip
+    load_z = np.concatenate([50.0 - s[[3, 10, 25]], rng.uniform(0.0, 50.0, 4)])
+    z = np.concatenate([rng.uniform(-5.0, 55.0, 40), 50.0 - s[[3, 10]]])
+    loads = rng.normal(size=(5, len(load_z), 2)) * 100.0
+    expected = beam.deflection(z, load_z, loads)
+    got = np.einsum("qpdc,apc->aqd", beam.compliance(z, load_z), loads)
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-15 * np.abs(expected).max())
+
+
 @pytest.fixture
 def unground(monkeypatch):
     """The tool without the end's cuts: below the gash the sections are no longer one shape."""

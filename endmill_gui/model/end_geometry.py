@@ -314,12 +314,21 @@ def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
 
     from . import neck
 
-    ring = shapely.Polygon(flute.reference_polygon(d, flute.PROFILE_TOLERANCE))
     z = points[:, 2]
     back = d.reference_radius / neck.outer_radius(d, z)
     turn = np.exp(-1j * edges.lag_angle(d, z)) * back
     q = (points[:, 0] + 1j * points[:, 1]) * turn
-    return shapely.contains_xy(ring, q.real, q.imag)
+    return shapely.contains_xy(_reference_ring(d), q.real, q.imag)
+
+
+@functools.lru_cache(maxsize=16)
+def _reference_ring(d: ToolDesign):
+    """The reference section (`flute.reference_polygon`) as a prepared shapely Polygon."""
+    import shapely
+
+    ring = shapely.Polygon(flute.reference_polygon(d, flute.PROFILE_TOLERANCE))
+    shapely.prepare(ring)
+    return ring
 
 
 def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: np.ndarray) -> np.ndarray:
@@ -379,14 +388,15 @@ def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
         return tuple(ball_edges(d, n_points))
     e = sizes(d)
     f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
-    variants = {}
-    for to_centre in set(centre_cutting(d).tolist()):
-        x = np.linspace(x_a, 0.0 if to_centre else e.gap, n_points)
-        pts = x[:, None] * f.u[None, :]
-        pts[:, 2] = e.z0 + (x_a - x) * e.dish
-        reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
-        pts[1:] = _onto_body(d, pts[1:], f.v, reach[1:])
-        variants[to_centre] = pts
+    kinds = sorted(set(centre_cutting(d).tolist()))  # to the centre or to the gap
+    x = np.array([np.linspace(x_a, 0.0 if to_centre else e.gap, n_points) for to_centre in kinds])
+    pts = x[..., None] * f.u
+    pts[..., 2] = e.z0 + (x_a - x) * e.dish
+    reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
+    # both kinds' points moved at once (one `_inside_body` call a round for all of them)
+    moved = _onto_body(d, pts[:, 1:].reshape(-1, 3), f.v, reach[:, 1:].ravel())
+    pts[:, 1:] = moved.reshape(len(kinds), n_points - 1, 3)
+    variants = dict(zip(kinds, pts, strict=True))
     out = tuple(
         edges.turned(variants[bool(c)], float(theta))
         for c, theta in zip(centre_cutting(d), edges.tooth_angles(d), strict=True)

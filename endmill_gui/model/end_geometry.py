@@ -55,6 +55,7 @@ import numpy as np
 from . import cut_slices, edges, envelope, flute
 from .design import ToolDesign
 from .errors import DesignError
+from .keyed import cached_on
 
 KINDS = ("land", "clearance", "gash", "front", "centre")
 _SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
@@ -321,7 +322,7 @@ def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
     return shapely.contains_xy(_reference_ring(d), q.real, q.imag)
 
 
-@functools.lru_cache(maxsize=16)
+@cached_on(flute.SECTION_FIELDS, maxsize=16)
 def _reference_ring(d: ToolDesign):
     """The reference section (`flute.reference_polygon`) as a prepared shapely Polygon."""
     import shapely

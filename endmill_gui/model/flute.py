@@ -33,7 +33,6 @@ functions return tool-frame coordinates unless they say otherwise.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -41,8 +40,18 @@ import numpy as np
 
 from .design import ToolDesign
 from .edges import turned
+from .keyed import cached_on
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
+# every field the gap in the thesis frame reads, and the section in the tool frame (the hand
+# mirrors it): the caches below are keyed on them alone
+GAP_FIELDS = (
+    "diameter",
+    "flutes",
+    *ToolDesign.fields_in_group("Flute profile"),
+    *ToolDesign.fields_in_group("Flute control points & weights"),
+)
+SECTION_FIELDS = (*GAP_FIELDS, "hand")
 
 
 @dataclass(frozen=True)
@@ -187,7 +196,7 @@ def thesis_profile(d: ToolDesign) -> tuple[dict, dict, dict, dict]:
     return points, control, weights, lines
 
 
-@functools.lru_cache(maxsize=256)
+@cached_on(SECTION_FIELDS, maxsize=256)
 def profile(d: ToolDesign) -> FluteProfile:
     """Points A-F, control points P1-P6 and weights of tooth 0's gap, in the tool frame."""
     points, control, weights, lines = thesis_profile(d)
@@ -254,7 +263,7 @@ def _line(p: np.ndarray, q: np.ndarray, max_edge: float) -> np.ndarray:
     return p + np.linspace(0.0, 1.0, count, endpoint=False)[:, None] * (q - p)
 
 
-@functools.lru_cache(maxsize=64)
+@cached_on(GAP_FIELDS, maxsize=64)
 def gap_polyline(
     d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -302,7 +311,7 @@ def gap_polyline(
     return pts, labels
 
 
-@functools.lru_cache(maxsize=64)
+@cached_on(SECTION_FIELDS, maxsize=64)
 def labelled_reference_polygon(
     d: ToolDesign, tol: float = PROFILE_TOLERANCE, max_edge: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -30,7 +30,6 @@ it fails, the disk would close a pocket under a tooth that the wheel could not h
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -38,6 +37,7 @@ import numpy as np
 from . import edges, envelope, flute, flute_check
 from .design import ToolDesign
 from .errors import DesignError
+from .keyed import cached_on
 
 
 def wheel_radius(d: ToolDesign) -> float:
@@ -71,7 +71,7 @@ def disk_radius(d: ToolDesign, z) -> np.ndarray:
     return np.where(z > d.flute_end, c, 0.0)
 
 
-@functools.lru_cache(maxsize=32)
+@cached_on(flute.SECTION_FIELDS, maxsize=32)
 def polar_reference(d: ToolDesign, tol: float) -> tuple[np.ndarray, ...]:
     """The reference polygon in polar form, closed (M + 1 entries, the last = vertex 0).
 

@@ -1,0 +1,100 @@
+"""Caches keyed on the fields a result reads (`keyed.cached_on`): complete and not too wide.
+
+Each cached function is called uncached (``__wrapped__``) on designs that differ from a base
+in one field: a field outside its key must leave the result exactly as it was (else a drag
+of that field would be shown a stale cached result), and each field of the key changes it.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import shapely
+from strategies import AUTOMATIC
+
+from endmill_gui.model import DesignError, ToolDesign, end_geometry, flute, neck
+
+CACHED = {
+    "profile": (flute.profile, ()),
+    "gap_polyline": (flute.gap_polyline, (flute.PROFILE_TOLERANCE, None)),
+    "labelled_reference_polygon": (flute.labelled_reference_polygon, (0.02, None)),
+    "polar_reference": (neck.polar_reference, (flute.PROFILE_TOLERANCE,)),
+    "reference_ring": (end_geometry._reference_ring, ()),
+}
+BASES = ["default", "thesis-table-2.1", "ball", "thesis-table-4.3"]
+
+
+def moved(d: ToolDesign, name: str) -> ToolDesign | None:
+    """``d`` with field ``name`` moved to another valid value, or ``None`` if none is found."""
+    info, value = ToolDesign.field_info(name), getattr(d, name)
+    if info.choices:
+        candidates = [c for c in info.choices if c != value]
+    elif info.integer:
+        candidates = [value + 1, value - 1]
+    else:
+        value = AUTOMATIC[name] if value is None else value
+        step = 0.03 * (info.maximum - info.minimum)
+        candidates = [min(info.maximum, value + step), max(info.minimum, value - step)]
+    for candidate in candidates:
+        try:
+            return d.with_changes(**{name: candidate})
+        except DesignError:
+            continue
+    return None
+
+
+def same(a, b) -> bool:
+    if isinstance(a, shapely.Geometry):
+        return same(shapely.get_coordinates(a), shapely.get_coordinates(b))
+    if isinstance(a, tuple | list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray):
+        return a.shape == b.shape and np.array_equal(a, b)
+    if dataclasses.is_dataclass(a):
+        return all(same(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
+    return a == b
+
+
+def base(name: str) -> ToolDesign:
+    return ToolDesign() if name == "default" else ToolDesign.preset(name)
+
+
+@pytest.mark.parametrize("which", CACHED)
+@pytest.mark.parametrize("base_name", BASES)
+def test_fields_outside_the_key_leave_the_result_unchanged(which, base_name):
+    func, args = CACHED[which]
+    d = base(base_name)
+    expected = func.__wrapped__(d, *args)
+    for name in ToolDesign.field_names():
+        if name in func.fields:
+            continue
+        other = moved(d, name)
+        if other is not None:
+            assert same(func.__wrapped__(other, *args), expected), name
+
+
+@pytest.mark.parametrize("which", CACHED)
+def test_every_field_of_the_key_changes_the_result(which):
+    func, args = CACHED[which]
+    d = ToolDesign()
+    expected = func.__wrapped__(d, *args)
+    tried = 0
+    for name in func.fields:
+        other = moved(d, name)
+        if other is not None:
+            tried += 1
+            assert not same(func.__wrapped__(other, *args), expected), name
+    assert tried == len(func.fields)
+
+
+def test_a_helix_drag_reuses_the_section_and_a_rake_change_does_not():
+    d = ToolDesign().with_changes(helix_angle=31.7)
+    first = flute.labelled_reference_polygon(d)
+    assert flute.labelled_reference_polygon(d.with_changes(helix_angle=32.1)) is first
+    raked = d.with_changes(rake_angle=d.rake_angle + 1.0)
+    assert same(
+        flute.labelled_reference_polygon(raked), flute.labelled_reference_polygon.__wrapped__(raked)
+    )
+    assert not same(flute.labelled_reference_polygon(raked), first)

@@ -32,6 +32,9 @@ def median_ms(func, repeat: int) -> float:
     return 1e3 * statistics.median(times)
 
 
+METHODS = ("taylor", "interpolate", "lsq")
+
+
 def table_2_3() -> list[dict]:
     """Control points and max errors of the three methods at the tolerances of Table 2.3."""
     d = ToolDesign.preset("thesis-table-2.1")
@@ -44,7 +47,7 @@ def table_2_3() -> list[dict]:
             "thesis_cp": thesis_cp,
             "thesis_err": thesis_err,
         }
-        for method in ("taylor", "interpolate", "lsq"):
+        for method in METHODS:
             fit = edge_spline.fit(d, tol, method)
             row[f"{method}_cp"] = fit.n_control_points
             row[f"{method}_err"] = fit.max_error
@@ -53,12 +56,28 @@ def table_2_3() -> list[dict]:
     return rows
 
 
+def new_design_ms(method: str, repeat: int) -> float:
+    """Median ms of one ``method`` fit at the design's ε, a new design (helix) each call.
+
+    The designs are built beforehand (their validation is not timed); nothing is cached.
+    """
+    designs = [ToolDesign().with_changes(helix_angle=30.0 + 0.01 * i) for i in range(repeat + 1)]
+    it = iter(designs)
+    return median_ms(lambda: edge_spline.fit(d := next(it), d.spline_tolerance, method), repeat)
+
+
 def timings(repeat: int = 30) -> dict[str, float]:
-    """Median ms of cutting_edges (8 teeth x 2000 points) and of lsq at 0.01 mm."""
+    """Median ms of cutting_edges (8 teeth x 2000 points), of lsq at 0.01 mm and of the fits.
+
+    The Studies dock's three fits of a new design: target <= 40 ms of CPU together (issue 11).
+    """
     d8 = ToolDesign().with_changes(flutes=8)
     default = ToolDesign()
     t21 = ToolDesign.preset("thesis-table-2.1")
+    fits = {f"{m} fit, new design (default, 0.01 mm)": new_design_ms(m, repeat) for m in METHODS}
     return {
+        **fits,
+        "the three fits together": sum(fits.values()),
         "cutting_edges 8x2000 (default, 8 flutes)": median_ms(
             lambda: edges.cutting_edges(d8, 2000), 10 * repeat
         ),

@@ -38,6 +38,9 @@ def main() -> None:
     print(f"deflection along 400 z, new design (beam):   {ms:6.2f} ms")
     ms = median_ms(lambda _i: analyse(d, op, torsion=False), repeat=10)
     print(f"whole analysis without torsion (dock frame): {ms:6.2f} ms")
+    fresh = [d.with_changes(helix_angle=30.0 + 0.01 * i) for i in range(10)]
+    ms = median_ms(lambda i: analyse(fresh[i], op, torsion=False), repeat=10)
+    print(f"the same, new design (beam too):             {ms:6.2f} ms (target <= 45 ms CPU)")
 
     times = []
     for k in range(3):

@@ -95,6 +95,32 @@ def polyhedra(normals, offsets) -> Polyhedra:
     return Polyhedra(vertices, owner, np.stack([i, j], axis=1), len(offsets))
 
 
+def planes_key(normals, offsets) -> tuple:
+    """A hashable key of the planes of `polyhedra` (their float64 bytes, exactly)."""
+    return tuple(
+        (
+            np.ascontiguousarray(n, dtype=float).tobytes(),
+            np.ascontiguousarray(b, dtype=float).tobytes(),
+        )
+        for n, b in zip(normals, offsets, strict=True)
+    )
+
+
+@functools.lru_cache(maxsize=16)
+def polyhedra_of(key: tuple) -> Polyhedra:
+    """`polyhedra` of the planes ``key`` holds (`planes_key`), cached, arrays read-only.
+
+    Keyed on the planes, not on a design: a drag of a field they do not depend on (the helix,
+    the lengths, the flute's control points for a flat end) reuses the polyhedra.
+    """
+    out = polyhedra(
+        [np.frombuffer(n).reshape(-1, 3) for n, _ in key], [np.frombuffer(b) for _, b in key]
+    )
+    for a in out[:3]:
+        a.setflags(write=False)
+    return out
+
+
 def _vertices(n: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The vertices of C polyhedra of P planes each: normals ``n`` (C, P, 3), offsets (C, P).
 

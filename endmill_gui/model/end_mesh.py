@@ -86,7 +86,8 @@ def cut_vertices(cut: end_geometry.Cut) -> np.ndarray:
 
 def _cut_key(cuts: list[end_geometry.Cut]) -> tuple:
     """A hashable key of the cut volumes (their kinds and planes, exactly)."""
-    return tuple((c.kind, c.normals.tobytes(), c.offsets.tobytes()) for c in cuts)
+    planes = cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
+    return tuple((c.kind, *plane) for c, plane in zip(cuts, planes, strict=True))
 
 
 def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
@@ -101,10 +102,9 @@ def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, st
 @functools.lru_cache(maxsize=8)
 def _cut_union(key: tuple) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
     """`_cut_solids` of the cuts ``key`` describes (`_cut_key`)."""
-    cuts = [(kind, np.frombuffer(n).reshape(-1, 3), np.frombuffer(b)) for kind, n, b in key]
-    shapes = cut_slices.polyhedra([n for _, n, _ in cuts], [b for *_, b in cuts])
+    shapes = cut_slices.polyhedra_of(tuple((n, b) for _, n, b in key))
     solids, kinds = [], {}
-    for k, (kind, *_) in enumerate(cuts):
+    for k, (kind, *_) in enumerate(key):
         points = shapes.vertices[shapes.owner == k]
         if len(points) < 4:
             continue

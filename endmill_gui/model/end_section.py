@@ -19,8 +19,6 @@ need to (they enclose nothing).
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
@@ -52,11 +50,12 @@ def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     return shapely.set_precision(body[0].difference(holes[0]), GRID)
 
 
-@functools.lru_cache(maxsize=16)
 def _polyhedra(d: ToolDesign) -> cut_slices.Polyhedra:
-    """The vertices and edges of `end_geometry.cuts`, found once per design."""
+    """The vertices and edges of `end_geometry.cuts`, found once per set of cut planes."""
     cuts = end_geometry.cuts(d)
-    return cut_slices.polyhedra([c.normals for c in cuts], [c.offsets for c in cuts])
+    return cut_slices.polyhedra_of(
+        cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
+    )
 
 
 def _bodies_and_holes(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:

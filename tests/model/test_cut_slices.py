@@ -85,6 +85,29 @@ def test_slices_of_many_cuts_and_heights_at_once_are_each_cuts_slice():
         np.testing.assert_array_equal(s.points[s.index == n], cuts[k].slice_at(z[i]))
 
 
+def test_polyhedra_are_cached_by_their_planes_alone():
+    d = ToolDesign()
+    cuts = end_geometry.cuts(d)
+    normals, offsets = [c.normals for c in cuts], [c.offsets for c in cuts]
+    cached = end_section.cut_slices.polyhedra_of(
+        end_section.cut_slices.planes_key(normals, offsets)
+    )
+    plain = end_section.cut_slices.polyhedra(normals, offsets)
+    for a, b in zip(cached, plain, strict=True):
+        np.testing.assert_array_equal(a, b)
+    # a helix drag keeps the planes of a corner-radius end: the same polyhedra come back
+    assert end_section._polyhedra(d.with_changes(helix_angle=d.helix_angle + 3.0)) is cached
+    # other planes (a bigger tool: the same normals, other offsets; another gash) do not
+    for changed in (d.with_changes(diameter=1.25 * d.diameter), d.with_changes(gash_angle=45.0)):
+        other = end_section._polyhedra(changed)
+        cuts = end_geometry.cuts(changed)
+        expected = end_section.cut_slices.polyhedra(
+            [c.normals for c in cuts], [c.offsets for c in cuts]
+        )
+        assert not np.array_equal(other.vertices, cached.vertices)
+        np.testing.assert_array_equal(other.vertices, expected.vertices)
+
+
 def _sampled(d: ToolDesign, z: float, n: int) -> tuple[float, float, float]:
     """Area, Ix, Iy (mm², mm⁴) of the clipped section by stratified sampling (n × n cells).
 

@@ -224,7 +224,9 @@ class ToolScene:
     """The body, its cutting edges, the envelope and one section outline on a plotter.
 
     The scene also sets the plotter's background (a subtle gradient), three-point lighting and
-    anti-aliasing.
+    anti-aliasing. The body is closed with outward triangles (`mesh.display_polydata`), so its
+    back faces are culled: hidden behind its front faces anyway, they would cost a software
+    renderer a quarter of a frame to rasterise.
 
     Parameters
     ----------
@@ -287,7 +289,7 @@ class ToolScene:
         self._actors["body"] = p.add_mesh(
             self.body, scalars="region", cmap=cmap, clim=(-0.5, len(cmap.colors) - 0.5),
             show_scalar_bar=False, smooth_shading=True, ambient=0.15, diffuse=0.8,
-            specular=0.35, specular_power=40, name="body",
+            specular=0.35, specular_power=40, culling="back", name="body",
         )  # fmt: skip
         self._actors["edges"] = p.add_mesh(
             self.edges, color=EDGE_COLOR, line_width=EDGE_WIDTH, render_lines_as_tubes=True,

@@ -24,32 +24,11 @@ from PySide6.QtWidgets import QGraphicsPathItem, QVBoxLayout, QWidget
 from ...model import end_section, flute, section
 from ..controller import DesignController
 from ..rebuild import Frame, placement_matrix, reference_profile_at, to_reference
-from . import style
+from . import labels, style
 
 POINT_NAMES = ("A", "B", "C", "D", "E", "F")
 CONTROL_NAMES = ("P1", "P2", "P3", "P4", "P5", "P6")
-# label positions tried around a point: (gap in pixels, angle in eighths of π from "away")
-_RING = tuple(
-    (gap, k)
-    for gap in (5, 16, 30, 46)
-    for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 7, -7, 8)
-)
-_ADJACENT = 12.0  # px: a label farther from its point than this gets a leader line
-_MISLEADING = 2.0  # px²: a label nearer to another point costs as much as a sliver of overlap
 _POLYGON_ORDER = ("B", "P6", "P3", "P5", "C", "P4", "P2", "P1", "D")
-
-
-def _overlap(a: tuple, b: tuple) -> float:
-    """Overlap area of two boxes ``(left, top, right, bottom)`` in pixels²."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    return w * h if w > 0 and h > 0 else 0.0
-
-
-def _nearer_to_another(c: np.ndarray, name: str, screen: dict[str, np.ndarray]) -> bool:
-    """Whether a label centred at ``c`` (pixels) is nearer to another point than to its own."""
-    own = np.hypot(*(c - screen[name]))
-    return any(np.hypot(*(c - p)) < own for n, p in screen.items() if n != name)
 
 
 def _circle(radius: float, n: int = 181) -> tuple[np.ndarray, np.ndarray]:
@@ -220,12 +199,8 @@ class SectionView(QWidget):
     def place_labels(self) -> None:
         """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.
 
-        Greedy, in screen pixels: for every point the first of sixteen positions on a near
-        ring around it, then on a far one (`_RING`, starting away from the gap's centre), that
-        covers no marker and no placed label, stays inside the plot and is nearer to its own
-        point than to any other (so that a reader pairs them right); failing that the one
-        that covers, sticks out and misleads least. A label that ends up away from its point
-        or nearer to another is joined to its own by a thin leader line (`leaders`).
+        `labels.place` in screen pixels; a label away from its point or nearer to another is
+        joined to its own by a thin leader line (`leaders`, `labels.leader_ends`).
         """
         if not self._anchors:
             return
@@ -233,46 +208,19 @@ class SectionView(QWidget):
         px, py = view.viewPixelSize()
         if not (px > 0 and py > 0):
             return
-        # 1. anchors in pixels (y down) and the markers' boxes, which labels must avoid
         names = list(self._anchors)
-        screen = {n: np.array([a[0] / px, -a[1] / py]) for n, a in self._anchors.items()}
-        centre = np.mean(list(screen.values()), axis=0)
-        taken = [(*(p - 6), *(p + 6)) for p in screen.values()]
+        scale = np.array([px, -py])  # pixels have y down
+        points = np.array([self._anchors[n] for n in names]) / scale
+        sizes = np.array(
+            [(b.width(), b.height()) for b in (self.point_labels[n].boundingRect() for n in names)]
+        )  # pixels: the text ignores zoom
         r = view.viewRect()
         inside = (r.left() / px, -r.bottom() / py, r.right() / px, -r.top() / py)
-        placed = {}
-        for name in names:
-            p = screen[name]
-            size = self.point_labels[name].boundingRect()  # pixels: the text ignores zoom
-            w, h = size.width(), size.height()
-            # 2. candidate centres on a ring, the first pointing away from the centre
-            away = math.atan2(*(p - centre)[::-1]) if np.any(p != centre) else 0.0
-            best, best_overlap = None, math.inf
-            for gap, k in _RING:
-                angle = away + k * math.pi / 8
-                c = p + np.array([(w / 2 + gap) * math.cos(angle), (h / 2 + gap) * math.sin(angle)])
-                box = (c[0] - w / 2, c[1] - h / 2, c[0] + w / 2, c[1] + h / 2)
-                overlap = sum(_overlap(box, other) for other in taken)
-                overlap += w * h - _overlap(box, inside)  # the part outside the plot
-                if _nearer_to_another(c, name, screen):  # a reader would pair it wrongly
-                    overlap += _MISLEADING
-                if overlap < best_overlap:
-                    best, best_overlap = (c, box), overlap
-                if overlap == 0:
-                    break
-            # 3. place it and reserve its box
-            c, box = best
-            taken.append(box)
-            self.point_labels[name].setPos(c[0] * px, -c[1] * py)
-            placed[name] = (c, box)
-        # 4. a label away from its point, or nearer to another, gets a leader line to its own
-        ends = []
-        for name, (c, box) in placed.items():
-            p = screen[name]
-            edge = np.clip(p, box[:2], box[2:])  # the box's point nearest to the anchor
-            if np.hypot(*(edge - p)) > _ADJACENT or _nearer_to_another(c, name, screen):
-                ends += [p, edge]
-        pairs = np.array(ends).reshape(-1, 2) * np.array([px, -py])
+        boxes = labels.place(points, sizes, inside)
+        for name, box in zip(names, boxes, strict=True):
+            x, y = (box[:2] + box[2:]) / 2 * scale
+            self.point_labels[name].setPos(x, y)
+        pairs = labels.leader_ends(points, boxes) * scale
         self.leaders.setData(pairs[:, 0], pairs[:, 1], connect="pairs")
 
     # --- dragging ------------------------------------------------------------------------

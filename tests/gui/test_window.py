@@ -8,7 +8,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QImage
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, edges, end_geometry, envelope
+from endmill_gui.model import DesignError, ToolDesign, edges, end_geometry, envelope
 from endmill_gui.model import section as model_section
 
 pytestmark = pytest.mark.gui
@@ -310,3 +310,29 @@ def test_spline_table_shows_every_column_at_1400_by_900(window, qtbot):
     assert window.size().width() == 1400
     assert table.horizontalHeader().length() <= table.viewport().width()
     assert table.verticalHeader().length() <= table.viewport().height()
+
+
+@pytest.mark.parametrize(("field", "value"), [("core_ratio", 0.75), ("diameter", 10.0)])
+def test_versus_rule_of_thumb_follows_each_swept_design(window, qtbot, settle, field, value):
+    """π(0.8 R_K)⁴/4 of every swept design that is valid, NaN where the sweep refused it."""
+    w = window
+    w.versus.combo.setCurrentIndex(w.versus.combo.findData(field))
+    w.controller.set_field(field, value)
+    qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == field)
+    settle(w)
+    d, x = w.controller.design, w.versus.data["values"]
+    expected = []
+    for v in x:
+        try:
+            r = d.with_changes(**{field: float(v)}).reference_radius
+        except DesignError:
+            r = math.nan
+        expected.append(math.pi * (0.8 * r) ** 4 / 4)
+    shown_x, shown = w.versus.approx.getData()
+    np.testing.assert_array_equal(shown_x, x)
+    np.testing.assert_allclose(shown, expected, rtol=1e-12)
+    assert np.isfinite(shown).any()
+    if field == "core_ratio":
+        assert np.isnan(shown).any()  # the sweep reaches invalid core radii
+    else:
+        assert np.ptp(shown[np.isfinite(shown)]) > 0  # R_K follows the swept diameter

@@ -238,7 +238,7 @@ class VersusPlot(QWidget):
         self.invalid.setOpts(
             x=x[bad], height=np.full(int(bad.sum()), top), width=0.9 * spacing if not bars else 0.9
         )
-        self.approx.setData(x, _rule_of_thumb(d, name, x), connect="finite")
+        self.approx.setData(x, _rule_of_thumb(d, name, x, ~bad), connect="finite")
         self.plot.setToolTip("")
         if bars:
             item.setRange(xRange=(x.min() - 0.7, x.max() + 0.7), yRange=(0, top), padding=0)
@@ -278,14 +278,19 @@ class VersusPlot(QWidget):
         return self.highlight_x
 
 
-def _rule_of_thumb(d: ToolDesign, name: str, values: np.ndarray) -> np.ndarray:
-    """π(0.8·R_K)⁴/4 (mm⁴, thesis ch. 1.4) of ``d`` with ``name`` at each value; NaN if invalid."""
-    info = ToolDesign.field_info(name)
+def _rule_of_thumb(d: ToolDesign, name: str, values: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """π(0.8·R_K)⁴/4 (mm⁴, thesis ch. 1.4) of ``d`` with ``name`` at each value; NaN if invalid.
+
+    ``valid`` (bool per value) is what the sweep found. R_K = D/2 changes with the diameter
+    only: another swept field leaves ``d``'s, with no design to validate per value (~3-8 ms
+    each on the UI thread).
+    """
     out = np.full(len(values), math.nan)
-    for k, v in enumerate(values):
-        try:
-            changed = d.with_changes(**{name: int(v) if info.integer else float(v)})
-        except DesignError:
-            continue
-        out[k] = math.pi * (0.8 * changed.reference_radius) ** 4 / 4
+    for k in np.flatnonzero(valid):
+        radius = (
+            d.with_changes(diameter=float(values[k])).reference_radius
+            if name == "diameter"
+            else d.reference_radius
+        )
+        out[k] = math.pi * (0.8 * radius) ** 4 / 4
     return out

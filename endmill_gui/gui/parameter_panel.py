@@ -13,7 +13,8 @@ the top. The panel holds no state: it sends edits to the `DesignController` and 
 
 While a slider is dragged the panel follows at most every `DRAG_REFRESH_MS` (the held slider
 shows its own value), so a drag's steps go to the 3D preview; an editor touches only the
-label, tooltip and range that changed.
+label, tooltip and range that changed, and the tooltips (hidden while the mouse is held) wait
+for the drag's end.
 """
 
 from __future__ import annotations
@@ -198,16 +199,20 @@ class FieldEditor(QWidget):
         self.edited.emit(self.name, None if automatic else self._number(self.spin.value()))
 
     # --- display -------------------------------------------------------------------------
-    def show_design(self, d: ToolDesign, slider_range: tuple[float, float] | None) -> None:
+    def show_design(
+        self, d: ToolDesign, slider_range: tuple[float, float] | None, tooltip: bool = True
+    ) -> None:
         """Label (size in mm), tooltip (valid range) and slider range for design ``d``.
 
         The slider keeps its range while it is held; ``slider_range`` is ignored by a choice.
+        ``tooltip=False`` keeps the tooltip as it is (a third of the call's time).
         """
         label = field_label(self.name, self.info, d)
         if label != self.label.text():
             self.label.setText(label)
-        self._tip = field_tooltip(self.name, self.info, d, slider_range)
-        self._show_tooltip()
+        if tooltip:
+            self._tip = field_tooltip(self.name, self.info, d, slider_range)
+            self._show_tooltip()
         if self.slider is not None and slider_range is not None and not self.slider.isSliderDown():
             lo, hi = slider_range
             if self.info.integer:
@@ -336,7 +341,7 @@ class ParameterPanel(QScrollArea):
         controller.designChanged.connect(self.refresh)
         controller.draftCleared.connect(self.refresh)
         controller.designRejected.connect(self.show_error)
-        controller.dragFinished.connect(self._schedule_refinement)
+        controller.dragFinished.connect(self.refresh)  # the tooltips, then the refinement
         self.refresh()
 
     def _edited(self, name: str, value) -> None:
@@ -402,7 +407,7 @@ class ParameterPanel(QScrollArea):
         self._refresh_now()
 
     def _refresh_now(self) -> None:
-        d = self.controller.design
+        d, dragging = self.controller.design, self.controller.dragging
         error = self.controller.error
         bad = set(self.controller.error_fields)
         for name, editor in self.editors.items():
@@ -411,12 +416,12 @@ class ParameterPanel(QScrollArea):
             editor.show_value(value, resolved)
             # the profile fields keep their range until `_refine_next` has the new one
             fixed = editor.info.choices or name in REFINED
-            editor.show_design(d, None if fixed else field_range(d, name))
+            editor.show_design(d, None if fixed else field_range(d, name), not dragging)
             editor.set_error(str(error) if name in bad else None)
         self.editors["corner_radius"].set_editable(d.end_type == "corner-radius")
         if d is not self._noted:
             self.end_note.clear()
-        if not self.controller.dragging:
+        if not dragging:
             self._schedule_refinement()
         for key, _, unit, quantity in _DERIVED:
             text = f"{quantity(d):.4g}" + (f" {unit}" if unit else "")

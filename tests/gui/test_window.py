@@ -336,3 +336,32 @@ def test_versus_rule_of_thumb_follows_each_swept_design(window, qtbot, settle, f
         assert np.isnan(shown).any()  # the sweep reaches invalid core radii
     else:
         assert np.ptp(shown[np.isfinite(shown)]) > 0  # R_K follows the swept diameter
+
+
+def test_tooltips_wait_for_the_drags_end_then_show_the_final_design(window, qtbot, settle):
+    """During a drag the panel skips the tooltips; the release brings every one up to date."""
+    from endmill_gui.gui.parameter_panel import field_tooltip
+    from endmill_gui.model.ranges import REFINED, field_range
+
+    w = window
+    panel = w.panel
+    core = panel.editors["core_ratio"]
+    before = core.toolTip()
+    slider = panel.editors["diameter"].slider
+    slider.setSliderDown(True)
+    for v in (12.5, 13.0, 14.0):
+        slider.setValue(v)
+    qtbot.wait(3 * 100)  # the drag's throttled refreshes (`DRAG_REFRESH_MS`) run
+    assert w.controller.dragging
+    assert core.toolTip() == before  # D changed its range in mm, the tooltip waits
+    slider.setSliderDown(False)  # no event-loop turn: the release itself refreshes
+    d = w.controller.design
+    assert d.diameter == 14.0
+    for name, editor in panel.editors.items():
+        if editor.info.choices or name in REFINED:
+            continue
+        assert editor.toolTip() == field_tooltip(name, editor.info, d, field_range(d, name))
+    assert panel.derived["R_K"].text() == f"{d.reference_radius:.4g} mm"
+    settle(w)
+    lo, hi = field_range(d, "core_ratio", refine=True)
+    qtbot.waitUntil(lambda: core.toolTip() == field_tooltip("core_ratio", core.info, d, (lo, hi)))

@@ -8,7 +8,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QImage
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, edges, end_geometry, envelope
+from endmill_gui.model import DesignError, ToolDesign, edges, end_geometry, envelope
 from endmill_gui.model import section as model_section
 
 pytestmark = pytest.mark.gui
@@ -310,3 +310,58 @@ def test_spline_table_shows_every_column_at_1400_by_900(window, qtbot):
     assert window.size().width() == 1400
     assert table.horizontalHeader().length() <= table.viewport().width()
     assert table.verticalHeader().length() <= table.viewport().height()
+
+
+@pytest.mark.parametrize(("field", "value"), [("core_ratio", 0.75), ("diameter", 10.0)])
+def test_versus_rule_of_thumb_follows_each_swept_design(window, qtbot, settle, field, value):
+    """π(0.8 R_K)⁴/4 of every swept design that is valid, NaN where the sweep refused it."""
+    w = window
+    w.versus.combo.setCurrentIndex(w.versus.combo.findData(field))
+    w.controller.set_field(field, value)
+    qtbot.waitUntil(lambda: w.versus.data is not None and w.versus.data["field"] == field)
+    settle(w)
+    d, x = w.controller.design, w.versus.data["values"]
+    expected = []
+    for v in x:
+        try:
+            r = d.with_changes(**{field: float(v)}).reference_radius
+        except DesignError:
+            r = math.nan
+        expected.append(math.pi * (0.8 * r) ** 4 / 4)
+    shown_x, shown = w.versus.approx.getData()
+    np.testing.assert_array_equal(shown_x, x)
+    np.testing.assert_allclose(shown, expected, rtol=1e-12)
+    assert np.isfinite(shown).any()
+    if field == "core_ratio":
+        assert np.isnan(shown).any()  # the sweep reaches invalid core radii
+    else:
+        assert np.ptp(shown[np.isfinite(shown)]) > 0  # R_K follows the swept diameter
+
+
+def test_tooltips_wait_for_the_drags_end_then_show_the_final_design(window, qtbot, settle):
+    """During a drag the panel skips the tooltips; the release brings every one up to date."""
+    from endmill_gui.gui.parameter_panel import field_tooltip
+    from endmill_gui.model.ranges import REFINED, field_range
+
+    w = window
+    panel = w.panel
+    core = panel.editors["core_ratio"]
+    before = core.toolTip()
+    slider = panel.editors["diameter"].slider
+    slider.setSliderDown(True)
+    for v in (12.5, 13.0, 14.0):
+        slider.setValue(v)
+    qtbot.wait(3 * 100)  # the drag's throttled refreshes (`DRAG_REFRESH_MS`) run
+    assert w.controller.dragging
+    assert core.toolTip() == before  # D changed its range in mm, the tooltip waits
+    slider.setSliderDown(False)  # no event-loop turn: the release itself refreshes
+    d = w.controller.design
+    assert d.diameter == 14.0
+    for name, editor in panel.editors.items():
+        if editor.info.choices or name in REFINED:
+            continue
+        assert editor.toolTip() == field_tooltip(name, editor.info, d, field_range(d, name))
+    assert panel.derived["R_K"].text() == f"{d.reference_radius:.4g} mm"
+    settle(w)
+    lo, hi = field_range(d, "core_ratio", refine=True)
+    qtbot.waitUntil(lambda: core.toolTip() == field_tooltip("core_ratio", core.info, d, (lo, hi)))

@@ -1,18 +1,23 @@
 """The "Cutting" dock: cutting conditions beside the forces, deflection and stress they cause.
 
 `CuttingDock` holds the `OperationController` (on the window's undo stack), the
-`OperationPanel` and the `CuttingPlot`. It analyses every full frame's design with the
-current conditions in the "cutting" worker process (`jobs`), off the UI thread's interpreter
-lock: first everything but torsion (`mechanics.analyse` without it), then, with a busy bar, the
-finite-element torsion of the section (`with_torsion`, cached per section shape in that
-process), then the versus study (`mechanics.study.versus`). Each is one `jobs.Slot`: a
-newer request waits for the step running (it cannot be stopped), replacing any older one
-that waits; results of stale requests are dropped.
+`OperationPanel` and the `CuttingPlot`. It analyses the design of every full frame asked for
+(`rebuild.Rebuilder.fullRequested`, while the frame and the studies compute in their own
+lanes) with the current conditions in the "cutting" worker process (`jobs`), off the UI
+thread's interpreter lock: first everything but torsion (`mechanics.analyse` without it), then,
+with a busy bar, the finite-element torsion of the section (`with_torsion`, cached per section
+shape in that process). The versus study (`mechanics.study.versus`, the slowest) starts only
+once everything else of the design is shown, and runs `STUDY_CHUNK` values per job: when the
+design or the conditions change, the chunks not yet run are dropped, so the next design's work
+waits for one chunk at most. Each is one `jobs.Slot`: a newer request waits for the step
+running (it cannot be stopped), replacing any older one that waits; results of stale
+requests are dropped.
 """
 
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import QScrollArea, QSplitter, QWidget
@@ -24,6 +29,8 @@ from . import jobs, rebuild
 from .operation_controller import OperationController
 from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
+
+STUDY_CHUNK = 2  # values of the versus study per job (~0.1 s of work)
 
 
 class CuttingDock(QSplitter):
@@ -54,7 +61,11 @@ class CuttingDock(QSplitter):
         self._study_asked: tuple | None = None
         self._study_serial = 0
         self._study = jobs.Slot("cutting")
+        self._study_left: list[tuple] = []  # the chunks of values not yet submitted
+        self._study_points: list = []  # the `study.CutPoint` of the chunks run
         self.study_busy = False
+        self.study_chunks = 0  # chunks submitted, all studies together
+        self.others_shown: Callable[[ToolDesign], bool] = lambda _d: True
         controller.operationChanged.connect(lambda _op: self.request())
         self.plot.versus.fieldChosen.connect(lambda _field: self.request_study())
 
@@ -68,6 +79,7 @@ class CuttingDock(QSplitter):
         if job == self._asked:
             return
         self._asked = job
+        self.drop_study()
         self._serial += 1
         self.busy = True
         self._submit(job, self._serial, "analysis", analyse, *job, torsion=False)
@@ -91,14 +103,33 @@ class CuttingDock(QSplitter):
         self.plot.set_busy(not final)
         self.busy = not final
         self.analysed.emit(outcome.value)
-        if final:  # the sweep after the numbers of the tool itself
+        if final:
+            self.study_when_shown()
+
+    def study_when_shown(self) -> None:
+        """Start the versus study once the analysis and all else of the design is shown."""
+        job = (self._design, self.controller.operation)
+        if not self.busy and self.shown == job and self.others_shown(self._design):
             self.request_study()
+
+    def design_changed(self, d: ToolDesign) -> None:
+        """The window's design is now ``d``: a versus study of another one stops."""
+        if self._study_asked is not None and self._study_asked[0] != d:
+            self.drop_study()
+
+    def drop_study(self) -> None:
+        """Stop the versus study: its chunks not yet run are dropped, a running one's result."""
+        self._study_serial += 1
+        self._study_asked = None
+        self._study_left = []
+        self._study.cancel()
+        self.study_busy = False
 
     def request_study(self) -> None:
         """Sweep the versus tab's field around the last design, with the current conditions.
 
         The values are those of the inertia versus plot (`rebuild.default_range`, the current
-        value among them); a newer request drops the result of an older one.
+        value among them), `STUDY_CHUNK` per job; a newer request drops an older one.
         """
         if self._design is None:
             return
@@ -107,22 +138,34 @@ class CuttingDock(QSplitter):
         job = (d, self.controller.operation, field, values)
         if job == self._study_asked:
             return
+        self.drop_study()
         self._study_asked = job
-        self._study_serial += 1
-        done = functools.partial(self._show_study, job, self._study_serial)
-        self._study.submit(done, study.versus, *job)
+        self._study_left = [values[i : i + STUDY_CHUNK] for i in range(0, len(values), STUDY_CHUNK)]
+        self._study_points = []
         self.study_busy = True
+        self._next_chunk(job, self._study_serial)
 
-    def _show_study(self, job: tuple, serial: int, outcome: jobs.Outcome) -> None:
+    def _next_chunk(self, job: tuple, serial: int) -> None:
+        d, op, field, _ = job
+        done = functools.partial(self._chunk_done, job, serial)
+        self._study.submit(done, study.versus, d, op, field, self._study_left.pop(0))
+        self.study_chunks += 1
+
+    def _chunk_done(self, job: tuple, serial: int, outcome: jobs.Outcome) -> None:
         if serial != self._study_serial:
             return
-        self.study_busy = False
         if outcome.error is not None:  # `study.versus` reports refusals; this is a failure
+            self.study_busy = False
             self.plot.show_error(_message(outcome.error))
             return
         self.pids["study"] = outcome.pid
+        self._study_points += outcome.value
+        if self._study_left:
+            self._next_chunk(job, serial)
+            return
+        self.study_busy = False
         d, _, field, _ = job
-        self.plot.versus.show_points(d, field, outcome.value)
+        self.plot.versus.show_points(d, field, self._study_points)
 
     def _failed(self, exc: BaseException) -> None:
         self.busy = False
@@ -132,10 +175,9 @@ class CuttingDock(QSplitter):
     def shutdown(self) -> None:
         """Drop the analysis (window closing): waiting steps cancelled, later results ignored."""
         self._serial += 1
-        self._study_serial += 1
-        self._asked = self._study_asked = None
+        self._asked = None
         self._steps.cancel()
-        self._study.cancel()
+        self.drop_study()
         self.plot.close()
 
 
@@ -147,16 +189,24 @@ def _message(exc: BaseException) -> str:
 def install(window) -> CuttingDock:
     """The Cutting dock's widget for ``window``, wired (`docks.DOCKS` places it by the versus plot).
 
-    Its controller pushes onto the design controller's undo stack; every full frame of the
-    current design is analysed.
+    Its controller pushes onto the design controller's undo stack; the design of every full
+    frame asked for is analysed at once, its versus study once the window shows all else of it.
     """
     design = window.controller
     controller = OperationController(design.undo_stack, lambda: design.design, parent=window)
     dock = CuttingDock(controller)
 
-    def frame_applied(frame) -> None:
-        if frame.quality == "full" and frame.design == design.design:
-            dock.request(frame.design)
+    def full_requested(d: ToolDesign) -> None:
+        if d == design.design:
+            dock.request(d)
 
-    window.frameApplied.connect(frame_applied)
+    def shown(d: ToolDesign) -> bool:
+        frame = window.frame
+        busy = window.rebuilder.busy
+        return not busy and frame is not None and frame.design == d and frame.quality == "full"
+
+    dock.others_shown = shown
+    window.rebuilder.fullRequested.connect(full_requested)
+    design.designChanged.connect(dock.design_changed)
+    window.frameApplied.connect(lambda _frame: dock.study_when_shown())
     return dock

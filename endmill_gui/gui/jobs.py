@@ -33,7 +33,7 @@ from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from . import worker_process
 
-LANES = ("studies", "cutting")
+LANES = ("frames", "studies", "cutting")
 START_METHOD = "spawn"
 
 

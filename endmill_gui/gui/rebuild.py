@@ -1,14 +1,14 @@
-"""Regeneration off the UI thread: a `Frame` of everything the views draw, for one design.
+"""Regeneration off the UI process: a `Frame` of everything the views draw, for one design.
 
-`compute_frame` is a pure function of an immutable `ToolDesign` snapshot (plus the section
-height), so it runs on a worker thread; it also builds the viewport's
-display PolyData (`render.scene.scene_data`), so the UI thread only swaps data into existing
-actors and curves. `Rebuilder` schedules it: while a slider is dragged it computes `preview`
-frames, one at a time (a step while the worker is idle starts at once; steps while it is busy
-replace one another and the latest starts when it is free); after the drag a `full` frame.
-Once that frame is painted, its studies (`studies.studies`: inertia versus a parameter and
-the edge-spline fits, the slowest part and the one that changes least) run in a worker
-process (`jobs`), so they never hold the interpreter lock the UI thread needs.
+`Rebuilder` schedules the work of a design in worker processes (`jobs`), so none of it holds
+the interpreter lock the UI thread needs: its frame (`frame_parts.frame_parts`: the body, the
+edges, the section, the curves along z) in the "frames" lane, the studies of a full frame
+(`studies.studies`: inertia versus a parameter and the edge-spline fits) in the "studies"
+lane, at the same time (the machine's two cores). The UI process only wraps the frame's
+arrays into the viewport's PolyData (`Frame.from_parts`). While a slider is dragged it asks for
+`preview` frames, one at a time (a step while the lane is idle starts at once; steps while it
+is busy replace one another and the latest starts when it is free); after the drag a `full`
+frame and, with it, its studies, shown as they arrive (the frame first).
 
 Work whose inputs did not change is skipped: the studies' results are kept by what they
 depend on (`studies.sweep_key`, `studies.spline_key`).
@@ -19,20 +19,19 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import time
 from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, QThread, Signal, Slot
+from PySide6.QtCore import QObject, Qt, Signal
 
-from ..model import ToolDesign, edges, flute, inertia, section
-from ..render.scene import SceneData, scene_data
-from . import jobs, studies
+from ..model import ToolDesign, flute
+from ..render.scene import SceneData, scene_from
+from . import frame_parts, jobs, studies
+from .frame_parts import EDGE_SAMPLES  # noqa: F401 -- bench_mesh
+from .frame_parts import along_z as _along_z  # noqa: F401 -- bench_end_sections
 
-ALONG_Z_SAMPLES = 400
-EDGE_SAMPLES = {"preview": 120, "full": 400}
 STUDIES_KEPT = 32  # results of studies kept for designs seen again
 
 
@@ -58,7 +57,7 @@ class Frame:
     body : solid.BodyMesh
         The tool body as displayed (`render.mesh.DISPLAY`): points, triangles, face labels.
     scene : render.scene.SceneData
-        The viewport's PolyData of this frame, built on the worker.
+        The viewport's PolyData of this frame, wrapped from the worker's arrays.
     edges : list of (N, 3) ndarray
         Cutting edges, one per tooth.
     section : (M, 2) ndarray
@@ -81,6 +80,8 @@ class Frame:
         Time spent computing the frame (its studies included once they are in).
     studies_pid : int or None
         The worker process the studies ran in (``None``: not run for this frame, e.g. kept).
+    pid : int or None
+        The worker process the frame was computed in.
     """
 
     design: ToolDesign
@@ -97,6 +98,25 @@ class Frame:
     splines: dict | None = None
     seconds: float = 0.0
     studies_pid: int | None = None
+    pid: int | None = None
+
+    @classmethod
+    def from_parts(cls, parts: frame_parts.FrameParts, pid: int | None = None) -> Frame:
+        """The frame of `frame_parts.frame_parts`'s ``parts``: its arrays wrapped into PolyData."""
+        return cls(
+            design=parts.design,
+            quality=parts.quality,
+            z=parts.z,
+            body=parts.scene.mesh,
+            scene=scene_from(parts.scene),
+            edges=parts.scene.cutting_edges,
+            section=parts.section,
+            properties=parts.properties,
+            placement=parts.placement,
+            along_z=parts.along_z,
+            seconds=parts.seconds,
+            pid=pid,
+        )
 
 
 def current_value(d: ToolDesign, name: str) -> float:
@@ -145,53 +165,6 @@ def sweep(d: ToolDesign, name: str, start: float, stop: float, steps: int) -> Sw
     return SweepSpec(name, tuple(float(v) for v in values))
 
 
-def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
-    """(S, ψ) of the fluted section at ``z``: the tip of tooth 0 is S·R_K at angle ψ."""
-    if not d.tip_z <= z <= d.flute_end:
-        return None
-    x, y, _ = edges.edge_points(d, [max(z, d.tip_z + 1e-9)])[0]
-    return math.hypot(x, y) / d.reference_radius, math.atan2(y, x)
-
-
-def _along_z(d: ToolDesign) -> dict[str, np.ndarray]:
-    z = np.linspace(d.tip_z, d.shank_end, ALONG_Z_SAMPLES)
-    z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
-    records = inertia.along_z(d, z)
-    out = {"z": z}
-    for name in ("area", "ix", "iy", "i1", "i2"):
-        out[name] = np.asarray(records[name], dtype=float)
-    out["approx"] = np.asarray(inertia.effective_radius_approximation(d, z), dtype=float)
-    return out
-
-
-def compute_frame(d: ToolDesign, quality: str, z: float, previous=None):
-    """Build the `Frame` of ``d`` at ``quality``; runs on the worker thread.
-
-    A full frame's studies (sweep, spline fits) stay ``None``: `Rebuilder` adds them. A
-    preview frame reuses those of ``previous`` (the last frame), which the views keep showing.
-    """
-    start = time.perf_counter()
-    z = min(max(z, d.tip_z), d.shank_end)
-    polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)
-    scene = scene_data(d, quality, z, EDGE_SAMPLES[quality])
-    frame = Frame(
-        design=d,
-        quality=quality,
-        z=z,
-        body=scene.mesh,
-        scene=scene,
-        edges=edges.cutting_edges(d, EDGE_SAMPLES[quality]),
-        section=polygon,
-        properties=section.properties(polygon),
-        placement=placement_at(d, z),
-        along_z=_along_z(d) if quality == "full" else None,
-    )
-    if quality == "preview" and previous is not None:
-        frame.sweep, frame.splines = previous.sweep, previous.splines
-    frame.seconds = time.perf_counter() - start
-    return frame
-
-
 def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
     """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
     scale, turn = placement
@@ -211,22 +184,6 @@ def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
     return np.linalg.solve(placement_matrix(placement), np.asarray(xy, dtype=float))
 
 
-class _Worker(QObject):
-    """Lives on the worker thread; one `compute_frame` per job."""
-
-    done = Signal(object, int)
-    failed = Signal(object, int)
-
-    @Slot(object, int)
-    def run(self, job, serial):
-        try:
-            frame = compute_frame(*job)
-        except Exception as exc:  # the exception itself, its traceback kept: reported, logged
-            self.failed.emit(exc, serial)
-            return
-        self.done.emit(frame, serial)
-
-
 class _Kept(OrderedDict):
     """The last `STUDIES_KEPT` results of studies, by what they depend on."""
 
@@ -238,87 +195,111 @@ class _Kept(OrderedDict):
 
 
 class Rebuilder(QObject):
-    """Schedules `compute_frame` on a worker thread and the studies in a process; latest wins.
+    """Schedules a design's frame and studies in worker processes (`jobs`); latest wins.
 
-    A full frame comes twice: first without its studies, then (unless a newer frame was
-    started meanwhile) the same frame with them; `busy` until the second.
+    A frame request waits while a frame is computed, replacing any request waiting. A full
+    request also starts its studies at once in their own lane; the full frame comes first
+    without them if they are not in yet, then again with them (unless a newer request came
+    meanwhile); `busy` until then.
 
     Signals
     -------
     frameReady(Frame)
         A frame for the latest design (or an intermediate one during a drag) is ready.
+    fullRequested(ToolDesign)
+        A full frame of this design was asked for (its other slow work may start now).
     rebuildFailed(Exception)
-        The computation raised (the exception, with its ``__traceback__`` or, from a worker
-        process, its remote traceback as ``__cause__``); the views keep the last frame.
+        The computation raised (the exception, its remote traceback as ``__cause__``); the
+        views keep the last frame. A dead worker process is replaced for the next request.
     """
 
     frameReady = Signal(object)
+    fullRequested = Signal(object)
     rebuildFailed = Signal(object)
-    _job = Signal(object, int)
+    _studiesIn = Signal()  # queued: after what the views do with the frame just emitted
 
     def __init__(self, parent: QObject | None = None):
         super().__init__(parent)
         jobs.start()
-        self._thread = QThread()
-        self._thread.setObjectName("endmill-rebuild")
-        self._worker = _Worker()
-        self._worker.moveToThread(self._thread)
-        self._job.connect(self._worker.run)
-        self._worker.done.connect(self._finished)
-        self._worker.failed.connect(self._failed)
-        self._thread.start()
-        self._pending: tuple | None = None
-        self._sweep: SweepSpec | None = None  # of the full frame being computed
-        self._busy = False
-        self._serial = 0
+        self._studiesIn.connect(self._attach_studies, Qt.ConnectionType.QueuedConnection)
+        self._pending: tuple | None = None  # (design, quality, z) waiting for the lane
+        self._computing: Any = None  # the future of the frame in the "frames" lane
+        self._serial = 0  # of the last frame started; an older one's result is dropped
         self._kept = _Kept()
         self._running: tuple | None = None  # (keys, future) of the studies job in its process
-        self._waiting: tuple | None = None  # (frame, keys) whose studies are awaited
+        self._wanted: tuple | None = None  # (design, keys) of the latest full request's studies
+        self._studies_pid: int | None = None  # where they ran (``None``: kept from before)
         self.last: Frame | None = None
 
     @property
     def busy(self) -> bool:
         """Whether a frame or its studies are being computed or waiting to be."""
-        return self._busy or self._pending is not None or self._waiting is not None
+        return self._frame_busy or self._wanted is not None
+
+    @property
+    def _frame_busy(self) -> bool:
+        return self._computing is not None or self._pending is not None
 
     def request(self, d: ToolDesign, quality: str, z: float, sweep: SweepSpec) -> None:
-        """Ask for a frame: it starts at once on an idle worker, else when the worker is free.
+        """Ask for a frame: it starts at once on an idle lane, else when the lane is free.
 
-        A newer request replaces one that is waiting.
+        A newer request replaces one that is waiting. A full one starts its studies now.
         """
-        self._pending = (d, quality, z, sweep)
-        if not self._busy:
+        self._pending = (d, quality, z)
+        self._wanted = None  # the last full frame's studies: stale once a newer frame is asked
+        if self._computing is None:
             self._start_pending()
+        if quality == "full":
+            self._start_studies(d, sweep)
+            self.fullRequested.emit(d)
 
     def _start_pending(self) -> None:
-        d, quality, z, self._sweep = self._pending
-        self._pending = None
-        self._busy = True
-        self._waiting = None  # the last frame's studies: stale once a newer frame is on its way
+        job, self._pending = self._pending, None
         self._serial += 1
-        self._job.emit((d, quality, z, self.last), self._serial)
+        done = functools.partial(self._frame_done, self._serial)
+        self._computing = jobs.submit("frames", done, frame_parts.frame_parts, *job)
 
-    def _finished(self, frame: Frame, _serial: int) -> None:
-        self._busy = False
+    def _frame_done(self, serial: int, outcome: jobs.Outcome) -> None:
+        self._computing = None
+        current, latest = serial == self._serial, self._pending is None  # not: `shutdown`
+        if not latest:  # the lane computes it while this frame is painted
+            self._start_pending()
+        if not current:
+            return
+        if outcome.error is not None:
+            if latest:
+                self._wanted = None  # no frame to show the studies with
+            self.rebuildFailed.emit(outcome.error)
+            return
+        frame = Frame.from_parts(outcome.value, outcome.pid)
+        if frame.quality == "preview" and self.last is not None:
+            frame = dataclasses.replace(frame, sweep=self.last.sweep, splines=self.last.splines)
+        if frame.quality == "full" and latest and self._studied(frame):
+            return
         self.last = frame
-        full = frame.quality == "full" and self._pending is None
-        if full:
-            self._waiting = (frame, None)  # busy until the studies are in
-        self.frameReady.emit(frame)  # the viewport paints it before the studies start
-        if full and self._waiting is not None and self._waiting[0] is frame:
-            self._start_studies(frame, self._sweep)
-        self._next()
+        self.frameReady.emit(frame)
 
-    def _start_studies(self, frame: Frame, spec: SweepSpec) -> None:
-        """Give ``frame`` its studies: kept ones at once, the others from the studies process."""
-        d = frame.design
+    def _studied(self, frame: Frame) -> bool:
+        """Show ``frame`` with its studies if they are in (``False``: they are not yet)."""
+        if self._wanted is None or self._wanted[0] != frame.design:
+            return False
+        sweep, splines = (self._kept.get(k) for k in self._wanted[1])
+        if sweep is None or splines is None:
+            return False
+        self._wanted = None
+        self.last = dataclasses.replace(
+            frame, sweep=sweep, splines=splines, studies_pid=self._studies_pid
+        )
+        self.frameReady.emit(self.last)
+        return True
+
+    def _start_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
+        """Ask for ``d``'s studies: kept ones at once, the others from the studies process."""
         keys = (studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d))
+        self._wanted, self._studies_pid = (d, keys), None
         sweep, splines = (self._kept.get(k) for k in keys)
         if sweep is not None and splines is not None:
-            self._waiting = None
-            self._show_studies(frame, sweep, splines, 0.0, None)
             return
-        self._waiting = (frame, keys)
         if self._running is not None and self._running[0] == keys:
             return  # the same studies are already running (e.g. only the section moved)
         if self._running is not None:
@@ -340,36 +321,24 @@ class Rebuilder(QObject):
             for key, value in zip(keys, outcome.value, strict=True):
                 if value is not None:
                     self._kept.keep(key, value)
-        if self._waiting is None or self._waiting[1] != keys:
-            return  # a newer frame started since: dropped (the results are kept)
-        frame = self._waiting[0]
-        self._waiting = None
+        if self._wanted is None or self._wanted[1] != keys:
+            return  # a newer request came since: dropped (the results are kept)
         if outcome.error is not None:
+            self._wanted = None
             self.rebuildFailed.emit(outcome.error)
             return
-        sweep, splines = (self._kept.get(k) for k in keys)
-        self._show_studies(frame, sweep, splines, outcome.seconds, outcome.pid)
+        self._studies_pid = outcome.pid
+        self._studiesIn.emit()
 
-    def _show_studies(self, frame: Frame, sweep, splines, seconds: float, pid) -> None:
-        studied = dataclasses.replace(
-            frame, sweep=sweep, splines=splines, seconds=frame.seconds + seconds, studies_pid=pid
-        )
-        self.last = studied
-        self.frameReady.emit(studied)
-
-    def _failed(self, error: Exception, _serial: int) -> None:
-        self._busy = False
-        self.rebuildFailed.emit(error)
-        self._next()
-
-    def _next(self) -> None:
-        if self._pending is not None and not self._busy:
-            self._start_pending()
+    def _attach_studies(self) -> None:
+        frame = self.last
+        if frame is not None and frame.quality == "full" and not self._frame_busy:
+            self._studied(frame)
 
     def shutdown(self) -> None:
-        """Stop the worker thread (waits for the frame in progress); studies results drop."""
-        self._pending = self._waiting = None
-        if self._running is not None:
-            self._running[1].cancel()
-        self._thread.quit()
-        self._thread.wait()
+        """Drop every request (window closing): waiting jobs cancelled, later results ignored."""
+        self._pending = self._wanted = None
+        self._serial += 1
+        for future in (self._computing, self._running and self._running[1]):
+            if future:
+                future.cancel()

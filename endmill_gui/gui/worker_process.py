@@ -1,7 +1,7 @@
 """What a worker process of `jobs` runs in its own interpreter: its warm-up and each call.
 
 Nothing here imports Qt or PyVista (an import-linter contract): a worker process loads only
-the model, the mechanics and what they use.
+the model, the mechanics, the display arrays and what they use.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ def warm() -> None:
 
     from .. import mechanics, model  # noqa: F401
     from ..mechanics import analysis, study  # noqa: F401
-    from . import studies  # noqa: F401
+    from . import frame_parts, studies  # noqa: F401
 
 
 def call(fn, args: tuple, kwargs: dict) -> tuple:

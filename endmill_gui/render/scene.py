@@ -1,8 +1,9 @@
 """One scene builder for the GUI viewport and the off-screen screenshots.
 
 `scene_data` builds everything the scene draws for one design (the display body with its
-normals, the cutting edges, the envelope, a section outline) as PolyData; it touches no plotter,
-so the GUI runs it on a worker thread. `ToolScene` adds its actors to a given `pyvista.Plotter`
+normals, the cutting edges, the envelope, a section outline) as PolyData; it touches no plotter.
+The GUI builds the arrays in a worker process (`arrays.scene_arrays`) and wraps them here
+(`scene_from`). `ToolScene` adds its actors to a given `pyvista.Plotter`
 (a pyvistaqt ``QtInteractor`` is one) once, and `ToolScene.show` swaps new data into them in
 place (a shallow copy), so the camera stays where the user put it. `ToolScene.update` does both
 for off-screen screenshots.
@@ -32,7 +33,7 @@ from matplotlib.colors import ListedColormap
 
 from ..model import solid
 from ..model.design import ToolDesign
-from . import mesh
+from . import arrays, mesh
 
 REGION_COLORS = solid.REGION_COLORS  # one table for every representation
 EDGE_COLOR = "#ff8000"
@@ -109,18 +110,22 @@ def scene_data(
     edge_points : int
         Points per cutting-edge polyline.
     """
-    body = mesh.display_mesh(d, quality)
-    z = d.flute_end / 2 if section_z is None else section_z
-    z = float(np.clip(z, d.tip_z, d.shank_end))
+    return scene_from(arrays.scene_arrays(d, quality, section_z, edge_points))
+
+
+def scene_from(data: arrays.SceneArrays) -> SceneData:
+    """Wrap `arrays.SceneArrays` (built in a worker process, say) into the `SceneData` PolyData."""
     return SceneData(
-        design=d,
-        quality=quality,
-        mesh=body,
-        body=mesh.display_polydata(body),
-        edges=mesh.edges_polydata(d, edge_points),
-        envelope=mesh.envelope_polydata(d),
-        section=mesh.section_polydata(d, z),
-        section_z=z,
+        design=data.design,
+        quality=data.quality,
+        mesh=data.mesh,
+        body=mesh.split_polydata(
+            data.mesh, data.body_vertices, data.body_triangles, data.body_normals
+        ),
+        edges=mesh.lines_polydata(data.edges),
+        envelope=pv.PolyData(*data.envelope),
+        section=mesh.lines_polydata(data.section),
+        section_z=data.section_z,
     )
 
 

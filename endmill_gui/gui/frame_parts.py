@@ -1,0 +1,83 @@
+"""What a frame of the window is made of, computed in the "frames" worker process.
+
+`frame_parts` is a pure function of an immutable `ToolDesign` snapshot (plus the quality and
+the section height) that returns plain arrays and small records (`FrameParts`), which pickle:
+it runs in a worker process (`jobs`), away from the UI thread's interpreter lock. The UI
+process only wraps its arrays into PolyData (`rebuild.Frame.from_parts`, ~1 ms). Nothing here
+imports Qt or PyVista (an import-linter contract).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..model import ToolDesign, edges, inertia, section
+from ..render.arrays import SceneArrays, scene_arrays
+
+ALONG_Z_SAMPLES = 400
+EDGE_SAMPLES = {"preview": 120, "full": 400}
+
+
+@dataclass(frozen=True)
+class FrameParts:
+    """`rebuild.Frame` but its PolyData: see there for the fields (tool frame, mm).
+
+    ``scene`` holds the viewport's arrays (`render.arrays.SceneArrays`); ``seconds`` is the
+    time the worker spent.
+    """
+
+    design: ToolDesign
+    quality: str
+    z: float
+    scene: SceneArrays
+    section: np.ndarray
+    properties: Any
+    placement: tuple[float, float] | None
+    along_z: dict[str, np.ndarray] | None
+    seconds: float
+
+
+def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
+    """(S, ψ) of the fluted section at ``z``: the tip of tooth 0 is S·R_K at angle ψ."""
+    if not d.tip_z <= z <= d.flute_end:
+        return None
+    x, y, _ = edges.edge_points(d, [max(z, d.tip_z + 1e-9)])[0]
+    return math.hypot(x, y) / d.reference_radius, math.atan2(y, x)
+
+
+def along_z(d: ToolDesign) -> dict[str, np.ndarray]:
+    """``"z"``, ``"area"`` (mm²) and ``"ix" "iy" "i1" "i2" "approx"`` (mm⁴) at 400 heights."""
+    z = np.linspace(d.tip_z, d.shank_end, ALONG_Z_SAMPLES)
+    z[0] = d.tip_z + 1e-6 * max(1.0, d.corner_radius)  # a ball tip's section is a point
+    records = inertia.along_z(d, z)
+    out = {"z": z}
+    for name in ("area", "ix", "iy", "i1", "i2"):
+        out[name] = np.asarray(records[name], dtype=float)
+    out["approx"] = np.asarray(inertia.effective_radius_approximation(d, z), dtype=float)
+    return out
+
+
+def frame_parts(d: ToolDesign, quality: str, z: float) -> FrameParts:
+    """Everything of ``d``'s frame at ``quality`` with the section at ``z`` (mm, clipped).
+
+    A preview leaves ``along_z`` out (the curves along z follow on the full frame).
+    """
+    start = time.perf_counter()
+    z = min(max(z, d.tip_z), d.shank_end)
+    polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)
+    return FrameParts(
+        design=d,
+        quality=quality,
+        z=z,
+        scene=scene_arrays(d, quality, z, EDGE_SAMPLES[quality]),
+        section=polygon,
+        properties=section.properties(polygon),
+        placement=placement_at(d, z),
+        along_z=along_z(d) if quality == "full" else None,
+        seconds=time.perf_counter() - start,
+    )

@@ -1,0 +1,206 @@
+"""The arrays the viewport draws for one design, without PyVista: `SceneArrays`.
+
+Pure numpy from the model (no Qt, no PyVista: an import-linter contract), so a worker process
+builds them (`gui.frame_parts`) and the UI process only wraps them into PolyData
+(`scene.scene_from`, ~1 ms). What is only drawn (display normals, the edge, envelope and
+section polylines) is float32: a pixel of a 1000-pixel view of an 80 mm tool is 0.1 mm, and
+float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 (`SceneArrays.mesh`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import edges, end_geometry, end_mesh, end_section, envelope, solid
+from ..model.design import ToolDesign
+from ..model.errors import DesignError
+
+EDGE_POINTS = 300  # points per cutting-edge polyline
+ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
+# Display resolutions of the body (`solid.Quality`), coarser than `solid.QUALITIES`, whose
+# meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
+# tool is about 0.1 mm. Full: polygon tolerance 0.006 mm, chord sag between rings
+# rho·dpsi²/8 <= 0.005 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
+# (while dragging; a software renderer draws it in half the time): 0.02 mm and 0.03 mm.
+DISPLAY = {
+    "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
+    "full": solid.QUALITIES["coarse"],
+}
+DRAWN = np.float32  # what is only drawn
+
+
+@dataclass(frozen=True)
+class Lines:
+    """Polylines as VTK wants them: ``points`` (N, 3) and ``lines`` [n, i0, ..., n, j0, ...]."""
+
+    points: np.ndarray
+    lines: np.ndarray
+
+
+@dataclass(frozen=True)
+class SceneArrays:
+    """What `scene.SceneData` is made of, for one design (tool frame, mm).
+
+    Attributes
+    ----------
+    design : ToolDesign
+    quality : str
+        ``"preview"`` or ``"full"`` (`DISPLAY`).
+    mesh : solid.BodyMesh
+        The closed body at display resolution, float64.
+    body_vertices : (P,) int32 ndarray
+        The display body's vertices: indices into ``mesh.points``, one per (vertex, region)
+        pair (`split_by_region`).
+    body_triangles : (T, 3) int32 ndarray
+        Triangles over ``body_vertices``, in the order of ``mesh.triangles``.
+    body_normals : (P, 3) float32 ndarray
+        Unit outward normals of the display body, per region.
+    cutting_edges : list of (N, 3) ndarray
+        The cutting edges, one per tooth (eq. 2.4), float64.
+    edges : Lines
+        The cutting edges, then the end cutting edges, one polyline each.
+    envelope : (points (M, 3), faces) of ndarray
+        The envelope surface (quads).
+    section : Lines or None
+        The section outline at ``section_z``; ``None`` at the end plane (nothing is left).
+    section_z : float
+        Height of the section outline (mm), on the tool.
+    """
+
+    design: ToolDesign
+    quality: str
+    mesh: solid.BodyMesh
+    body_vertices: np.ndarray
+    body_triangles: np.ndarray
+    body_normals: np.ndarray
+    cutting_edges: list
+    edges: Lines
+    envelope: tuple[np.ndarray, np.ndarray]
+    section: Lines | None
+    section_z: float
+
+
+def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
+    corner = points.T[:, triangles.T]  # (xyz, corner, T)
+    u, v = corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]
+    face = np.empty_like(u)  # u × v, its length twice the area: area weighting
+    face[0] = u[1] * v[2] - u[2] * v[1]
+    face[1] = u[2] * v[0] - u[0] * v[2]
+    face[2] = u[0] * v[1] - u[1] * v[0]
+    corners = triangles.T.ravel()
+    normals = np.empty((len(points), 3))
+    for j in range(3):
+        normals[:, j] = np.bincount(corners, np.tile(face[j], 3), len(points))
+    length = np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
+    return normals / np.where(length > 0, length, 1.0)
+
+
+def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
+    """The body at a display resolution (`DISPLAY`): ``"preview"`` while dragging, ``"full"``."""
+    if quality not in DISPLAY:
+        raise DesignError(
+            f"display quality {quality!r} is unknown; choose one of {', '.join(DISPLAY)}", ()
+        )
+    return end_mesh.tool_mesh(d, DISPLAY[quality])
+
+
+def split_by_region(mesh: solid.BodyMesh) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices (P,), triangles (T, 3)): one vertex per (vertex, region) pair of ``mesh``.
+
+    ``vertices`` index ``mesh.points``; the triangles are those of ``mesh`` over them, so
+    sharp edges (tooth tips, end faces) stay sharp under smooth shading.
+    """
+    tri, regions = mesh.triangles, mesh.regions
+    n_regions = len(solid.REGION_NAMES)
+    key = tri * n_regions + regions[:, None]
+    used = np.zeros(len(mesh.points) * n_regions, dtype=bool)
+    used[key.ravel()] = True
+    new_index = np.cumsum(used) - 1
+    return np.flatnonzero(used) // n_regions, new_index[key]
+
+
+def polylines(curves: list, closed: bool = False) -> Lines:
+    """``curves`` ((n_k, 3) arrays) as one `Lines`; ``closed``: each back to its first point."""
+    sizes = [len(c) for c in curves]
+    starts = np.cumsum([0, *sizes])
+    lines = np.concatenate(
+        [
+            np.concatenate([[n + closed], s + np.arange(n), [s] * closed])
+            for n, s in zip(sizes, starts, strict=False)
+        ]
+    )
+    return Lines(np.vstack(curves).astype(DRAWN), lines.astype(np.int64))
+
+
+def edge_lines(d: ToolDesign, n_points: int = EDGE_POINTS) -> tuple[list, Lines]:
+    """(the cutting edges, eq. 2.4; `Lines` of them and then the end cutting edges)."""
+    cutting = edges.cutting_edges(d, n_points)
+    return cutting, polylines(cutting + end_geometry.end_edges(d))
+
+
+def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
+    """(points (M, 3), quad faces): the envelope (torus + cone, eq. 2.1-2.2) of the fluted part."""
+    around, along = resolution
+    s_torus, s_cone = envelope.meridian_length(d)
+    z = envelope.z_at_meridian(d, np.linspace(0.0, s_torus + s_cone, along))
+    r = envelope.radius(d, z)
+    phi = np.linspace(0.0, 2 * np.pi, around, endpoint=False)
+    points = np.column_stack(
+        [np.outer(r, np.cos(phi)).ravel(), np.outer(r, np.sin(phi)).ravel(), np.repeat(z, around)]
+    )
+    k, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
+    a, b = k * around + i, k * around + (i + 1) % around
+    quads = np.stack([np.full(a.shape, 4), a, b, b + around, a + around], -1)
+    return points.astype(DRAWN), quads.ravel()
+
+
+def section_outline(d: ToolDesign, z: float) -> Lines | None:
+    """The section outline at height ``z`` (mm), one closed polyline per ring at that height.
+
+    In the gash zone the section clipped by the end's cuts (`end_section.section_at`: the
+    teeth's pieces, holes), elsewhere `section.polygon_at`; ``None`` at the end plane.
+    """
+    rings = end_section.section_at(d, z)[0]
+    if not rings:
+        return None
+    return polylines([np.column_stack([r, np.full(len(r), z)]) for r in rings], closed=True)
+
+
+def scene_arrays(
+    d: ToolDesign,
+    quality: str = "full",
+    section_z: float | None = None,
+    edge_points: int = EDGE_POINTS,
+) -> SceneArrays:
+    """Build the `SceneArrays` of design ``d`` (pure numpy: runs in a worker process).
+
+    Parameters
+    ----------
+    quality : {"preview", "full"}
+        Display resolution of the body (`DISPLAY`).
+    section_z : float or None
+        Height of the section outline (mm), clipped to the tool; ``None``: half way up the flutes.
+    edge_points : int
+        Points per cutting-edge polyline.
+    """
+    body = display_mesh(d, quality)
+    vertices, triangles = split_by_region(body)
+    z = d.flute_end / 2 if section_z is None else section_z
+    z = float(np.clip(z, d.tip_z, d.shank_end))
+    cutting, lines = edge_lines(d, edge_points)
+    return SceneArrays(
+        design=d,
+        quality=quality,
+        mesh=body,
+        body_vertices=vertices.astype(np.int32),
+        body_triangles=triangles.astype(np.int32),
+        body_normals=point_normals(body.points[vertices], triangles).astype(DRAWN),
+        cutting_edges=cutting,
+        edges=lines,
+        envelope=envelope_surface(d),
+        section=section_outline(d, z),
+        section_z=z,
+    )

@@ -14,8 +14,10 @@ window). Measures, as medians over repeats:
 
 Then where the time went over the whole run (medians per call, ms): on the UI thread the
 viewport's frame (swap and render) for preview and full frames, the panel's refresh, the
-section view's update, the plots' update; on the worker thread the preview `compute_frame`;
-in the worker processes (`gui.jobs`) each job, by function.
+section view's update, the plots' update; in the worker processes (`gui.jobs`) each job, by
+lane and function: its wall time there, its CPU time there, and its round trip (submitted ->
+its outcome delivered on the UI thread: the wait in the lane, the pickling, the queue); and
+the CPU time of each lane's process over the whole run.
 """
 
 import collections
@@ -65,9 +67,17 @@ def main() -> dict:
     _timed(stages, MainWindow, "_apply_plots", lambda *_a: "plots update (section included)")
     submit = jobs.submit
 
+    lane_cpu = collections.defaultdict(float)
+
     def timed_submit(lane, callback, fn, *args, **kwargs):
+        submitted = time.perf_counter()
+
         def record(outcome):
-            stages[f"process {lane}: {fn.__name__}"].append(1000 * outcome.seconds)
+            name = f"{lane}: {fn.__name__}"
+            stages[f"process {name}"].append(1000 * outcome.seconds)
+            stages[f"process {name}, cpu"].append(1000 * outcome.cpu_seconds)
+            stages[f"process {name}, round trip"].append(1000 * (time.perf_counter() - submitted))
+            lane_cpu[lane] += outcome.cpu_seconds
             callback(outcome)
 
         return submit(lane, record, fn, *args, **kwargs)
@@ -111,12 +121,6 @@ def main() -> dict:
 
     wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
     wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
-    w.viewport.frameShown.connect(
-        lambda f: (
-            f.quality == "preview"
-            and stages["worker compute_frame, preview"].append(1000 * f.seconds)
-        )
-    )
 
     # (a) value change -> preview frame painted
     latencies = []
@@ -217,9 +221,12 @@ def main() -> dict:
     for key, value in result.items():
         print(f"{key:40s} {value:8.1f}")
     print(f"{'load average (1 min)':40s} {os.getloadavg()[0]:8.2f}")
-    print("per call, ms: median (max, calls); on the UI thread but compute_frame and processes")
-    for key, values in stages.items():
-        print(f"  {key:38s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
+    print("per call, ms: median (max, calls); on the UI thread but the processes' jobs")
+    for key, values in sorted(stages.items()):
+        print(f"  {key:46s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
+    print("CPU time of each lane's process over the run, s")
+    for lane, seconds in lane_cpu.items():
+        print(f"  {lane:46s} {seconds:6.2f}")
     w.close()
     return result
 

@@ -1,13 +1,14 @@
 """Slow pure work in worker processes, off the UI thread's interpreter lock.
 
-Python threads share one interpreter lock, so a study computed on a thread holds up the UI
-thread (and the rebuild worker) for as long as it runs. The window's studies
+Python threads share one interpreter lock, so work computed on a thread holds up the UI
+thread for as long as it runs. The window's frames (`frame_parts.frame_parts`), its studies
 (`studies.studies`) and the Cutting dock's analysis run in worker processes instead: one
 process per `LANES` entry, shared by every window of the application, started with
 multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is unsafe) and warmed
 by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
-caches of the work it runs (the torsion constant per section shape, the beam per design) stay
-warm across jobs; two lanes let the studies and the analysis use the machine's two cores.
+caches of the work it runs (the model's per design, the torsion constant per section shape,
+the beam per design) stay warm across jobs; after a release the three lanes share the
+machine's two cores. A process that died is replaced by the lane's next job.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
 the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
@@ -121,7 +122,11 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
     Call from the UI thread.
     """
     start()
-    future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
+    try:
+        future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
+    except BrokenProcessPool:  # its process died while idle: a new one takes the job
+        _drop(lane)
+        future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
 
     def finished(f: Future) -> None:
         if not f.cancelled():

@@ -1,7 +1,5 @@
 """The panel and the views driven as a designer does: wheel, keys, drags."""
 
-import traceback
-
 import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
@@ -271,17 +269,28 @@ def test_camera_reframes_a_much_longer_tool_unless_switched_off(window, settle, 
         assert _on_screen(w) < 0.9  # the evidence: the long tool runs off the viewport
 
 
-def test_busy_indicator_for_a_slow_rebuild_only(window, qtbot, settle, monkeypatch):
+def _slow_frame_parts(*args):
+    """The frame, 0.6 s late (runs in the "frames" process: module level, it pickles)."""
     import time
 
-    from endmill_gui.gui import rebuild
+    from endmill_gui.gui.frame_parts import frame_parts
+
+    time.sleep(0.6)
+    return frame_parts(*args)
+
+
+def _broken_frame_parts(*_args):
+    raise RuntimeError("the worker broke")
+
+
+def test_busy_indicator_for_a_slow_rebuild_only(window, qtbot, settle, monkeypatch):
+    from endmill_gui.gui import frame_parts
 
     w = window
     w.controller.set_field("helix_angle", 36.0)
     settle(w)
     assert not w.busy.isVisible()
-    fast = rebuild.compute_frame
-    monkeypatch.setattr(rebuild, "compute_frame", lambda *a: time.sleep(0.6) or fast(*a))
+    monkeypatch.setattr(frame_parts, "frame_parts", _slow_frame_parts)
     w.controller.set_field("helix_angle", 37.0)
     qtbot.waitUntil(w.busy.isVisible, timeout=2000)
     assert "Rebuild" in w.busy.label.text()
@@ -352,20 +361,17 @@ def test_versus_marks_ten_flutes(window, qtbot, settle):
 def test_a_failed_rebuild_is_reported_with_its_traceback(
     window, qtbot, settle, monkeypatch, caplog
 ):
-    from endmill_gui.gui import rebuild
-
-    def broken(*_args):
-        raise RuntimeError("the worker broke")
+    from endmill_gui.gui import frame_parts
 
     w = window
     shown = w.frame
-    monkeypatch.setattr(rebuild, "compute_frame", broken)
+    monkeypatch.setattr(frame_parts, "frame_parts", _broken_frame_parts)
     w.controller.set_field("helix_angle", 36.0)
     qtbot.waitUntil(lambda: "the worker broke" in w.statusBar().currentMessage(), timeout=5000)
     assert "RuntimeError" in w.statusBar().currentMessage()
     record = next(r for r in caplog.records if r.message == "rebuild failed")
-    frames = [f.name for f in traceback.extract_tb(record.exc_info[2])]
-    assert "broken" in frames  # where it was raised, not only the message
+    # where it was raised in the worker process, not only the message
+    assert "_broken_frame_parts" in str(record.exc_info[1].__cause__)
     assert w.frame is shown  # the views keep the last frame
     assert not w.busy.isVisible()
 

@@ -190,25 +190,36 @@ def _outcome(qtbot, lane, fn, *args, **kwargs):
     return outcomes[0]
 
 
-def test_the_studies_and_the_cutting_analysis_run_in_child_processes(window, qtbot, settle):
-    from endmill_gui.gui import studies
+def test_frames_studies_and_the_cutting_analysis_run_in_three_child_processes(
+    window, qtbot, settle
+):
+    from endmill_gui.gui import frame_parts, studies
 
     w = window
     d = settle(w).design
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
     qtbot.waitUntil(lambda: "study" in w.cutting.pids and not w.cutting.study_busy, timeout=90000)
     me = os.getpid()
-    pids = {w.frame.studies_pid, *w.cutting.pids.values()}
+    pids = {w.frame.pid, w.frame.studies_pid, *w.cutting.pids.values()}
     assert me not in pids
     assert None not in pids
     assert {_parent_pid(pid) for pid in pids} == {me}  # our own children
-    # one process for the studies, one for the cutting steps (it keeps their caches)
-    assert len(pids) == 2
-    assert w.cutting.pids["analysis"] == w.cutting.pids["torsion"]
+    # one process for the frames, one for the studies, one for the cutting steps (their caches)
+    assert len(pids) == 3
+    assert w.cutting.pids["analysis"] == w.cutting.pids["torsion"] == w.cutting.pids["study"]
     spec = w.versus.sweep(d)
     expected = studies.versus(d, spec.field, spec.values)
     np.testing.assert_allclose(w.frame.sweep["i1"], expected["i1"], rtol=1e-12)
     assert w.frame.splines == studies.splines(d)
+    # what the process sent is what the model gives here; the drawn arrays as float32
+    parts = frame_parts.frame_parts(d, "full", w.frame.z)
+    np.testing.assert_array_equal(w.frame.body.points, parts.scene.mesh.points)
+    np.testing.assert_array_equal(w.frame.body.triangles, parts.scene.mesh.triangles)
+    np.testing.assert_array_equal(w.frame.along_z["i1"], parts.along_z["i1"])
+    assert w.frame.properties == parts.properties
+    body = w.frame.scene.body
+    np.testing.assert_array_equal(body.points, parts.scene.mesh.points[parts.scene.body_vertices])
+    assert body.point_data["Normals"].dtype == np.float32
 
 
 def test_a_refused_design_keeps_its_fields_across_the_process(qtbot):
@@ -297,22 +308,25 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     assert shown == [11.0, 11.0]  # its two steps: without torsion, then with it
 
 
-def test_closing_the_window_while_a_job_runs_returns_at_once(qtbot, monkeypatch):
+def test_closing_the_window_while_jobs_run_returns_at_once(qtbot, monkeypatch):
+    from endmill_gui.gui import jobs
     from endmill_gui.gui.main_window import MainWindow
 
     monkeypatch.setattr(MainWindow, "confirm_discard", lambda self: True)
     w = MainWindow()
     qtbot.addWidget(w)
     w.show()
-    qtbot.waitUntil(lambda: w.cutting.study_busy, timeout=90000)  # seconds of work
-    future = w.cutting._study._running
-    assert future.running()
-    start = time.perf_counter()
+    qtbot.waitUntil(lambda: w.frame is not None and w.frame.quality == "full", timeout=60000)
+    outcomes = []
+    slow = [jobs.submit(lane, outcomes.append, time.sleep, 3.0) for lane in ("frames", "cutting")]
+    w.controller.set_field("helix_angle", 33.0)  # a frame, its studies, an analysis: waiting
+    qtbot.waitUntil(lambda: all(f.running() for f in slow), timeout=60000)
     w.close()
-    elapsed = time.perf_counter() - start
-    assert elapsed < 1.0, elapsed
-    qtbot.waitUntil(future.done, timeout=90000)
-    qtbot.wait(50)  # its result reaches a closed window: dropped without a trace
+    assert all(f.running() for f in slow)  # it did not wait for them, nor for what waits
+    qtbot.waitUntil(lambda: len(outcomes) == 2, timeout=90000)
+    for lane in ("frames", "studies", "cutting"):  # what waited behind them has run too
+        assert _outcome(qtbot, lane, int).value == 0
+    qtbot.wait(50)  # their results reached a closed window: dropped without a trace
 
 
 def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
@@ -330,14 +344,15 @@ def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
     assert not os.path.exists(f"/proc/{second.value}")
 
 
-def test_after_a_release_the_full_frame_is_painted_before_the_slow_work_starts(
+def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_last(
     window, qtbot, settle, monkeypatch
 ):
-    from endmill_gui.gui import jobs
+    from endmill_gui.gui import jobs, studies
+    from endmill_gui.mechanics import analyse
 
     w = window
     settle(w)
-    qtbot.waitUntil(lambda: not w.rebuilder.busy and not w.cutting.busy, timeout=90000)
+    qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     events = []
     submit = jobs.submit
 
@@ -347,10 +362,111 @@ def test_after_a_release_the_full_frame_is_painted_before_the_slow_work_starts(
 
     monkeypatch.setattr(jobs, "submit", recorded)
     w.viewport.frameShown.connect(lambda f: events.append(f"painted {f.quality}"))
+    w.frameApplied.connect(lambda f: f.splines is not None and events.append("studies shown"))
+    w.cutting.analysed.connect(lambda _a: events.append("analysis shown"))
     slider = _preview(w, qtbot, 37.0)
+    events.clear()
+    slider.setSliderDown(False)
+    d = settle(w).design
+    qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
+    qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
+    # all three submitted before anything is painted, the frame first
+    assert events[:3] == ["frame_parts", "studies", "analyse"]
+    painted = events.index("painted full")
+    last_shown = max(
+        painted,
+        events.index("studies shown"),
+        len(events) - 1 - events[::-1].index("analysis shown"),
+    )
+    assert events.index("versus") > last_shown  # the chunked study after all else is shown
+    assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)
+    # what is shown is the released design's, every part of it
+    assert w.frame.design == d == w.controller.design
+    assert w.frame.quality == "full"
+    assert w.frame.splines == studies.splines(d)
+    spec = w.versus.sweep(d)
+    np.testing.assert_allclose(
+        w.frame.sweep["i1"], studies.versus(d, spec.field, spec.values)["i1"], rtol=1e-12
+    )
+    assert w.cutting.shown == (d, w.cutting.controller.operation)
+    expected = analyse(d, w.cutting.controller.operation, torsion=False).peak_force
+    assert w.cutting.plot.analysis.peak_force == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_drag_computes_the_latest_step_only_when_the_lane_is_busy(
+    window, qtbot, settle, monkeypatch
+):
+    from endmill_gui.gui import jobs
+
+    w = window
+    settle(w)
+    qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
+    asked = []
+    submit = jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if lane == "frames":
+            asked.append(args[0].helix_angle)
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    for value in range(31, 41):  # ten steps before any frame can come back
+        slider.setValue(float(value))
+    qtbot.waitUntil(
+        lambda: w.viewport.frame.design == w.controller.design and not w.rebuilder.busy,
+        timeout=60000,
+    )
+    assert asked == [31.0, 40.0]  # the first at once, the latest when the lane was free
+    assert w.viewport.frame.design.helix_angle == 40.0
+    assert w.viewport.frame.quality == "preview"
     slider.setSliderDown(False)
     settle(w)
-    qtbot.waitUntil(lambda: not w.rebuilder.busy and not w.cutting.busy, timeout=90000)
-    painted = events.index("painted full")
-    assert {"studies", "analyse", "with_torsion"} <= set(events[painted:])
-    assert not {"studies", "analyse", "with_torsion"} & set(events[:painted])
+
+
+def test_a_dead_frames_process_is_replaced_for_the_next_frame(window, qtbot, settle):
+    import signal
+
+    w = window
+    dead = settle(w).pid
+    os.kill(dead, signal.SIGKILL)
+    qtbot.waitUntil(lambda: not os.path.exists(f"/proc/{dead}"), timeout=20000)  # reaped
+    w.controller.set_field("helix_angle", 33.0)
+    frame = settle(w)
+    assert frame.design.helix_angle == 33.0
+    assert frame.pid not in (dead, os.getpid())
+    assert _parent_pid(frame.pid) == os.getpid()
+
+
+def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, monkeypatch):
+    from endmill_gui.gui import jobs
+    from endmill_gui.gui.cutting_dock import STUDY_CHUNK
+    from endmill_gui.mechanics import study
+
+    w = window
+    dock = w.cutting
+    settle(w)
+    qtbot.waitUntil(lambda: not dock.busy and not dock.study_busy, timeout=90000)
+    chunks = []  # (helix angle of the design, values) of each chunk run
+    submit = jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is study.versus:
+            chunks.append((args[0].helix_angle, args[3]))
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    w.controller.set_field("helix_angle", 33.0)
+    qtbot.waitUntil(lambda: bool(chunks), timeout=90000)  # its first chunk is running
+    w.controller.set_field("helix_angle", 34.0)
+    qtbot.waitUntil(lambda: chunks[-1][0] == 34.0 and not dock.study_busy, timeout=90000)
+    old = [values for helix, values in chunks if helix == 33.0]
+    new = [values for helix, values in chunks if helix == 34.0]
+    values = [v for chunk in new for v in chunk]
+    assert len(old) <= 2 < len(new) == -(-len(values) // STUDY_CHUNK)  # the rest dropped
+    assert all(len(chunk) <= STUDY_CHUNK for chunk in new)
+    d = w.controller.design
+    expected = study.versus(d, dock.controller.operation, dock.plot.versus.field, values)
+    _, force = dock.plot.versus.curves["force"].getData()
+    np.testing.assert_allclose(force, [p.peak_force for p in expected], rtol=1e-12)

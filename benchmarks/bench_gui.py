@@ -12,6 +12,10 @@ window). Measures, as medians over repeats:
     everything shown (all three); then -> the Cutting dock's versus study shown; and the
     longest UI-thread block from the release to everything shown (heartbeat as in (b)).
 
+Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
+drag (b) and from a release to everything shown (c), and the round trip of an empty job
+through the "frames" lane (what a frame pays for running in a process).
+
 Then where the time went over the whole run (medians per call, ms): on the UI thread the
 viewport's frame (swap and render) for preview and full frames, the panel's refresh, the
 section view's update, the plots' update; in the worker processes (`gui.jobs`) each job, by
@@ -47,6 +51,20 @@ def _timed(stages: dict, cls: type, name: str, key=None) -> None:
             stages[label].append(1000 * (time.perf_counter() - start))
 
     setattr(cls, name, timed)
+
+
+def _empty_round_trip(app, jobs, repeats: int = 20) -> float:
+    """Median ms from submitting a job that does nothing to the "frames" lane to its outcome."""
+    times = []
+    for _ in range(repeats):
+        done = []
+        t = time.perf_counter()
+        jobs.submit("frames", done.append, int)
+        while not done:
+            app.processEvents()
+            time.sleep(0.0002)
+        times.append(1000 * (time.perf_counter() - t))
+    return statistics.median(times)
 
 
 def main() -> dict:
@@ -161,15 +179,17 @@ def main() -> dict:
     mover.timeout.connect(move)
     heartbeat.start()
     last[0] = time.perf_counter()
+    drag_cpu = time.thread_time()
     mover.start()
     loop.exec()
+    drag_cpu = time.thread_time() - drag_cpu
     heartbeat.stop()
     drag_frames = len({id(f) for f in shown})
     drag_block = max(gaps[1:])
 
     # (c) release -> full frame painted, -> studies, -> Cutting analysis (helix: no cache hit)
     release = collections.defaultdict(list)
-    compute_ms, release_gaps = [], []
+    compute_ms, release_gaps, release_cpu = [], [], []
     for k in range(RELEASES):
         idle()
         wait(lambda: not w.cutting.study_busy, 120.0)
@@ -182,6 +202,7 @@ def main() -> dict:
         marks = {}
         heartbeat.start()
         t = last[0] = time.perf_counter()
+        cpu = time.thread_time()
         gaps.clear()
         slider.setSliderDown(False)
         while len(marks) < 4:
@@ -197,6 +218,7 @@ def main() -> dict:
             if len(marks) == 3:
                 marks["everything shown"] = 1000 * (time.perf_counter() - t)
                 release_gaps.append(max(gaps[1:], default=0.0))
+                release_cpu.append(1000 * (time.thread_time() - cpu))
         heartbeat.stop()
         wait(lambda: not w.cutting.study_busy, 120.0)
         marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
@@ -214,6 +236,9 @@ def main() -> dict:
             for name, ms in release.items()
         },
         "release_ui_block_max_ms": max(release_gaps),
+        "release_ui_thread_cpu_median_ms": statistics.median(release_cpu),
+        "drag_ui_thread_cpu_per_frame_ms": 1000 * drag_cpu / drag_frames,
+        "frames_lane_empty_round_trip_ms": _empty_round_trip(app, jobs),
         "full_compute_worker_median_ms": statistics.median(compute_ms),
         "preview_triangles": preview_triangles,
         "full_triangles": len(w.frame.body.triangles),

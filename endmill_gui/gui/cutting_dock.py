@@ -64,7 +64,6 @@ class CuttingDock(QSplitter):
         self._study_left: list[tuple] = []  # the chunks of values not yet submitted
         self._study_points: list = []  # the `study.CutPoint` of the chunks run
         self.study_busy = False
-        self.study_chunks = 0  # chunks submitted, all studies together
         self.others_shown: Callable[[ToolDesign], bool] = lambda _d: True
         controller.operationChanged.connect(lambda _op: self.request())
         self.plot.versus.fieldChosen.connect(lambda _field: self.request_study())
@@ -149,7 +148,6 @@ class CuttingDock(QSplitter):
         d, op, field, _ = job
         done = functools.partial(self._chunk_done, job, serial)
         self._study.submit(done, study.versus, d, op, field, self._study_left.pop(0))
-        self.study_chunks += 1
 
     def _chunk_done(self, job: tuple, serial: int, outcome: jobs.Outcome) -> None:
         if serial != self._study_serial:

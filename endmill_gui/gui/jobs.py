@@ -8,7 +8,8 @@ multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is uns
 by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
 caches of the work it runs (the model's per design, the torsion constant per section shape,
 the beam per design) stay warm across jobs; after a release the three lanes share the
-machine's two cores. A process that died is replaced by the lane's next job.
+machine's two cores, the frame's ahead (`LANES`' niceness). A process that died is replaced
+by the lane's next job.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
 the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
@@ -34,7 +35,9 @@ from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from . import worker_process
 
-LANES = ("frames", "studies", "cutting")
+# lane -> niceness of its process: the frame the user waits for first takes a core of its own
+# while the studies and the analysis share the other (Linux's scheduler weighs nice 5 at 1/3)
+LANES = {"frames": 0, "studies": 5, "cutting": 5}
 START_METHOD = "spawn"
 
 
@@ -102,7 +105,10 @@ def _executor(lane: str) -> ProcessPoolExecutor:
     executor = _executors.get(lane)
     if executor is None:
         executor = ProcessPoolExecutor(
-            1, multiprocessing.get_context(START_METHOD), initializer=worker_process.warm
+            1,
+            multiprocessing.get_context(START_METHOD),
+            initializer=worker_process.warm,
+            initargs=(LANES[lane],),
         )
         executor.submit(int)  # starts the process, which warms up before its first job
         _executors[lane] = executor

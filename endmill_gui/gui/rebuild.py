@@ -77,7 +77,7 @@ class Frame:
         Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``;
         ``None`` until computed (`studies.splines`).
     seconds : float
-        Time spent computing the frame (its studies included once they are in).
+        Time the worker process spent computing the frame (its studies not included).
     studies_pid : int or None
         The worker process the studies ran in (``None``: not run for this frame, e.g. kept).
     pid : int or None

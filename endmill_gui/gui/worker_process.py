@@ -10,8 +10,12 @@ import os
 import time
 
 
-def warm() -> None:
-    """Import what the jobs use, once at the process's start (the first job pays no import)."""
+def warm(niceness: int = 0) -> None:
+    """Import what the jobs use, once at the process's start (the first job pays no import).
+
+    ``niceness`` is added to the process's (lower priority: its work may wait for another's).
+    """
+    os.nice(niceness)
     import sectionproperties.analysis.section  # noqa: F401 -- torsion's finite elements
 
     from .. import mechanics, model  # noqa: F401

@@ -75,7 +75,8 @@ class CuttingDock(QSplitter):
         if self._design is None:
             return
         job = (self._design, self.controller.operation)
-        if job == self._asked:
+        if job == self._asked:  # its study may have been dropped meanwhile (a drag and back)
+            self.study_when_shown()
             return
         self._asked = job
         self.drop_study()
@@ -112,8 +113,8 @@ class CuttingDock(QSplitter):
             self.request_study()
 
     def design_changed(self, d: ToolDesign) -> None:
-        """The window's design is now ``d``: a versus study of another one stops."""
-        if self._study_asked is not None and self._study_asked[0] != d:
+        """The window's design is now ``d``: a running versus study of another one stops."""
+        if self.study_busy and self._study_asked[0] != d:
             self.drop_study()
 
     def drop_study(self) -> None:

@@ -457,6 +457,15 @@ def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, 
         return submit(lane, callback, fn, *args, **kwargs)
 
     monkeypatch.setattr(jobs, "submit", recorded)
+    show_points = dock.plot.versus.show_points
+    shown = []  # (helix angle, number of points) of each study drawn
+    monkeypatch.setattr(
+        dock.plot.versus,
+        "show_points",
+        lambda d, field, points: (
+            shown.append((d.helix_angle, len(points))) or show_points(d, field, points)
+        ),
+    )
     w.controller.set_field("helix_angle", 33.0)
     qtbot.waitUntil(lambda: bool(chunks), timeout=90000)  # its first chunk is running
     w.controller.set_field("helix_angle", 34.0)
@@ -466,6 +475,7 @@ def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, 
     values = [v for chunk in new for v in chunk]
     assert len(old) <= 2 < len(new) == -(-len(values) // STUDY_CHUNK)  # the rest dropped
     assert all(len(chunk) <= STUDY_CHUNK for chunk in new)
+    assert shown == [(34.0, len(values))]  # nothing of the dropped study was drawn
     d = w.controller.design
     expected = study.versus(d, dock.controller.operation, dock.plot.versus.field, values)
     _, force = dock.plot.versus.curves["force"].getData()

@@ -66,16 +66,17 @@ class _Relay(QObject):
         self.finished.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
 
     def _deliver(self, callback: Callable[[Outcome], None], future: Future, lane: str) -> None:
-        if not _alive(callback):
-            return
         try:
-            pid, seconds, cpu_seconds, value = future.result()
+            pid, seconds, cpu_seconds, parcel = future.result()
         except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
             if isinstance(exc, BrokenProcessPool):  # the process died: the next job gets a new one
                 _drop(lane)
-            callback(Outcome(error=exc))
+            if _alive(callback):
+                callback(Outcome(error=exc))
             return
-        callback(Outcome(value, None, pid, seconds, cpu_seconds))
+        value = parcel.open()  # also when nobody wants it: the shared memory is freed
+        if _alive(callback):
+            callback(Outcome(value, None, pid, seconds, cpu_seconds))
 
 
 def _alive(callback) -> bool:

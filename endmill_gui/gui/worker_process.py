@@ -1,13 +1,20 @@
 """What a worker process of `jobs` runs in its own interpreter: its warm-up and each call.
 
-Nothing here imports Qt or PyVista (an import-linter contract): a worker process loads only
-the model, the mechanics, the display arrays and what they use.
+A call's result comes back as a `Parcel`: its large arrays in shared memory, so the pool's
+pipe carries only a small pickle (through the pipe, 64 kB at a time and each read waiting for
+the UI process's interpreter lock, a full frame's 3 MB took tens of ms under load). Nothing
+here imports Qt or PyVista (an import-linter contract): a worker process loads only the model,
+the mechanics, the display arrays and what they use.
 """
 
 from __future__ import annotations
 
 import os
+import pickle
 import time
+from multiprocessing.shared_memory import SharedMemory
+
+SHARED_BYTES = 256 * 1024  # results whose arrays hold less go through the pipe whole
 
 
 def warm(niceness: int = 0) -> None:
@@ -24,7 +31,48 @@ def warm(niceness: int = 0) -> None:
 
 
 def call(fn, args: tuple, kwargs: dict) -> tuple:
-    """``(pid, seconds, cpu_seconds, fn(*args, **kwargs))``: the result, where and how long."""
+    """``(pid, seconds, cpu_seconds, Parcel(fn(*args, **kwargs)))``: where and how long."""
     start, cpu = time.perf_counter(), time.process_time()
-    value = fn(*args, **kwargs)
+    value = Parcel(fn(*args, **kwargs))
     return os.getpid(), time.perf_counter() - start, time.process_time() - cpu, value
+
+
+class Parcel:
+    """A picklable value whose large buffers (arrays) wait in shared memory; `open` it once.
+
+    Pickle protocol 5 hands the arrays' buffers out of band; together they fill one block of
+    shared memory, which `open` copies out and unlinks. Under `SHARED_BYTES` they go through
+    the pipe with the rest.
+    """
+
+    def __init__(self, value):
+        buffers = []
+        self.data = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
+        raws = [b.raw() for b in buffers]
+        self.sizes = [r.nbytes for r in raws]
+        self.name, self.buffers = None, []
+        if sum(self.sizes) < SHARED_BYTES:
+            self.buffers = [bytes(raw) for raw in raws]  # through the pipe with the rest
+            return
+        block = SharedMemory(create=True, size=sum(self.sizes))
+        offset = 0
+        for raw in raws:
+            block.buf[offset : offset + raw.nbytes] = raw
+            offset += raw.nbytes
+        self.name = block.name
+        block.close()
+
+    def open(self):
+        """The value, its arrays copied out of the shared memory, which is then freed."""
+        if self.name is None:
+            return pickle.loads(self.data, buffers=self.buffers)
+        block = SharedMemory(self.name)
+        try:
+            buffers, offset = [], 0
+            for size in self.sizes:
+                buffers.append(bytearray(block.buf[offset : offset + size]))
+                offset += size
+            return pickle.loads(self.data, buffers=buffers)
+        finally:
+            block.close()
+            block.unlink()

@@ -4,6 +4,7 @@ preview frames at reduced resolution, the panel following a drag at most every
 current design once the drag ends."""
 
 import os
+import pickle
 import time
 
 import numpy as np
@@ -220,6 +221,25 @@ def test_frames_studies_and_the_cutting_analysis_run_in_three_child_processes(
     body = w.frame.scene.body
     np.testing.assert_array_equal(body.points, parts.scene.mesh.points[parts.scene.body_vertices])
     assert body.point_data["Normals"].dtype == np.float32
+
+
+def test_a_large_result_comes_through_shared_memory_which_is_then_freed():
+    from endmill_gui.gui import worker_process
+
+    value = {"points": np.random.default_rng(1).random((100_000, 3)), "n": 3, "small": np.ones(4)}
+    pid, _, _, parcel = worker_process.call(dict, (value,), {})
+    assert pid == os.getpid()
+    assert parcel.name is not None
+    assert os.path.exists(f"/dev/shm/{parcel.name}")
+    assert len(pickle.dumps(parcel)) < 1000  # what goes through the pipe
+    opened = parcel.open()
+    assert not os.path.exists(f"/dev/shm/{parcel.name}")
+    np.testing.assert_array_equal(opened["points"], value["points"])
+    np.testing.assert_array_equal(opened["small"], value["small"])
+    assert opened["n"] == 3
+    small = worker_process.call(dict, ({"a": np.arange(5)},), {})[3]
+    assert small.name is None
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(small)).open()["a"], np.arange(5))
 
 
 def test_a_refused_design_keeps_its_fields_across_the_process(qtbot):

@@ -57,7 +57,7 @@ class Outcome:
 
 
 class _Relay(QObject):
-    """Lives on the UI thread: carries a finished future from the pool's thread to its callback."""
+    """Lives on the UI thread: carries a job's `Outcome` from the pool's thread to its callback."""
 
     finished = Signal(object, object, str)
 
@@ -65,18 +65,21 @@ class _Relay(QObject):
         super().__init__()
         self.finished.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
 
-    def _deliver(self, callback: Callable[[Outcome], None], future: Future, lane: str) -> None:
-        try:
-            pid, seconds, cpu_seconds, parcel = future.result()
-        except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
-            if isinstance(exc, BrokenProcessPool):  # the process died: the next job gets a new one
-                _drop(lane)
-            if _alive(callback):
-                callback(Outcome(error=exc))
-            return
-        value = parcel.open()  # also when nobody wants it: the shared memory is freed
+    def _deliver(self, callback: Callable[[Outcome], None], outcome: Outcome, lane: str) -> None:
+        if isinstance(outcome.error, BrokenProcessPool):  # the next job gets a new process
+            _drop(lane)
         if _alive(callback):
-            callback(Outcome(value, None, pid, seconds, cpu_seconds))
+            callback(outcome)
+
+
+def _outcome(future: Future) -> Outcome:
+    """The `Outcome` of a finished job; on the pool's thread, so the UI thread does not copy."""
+    try:
+        pid, seconds, cpu_seconds, parcel = future.result()
+        value = parcel.open()
+    except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
+        return Outcome(error=exc)
+    return Outcome(value, None, pid, seconds, cpu_seconds)
 
 
 def _alive(callback) -> bool:
@@ -137,7 +140,7 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
 
     def finished(f: Future) -> None:
         if not f.cancelled():
-            _relay.finished.emit(callback, f, lane)
+            _relay.finished.emit(callback, _outcome(f), lane)
 
     future.add_done_callback(finished)
     return future

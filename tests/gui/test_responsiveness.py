@@ -376,14 +376,21 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
     events = []
     submit = jobs.submit
 
+    def all_else_shown():
+        frame, dock = w.frame, w.cutting
+        studied = frame.quality == "full" and frame.splines is not None
+        analysed = not dock.busy and dock.shown == (frame.design, dock.controller.operation)
+        return studied and analysed and w.viewport.frame.scene is frame.scene
+
     def recorded(lane, callback, fn, *args, **kwargs):
         events.append(fn.__name__)
+        if fn.__name__ == "versus":
+            shown_before.append(all_else_shown())
         return submit(lane, callback, fn, *args, **kwargs)
 
+    shown_before = []  # at each chunk of the Cutting study: was all else of the design shown?
     monkeypatch.setattr(jobs, "submit", recorded)
     w.viewport.frameShown.connect(lambda f: events.append(f"painted {f.quality}"))
-    w.frameApplied.connect(lambda f: f.splines is not None and events.append("studies shown"))
-    w.cutting.analysed.connect(lambda _a: events.append("analysis shown"))
     slider = _preview(w, qtbot, 37.0)
     events.clear()
     slider.setSliderDown(False)
@@ -392,13 +399,8 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     # all three submitted before anything is painted, the frame first
     assert events[:3] == ["frame_parts", "studies", "analyse"]
-    painted = events.index("painted full")
-    last_shown = max(
-        painted,
-        events.index("studies shown"),
-        len(events) - 1 - events[::-1].index("analysis shown"),
-    )
-    assert events.index("versus") > last_shown  # the chunked study after all else is shown
+    assert events.index("versus") > events.index("painted full")
+    assert shown_before == [True] * events.count("versus")  # the study after all else shown
     assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)
     # what is shown is the released design's, every part of it
     assert w.frame.design == d == w.controller.design

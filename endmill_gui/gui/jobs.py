@@ -8,7 +8,7 @@ multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is uns
 by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
 caches of the work it runs (the model's per design, the torsion constant per section shape,
 the beam per design) stay warm across jobs; after a release the three lanes share the
-machine's two cores, the frame's ahead (`LANES`' niceness). A process that died is replaced
+machine's two cores, the UI thread ahead, then the frame (`LANES`' niceness). A process that died is replaced
 by the lane's next job.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
@@ -35,9 +35,12 @@ from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from . import worker_process
 
-# lane -> niceness of its process: the frame the user waits for first takes a core of its own
-# while the studies and the analysis share the other (Linux's scheduler weighs nice 5 at 1/3)
-LANES = {"frames": 0, "studies": 5, "cutting": 5}
+# lane -> niceness of its process. The UI thread's software rendering (llvmpipe) wants both
+# cores; a frame computed beside it at the same priority slowed it down (UI-thread CPU per drag
+# frame 53-60 ms against 45-48 at niceness 3, bench_gui at load 6-8). After a release the frame
+# the user waits for first goes ahead of the studies and the analysis (Linux weighs nice 3 and
+# 7 at about 1/2 and 1/5 of nice 0).
+LANES = {"frames": 3, "studies": 7, "cutting": 7}
 START_METHOD = "spawn"
 
 

@@ -8,8 +8,8 @@ multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is uns
 by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
 caches of the work it runs (the model's per design, the torsion constant per section shape,
 the beam per design) stay warm across jobs; after a release the three lanes share the
-machine's two cores, the UI thread ahead, then the frame (`LANES`' niceness). A process that died is replaced
-by the lane's next job.
+machine's two cores, the UI thread ahead, then the frame (`LANES`' niceness). A process that
+died is replaced by the lane's next job.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
 the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job

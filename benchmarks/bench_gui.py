@@ -12,10 +12,16 @@ window). Measures, as medians over repeats:
     everything shown (all three); then -> the Cutting dock's versus study shown; and the
     longest UI-thread block from the release to everything shown (heartbeat as in (b)).
 
+Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
+drag (b) and from a release to everything shown (c), and the round trip of an empty job
+through the "frames" lane (what a frame pays for running in a process).
+
 Then where the time went over the whole run (medians per call, ms): on the UI thread the
 viewport's frame (swap and render) for preview and full frames, the panel's refresh, the
-section view's update, the plots' update; on the worker thread the preview `compute_frame`;
-in the worker processes (`gui.jobs`) each job, by function.
+section view's update, the plots' update; in the worker processes (`gui.jobs`) each job, by
+lane and function: its wall time there, its CPU time there, and its round trip (submitted ->
+its outcome delivered on the UI thread: the wait in the lane, the pickling, the queue); and
+the CPU time of each lane's process over the whole run.
 """
 
 import collections
@@ -47,6 +53,20 @@ def _timed(stages: dict, cls: type, name: str, key=None) -> None:
     setattr(cls, name, timed)
 
 
+def _empty_round_trip(app, jobs, repeats: int = 20) -> float:
+    """Median ms from submitting a job that does nothing to the "frames" lane to its outcome."""
+    times = []
+    for _ in range(repeats):
+        done = []
+        t = time.perf_counter()
+        jobs.submit("frames", done.append, int)
+        while not done:
+            app.processEvents()
+            time.sleep(0.0002)
+        times.append(1000 * (time.perf_counter() - t))
+    return statistics.median(times)
+
+
 def main() -> dict:
     from PySide6.QtCore import QEventLoop, QTimer
     from PySide6.QtWidgets import QApplication
@@ -65,9 +85,17 @@ def main() -> dict:
     _timed(stages, MainWindow, "_apply_plots", lambda *_a: "plots update (section included)")
     submit = jobs.submit
 
+    lane_cpu = collections.defaultdict(float)
+
     def timed_submit(lane, callback, fn, *args, **kwargs):
+        submitted = time.perf_counter()
+
         def record(outcome):
-            stages[f"process {lane}: {fn.__name__}"].append(1000 * outcome.seconds)
+            name = f"{lane}: {fn.__name__}"
+            stages[f"process {name}"].append(1000 * outcome.seconds)
+            stages[f"process {name}, cpu"].append(1000 * outcome.cpu_seconds)
+            stages[f"process {name}, round trip"].append(1000 * (time.perf_counter() - submitted))
+            lane_cpu[lane] += outcome.cpu_seconds
             callback(outcome)
 
         return submit(lane, record, fn, *args, **kwargs)
@@ -111,12 +139,6 @@ def main() -> dict:
 
     wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
     wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
-    w.viewport.frameShown.connect(
-        lambda f: (
-            f.quality == "preview"
-            and stages["worker compute_frame, preview"].append(1000 * f.seconds)
-        )
-    )
 
     # (a) value change -> preview frame painted
     latencies = []
@@ -157,15 +179,17 @@ def main() -> dict:
     mover.timeout.connect(move)
     heartbeat.start()
     last[0] = time.perf_counter()
+    drag_cpu = time.thread_time()
     mover.start()
     loop.exec()
+    drag_cpu = time.thread_time() - drag_cpu
     heartbeat.stop()
     drag_frames = len({id(f) for f in shown})
     drag_block = max(gaps[1:])
 
     # (c) release -> full frame painted, -> studies, -> Cutting analysis (helix: no cache hit)
     release = collections.defaultdict(list)
-    compute_ms, release_gaps = [], []
+    compute_ms, release_gaps, release_cpu = [], [], []
     for k in range(RELEASES):
         idle()
         wait(lambda: not w.cutting.study_busy, 120.0)
@@ -178,6 +202,7 @@ def main() -> dict:
         marks = {}
         heartbeat.start()
         t = last[0] = time.perf_counter()
+        cpu = time.thread_time()
         gaps.clear()
         slider.setSliderDown(False)
         while len(marks) < 4:
@@ -193,6 +218,7 @@ def main() -> dict:
             if len(marks) == 3:
                 marks["everything shown"] = 1000 * (time.perf_counter() - t)
                 release_gaps.append(max(gaps[1:], default=0.0))
+                release_cpu.append(1000 * (time.thread_time() - cpu))
         heartbeat.stop()
         wait(lambda: not w.cutting.study_busy, 120.0)
         marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
@@ -210,6 +236,9 @@ def main() -> dict:
             for name, ms in release.items()
         },
         "release_ui_block_max_ms": max(release_gaps),
+        "release_ui_thread_cpu_median_ms": statistics.median(release_cpu),
+        "drag_ui_thread_cpu_per_frame_ms": 1000 * drag_cpu / drag_frames,
+        "frames_lane_empty_round_trip_ms": _empty_round_trip(app, jobs),
         "full_compute_worker_median_ms": statistics.median(compute_ms),
         "preview_triangles": preview_triangles,
         "full_triangles": len(w.frame.body.triangles),
@@ -217,9 +246,12 @@ def main() -> dict:
     for key, value in result.items():
         print(f"{key:40s} {value:8.1f}")
     print(f"{'load average (1 min)':40s} {os.getloadavg()[0]:8.2f}")
-    print("per call, ms: median (max, calls); on the UI thread but compute_frame and processes")
-    for key, values in stages.items():
-        print(f"  {key:38s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
+    print("per call, ms: median (max, calls); on the UI thread but the processes' jobs")
+    for key, values in sorted(stages.items()):
+        print(f"  {key:46s} {statistics.median(values):6.1f} ({max(values):.1f}, {len(values)})")
+    print("CPU time of each lane's process over the run, s")
+    for lane, seconds in lane_cpu.items():
+        print(f"  {lane:46s} {seconds:6.2f}")
     w.close()
     return result
 

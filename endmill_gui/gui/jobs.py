@@ -1,13 +1,15 @@
 """Slow pure work in worker processes, off the UI thread's interpreter lock.
 
-Python threads share one interpreter lock, so a study computed on a thread holds up the UI
-thread (and the rebuild worker) for as long as it runs. The window's studies
+Python threads share one interpreter lock, so work computed on a thread holds up the UI
+thread for as long as it runs. The window's frames (`frame_parts.frame_parts`), its studies
 (`studies.studies`) and the Cutting dock's analysis run in worker processes instead: one
 process per `LANES` entry, shared by every window of the application, started with
 multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is unsafe) and warmed
 by importing the model at its start (`worker_process.warm`). A lane keeps its process, so the
-caches of the work it runs (the torsion constant per section shape, the beam per design) stay
-warm across jobs; two lanes let the studies and the analysis use the machine's two cores.
+caches of the work it runs (the model's per design, the torsion constant per section shape,
+the beam per design) stay warm across jobs; after a release the three lanes share the
+machine's two cores, the UI thread ahead, then the frame (`LANES`' niceness). A process that
+died is replaced by the lane's next job.
 
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
 the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
@@ -33,7 +35,12 @@ from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from . import worker_process
 
-LANES = ("studies", "cutting")
+# lane -> niceness of its process. The UI thread's software rendering (llvmpipe) wants both
+# cores; a frame computed beside it at the same priority slowed it down (UI-thread CPU per drag
+# frame 53-60 ms against 45-48 at niceness 3, bench_gui at load 6-8). After a release the frame
+# the user waits for first goes ahead of the studies and the analysis (Linux weighs nice 3 and
+# 7 at about 1/2 and 1/5 of nice 0).
+LANES = {"frames": 3, "studies": 7, "cutting": 7}
 START_METHOD = "spawn"
 
 
@@ -53,7 +60,7 @@ class Outcome:
 
 
 class _Relay(QObject):
-    """Lives on the UI thread: carries a finished future from the pool's thread to its callback."""
+    """Lives on the UI thread: carries a job's `Outcome` from the pool's thread to its callback."""
 
     finished = Signal(object, object, str)
 
@@ -61,17 +68,21 @@ class _Relay(QObject):
         super().__init__()
         self.finished.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
 
-    def _deliver(self, callback: Callable[[Outcome], None], future: Future, lane: str) -> None:
-        if not _alive(callback):
-            return
-        try:
-            pid, seconds, cpu_seconds, value = future.result()
-        except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
-            if isinstance(exc, BrokenProcessPool):  # the process died: the next job gets a new one
-                _drop(lane)
-            callback(Outcome(error=exc))
-            return
-        callback(Outcome(value, None, pid, seconds, cpu_seconds))
+    def _deliver(self, callback: Callable[[Outcome], None], outcome: Outcome, lane: str) -> None:
+        if isinstance(outcome.error, BrokenProcessPool):  # the next job gets a new process
+            _drop(lane)
+        if _alive(callback):
+            callback(outcome)
+
+
+def _outcome(future: Future) -> Outcome:
+    """The `Outcome` of a finished job; on the pool's thread, so the UI thread does not copy."""
+    try:
+        pid, seconds, cpu_seconds, parcel = future.result()
+        value = parcel.open()
+    except BaseException as exc:  # noqa: BLE001 -- every failure goes to the callback
+        return Outcome(error=exc)
+    return Outcome(value, None, pid, seconds, cpu_seconds)
 
 
 def _alive(callback) -> bool:
@@ -101,7 +112,10 @@ def _executor(lane: str) -> ProcessPoolExecutor:
     executor = _executors.get(lane)
     if executor is None:
         executor = ProcessPoolExecutor(
-            1, multiprocessing.get_context(START_METHOD), initializer=worker_process.warm
+            1,
+            multiprocessing.get_context(START_METHOD),
+            initializer=worker_process.warm,
+            initargs=(LANES[lane],),
         )
         executor.submit(int)  # starts the process, which warms up before its first job
         _executors[lane] = executor
@@ -121,11 +135,15 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
     Call from the UI thread.
     """
     start()
-    future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
+    try:
+        future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
+    except BrokenProcessPool:  # its process died while idle: a new one takes the job
+        _drop(lane)
+        future = _executor(lane).submit(worker_process.call, fn, args, kwargs)
 
     def finished(f: Future) -> None:
         if not f.cancelled():
-            _relay.finished.emit(callback, f, lane)
+            _relay.finished.emit(callback, _outcome(f), lane)
 
     future.add_done_callback(finished)
     return future

@@ -1,10 +1,46 @@
-"""Shared fixtures: isolated QSettings for every test, VTK into the Xvfb display."""
+"""Shared fixtures: isolated QSettings for every test, VTK into the Xvfb display, and under
+pytest-xdist an X server of each worker's own."""
 
 import os
+import shutil
+import subprocess
 
 import pytest
 
 os.environ.setdefault("QT_API", "pyside6")
+
+SCREEN = "1920x1080x24"  # a worker's own display: the one `make test` runs the suite on
+
+
+def pytest_configure(config):
+    """An xdist worker shows its windows on an Xvfb of its own, started before Qt connects.
+
+    Two workers on one display would see each other's windows in their screen grabs and take
+    each other's keyboard focus.
+    """
+    if not (os.environ.get("PYTEST_XDIST_WORKER") and os.environ.get("DISPLAY")):
+        return
+    if shutil.which("Xvfb") is None:
+        return
+    read, write = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", SCREEN, "-nolisten", "tcp"],
+        pass_fds=(write,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    os.close(write)
+    with os.fdopen(read) as displayfd:  # Xvfb writes its display number once it accepts clients
+        number = displayfd.readline().strip()
+    if not number:
+        raise RuntimeError(f"Xvfb did not start (exit code {server.wait()})")
+    os.environ["DISPLAY"] = f":{number}"
+
+    def stop():
+        server.terminate()
+        server.wait()
+
+    config.add_cleanup(stop)
 
 
 @pytest.fixture(autouse=True)

@@ -137,30 +137,46 @@ def test_versus_study_reports_each_value_and_invalid_ones():
         study.versus(d, op, "hand", [1.0])
 
 
+def _gauss_twist(d, op, f, ref, lo, hi) -> float:
+    """∫ T(z) / (G J(z)) dz over [lo, hi], T(z) the torque of the slices below z at the peak.
+
+    T steps at each slice, J bends at the flute and neck ends: Gauss-Legendre (4 nodes) on
+    pieces of at most 0.5 mm between those points (converged to 1e-9; the tool's trapezoid
+    on its ``n_z`` grid is the code under test).
+    """
+    from endmill_gui.mechanics import torsion
+
+    per_slice = f.slice_torque[int(np.argmax(np.abs(f.torque)))]
+    breaks = np.concatenate([[lo, hi, d.flute_end, d.neck_end], f.slice_z])
+    breaks = np.unique(breaks[(breaks >= lo) & (breaks <= hi)])
+    parts = np.ceil(np.diff(breaks) / 0.5).astype(int)
+    pieces = [
+        np.linspace(a, b, n + 1)[:-1]
+        for a, b, n in zip(breaks[:-1], breaks[1:], parts, strict=True)
+    ]
+    grid = np.concatenate([*pieces, [hi]])
+    x, w = np.polynomial.legendre.leggauss(4)
+    mid, half = (grid[1:] + grid[:-1]) / 2, np.diff(grid) / 2
+    z = (mid[:, None] + half[:, None] * x).ravel()
+    carried = (per_slice * (f.slice_z < z[:, None])).sum(axis=1)
+    rate = carried / (op.shear_modulus * torsion.along_z(d, z, ref)[0])
+    return float(np.sum((half[:, None] * w).ravel() * rate))
+
+
 @pytest.mark.parametrize("name", ["thesis-table-4.3", "ball"])
 def test_twist_is_the_integral_of_the_carried_torque_over_gj(name):
-    """θ = ∫ T(z) / (G J(z)) dz, T(z) the torque of the slices below z (quadrature).
+    """θ = ∫ T(z) / (G J(z)) dz, T(z) the torque of the slices below z (`_gauss_twist`).
 
     A ball's J is 0 at its tip, where it carries nothing: the twist is finite.
     """
-    from scipy.integrate import quad
-
     from endmill_gui.mechanics import torsion
 
     d = ToolDesign.preset(name)
     op = Operation(radial_depth=0.3 * d.diameter, axial_depth=10.0, stickout=60.0)
     a = analyse(d, op, n_z=600)
-    f = a.forces
-    per_slice = f.slice_torque[int(np.argmax(np.abs(f.torque)))]
-    ref = torsion.reference_torsion(d)
-
-    def rate(z):
-        carried = per_slice[f.slice_z < z].sum()
-        return carried / (op.shear_modulus * torsion.along_z(d, [z], ref)[0][0])
-
-    points = [d.flute_end, d.neck_end]
     start = d.tip_z + 1e-3  # J > 0 above a ball's tip point
-    expected, _ = quad(rate, start, d.tip_z + op.stickout, points=points, limit=400)
+    ref = torsion.reference_torsion(d)
+    expected = _gauss_twist(d, op, a.forces, ref, start, d.tip_z + op.stickout)
     assert a.twist == pytest.approx(expected, rel=2e-3)
     assert np.isfinite(a.shear_stress).all()
     assert a.shear_stress[0] == 0.0  # nothing below the tip

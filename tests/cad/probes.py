@@ -12,7 +12,7 @@ from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
 from OCP.TopAbs import TopAbs_EDGE
 from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS
-from scipy.integrate import quad
+from quadrature import gauss_legendre
 from scipy.spatial import cKDTree
 from shapely.geometry import Point, Polygon
 
@@ -153,41 +153,20 @@ def area_integral(d, z0=None, z1=None, end_cuts: bool = False) -> float:
     """∫A(z) dz (mm³) from the model's section areas (`inertia.along_z`), whole tool default.
 
     The sections of the swept body unless ``end_cuts`` (the ground end's, `end_section`).
-    Adaptive quadrature, except over the ground tip zone: there A(z) has kinks at the
-    heights of the cuts' corners, so it is Gauss–Legendre (8 nodes) between them, on pieces
-    of at most 0.5 mm (the default design's tip zone agrees with adaptive quadrature to
-    2.3e-6 of its volume, at a 15th of the cost).
+    Gauss–Legendre (8 nodes) on pieces of at most 0.5 mm between the heights where A(z)
+    has kinks: the flute and neck ends and, over the ground tip zone, its top and the cuts'
+    corners. It agrees with adaptive quadrature (scipy's ``quad``) within 1.9e-6 of the
+    volume for every preset, its ranges in the tests and a seeded sweep of designs.
     """
     z0 = d.tip_z if z0 is None else z0
     z1 = d.shank_end if z1 is None else z1
-
-    def area(z: float) -> float:
-        return float(inertia.along_z(d, [z], end_cuts=end_cuts).area[0])
-
-    total = 0.0
+    breaks = [z0, z1, d.flute_end, d.neck_end]
     cuts = end_geometry.cuts(d) if end_cuts else []
-    if cuts and z0 < end_geometry.zone_top(d):
-        top = min(z1, end_geometry.zone_top(d))
-        corners = np.concatenate([end_mesh.cut_vertices(c)[:, 2] for c in cuts])
-        breaks = np.unique(np.concatenate([[z0, top], corners[(corners > z0) & (corners < top)]]))
-        x, w = np.polynomial.legendre.leggauss(8)
-        for lo, hi in zip(breaks[:-1], breaks[1:], strict=True):
-            edges_ = np.linspace(lo, hi, int(np.ceil((hi - lo) / 0.5)) + 1)
-            for a, b in zip(edges_[:-1], edges_[1:], strict=True):
-                total += (
-                    0.5
-                    * (b - a)
-                    * sum(
-                        wi * area(0.5 * (a + b) + 0.5 * (b - a) * xi)
-                        for xi, wi in zip(x, w, strict=True)
-                    )
-                )
-        z0 = top
-    zones = [z0, *(z for z in (d.flute_end, d.neck_end) if z0 < z < z1), z1]
-    for lo, hi in zip(zones[:-1], zones[1:], strict=True):
-        if hi > lo:
-            total += quad(area, lo, hi, limit=200)[0]
-    return total
+    if cuts:
+        breaks.append(end_geometry.zone_top(d))
+        breaks.extend(np.concatenate([end_mesh.cut_vertices(c)[:, 2] for c in cuts]))
+    z, w = gauss_legendre([b for b in breaks if z0 <= b <= z1])
+    return float(w @ inertia.along_z(d, z, end_cuts=end_cuts).area)
 
 
 def design_sweep(count: int, seed: int):

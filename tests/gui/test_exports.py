@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDialog, QFileDialog
 from scipy.integrate import simpson
 
 from endmill_gui.gui import export
-from endmill_gui.model import ToolDesign, end_mesh, end_section, exports, section
+from endmill_gui.model import ToolDesign, end_mesh, exports, inertia, section
 
 pytestmark = pytest.mark.gui
 
@@ -22,12 +22,12 @@ pytestmark = pytest.mark.gui
 def default_volume():
     """∫ A(z) dz (mm³) of the default design over the whole tool, from the section areas.
 
-    In the tip zone the sections are clipped by the end's cuts (`end_section`).
+    In the tip zone the sections are clipped by the end's cuts (`end_section`); all 3,001
+    heights in one `inertia.along_z` call.
     """
     d = ToolDesign()
     z = np.linspace(d.tip_z + 1e-6, d.shank_end, 3001)
-    areas = [end_section.properties_at(d, zz).area for zz in z]
-    return simpson(areas, x=z)
+    return simpson(inertia.along_z(d, z).area, x=z)
 
 
 def _pixels(path):

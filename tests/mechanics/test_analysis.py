@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from quadrature import gauss_legendre
 
 from endmill_gui.mechanics import Operation, analyse, deflection
 from endmill_gui.mechanics.beam import shear_coefficient
@@ -137,30 +138,20 @@ def test_versus_study_reports_each_value_and_invalid_ones():
         study.versus(d, op, "hand", [1.0])
 
 
-def _gauss_twist(d, op, f, ref, lo, hi) -> float:
+def _gauss_twist(d, op, f, lo, hi) -> float:
     """∫ T(z) / (G J(z)) dz over [lo, hi], T(z) the torque of the slices below z at the peak.
 
     T steps at each slice, J bends at the flute and neck ends: Gauss-Legendre (4 nodes) on
-    pieces of at most 0.5 mm between those points (converged to 1e-9; the tool's trapezoid
-    on its ``n_z`` grid is the code under test).
+    pieces of at most 0.5 mm between those heights (converged to 1e-9; the trapezoid rule
+    on the analysis's ``n_z`` heights is the code under test).
     """
     from endmill_gui.mechanics import torsion
 
     per_slice = f.slice_torque[int(np.argmax(np.abs(f.torque)))]
     breaks = np.concatenate([[lo, hi, d.flute_end, d.neck_end], f.slice_z])
-    breaks = np.unique(breaks[(breaks >= lo) & (breaks <= hi)])
-    parts = np.ceil(np.diff(breaks) / 0.5).astype(int)
-    pieces = [
-        np.linspace(a, b, n + 1)[:-1]
-        for a, b, n in zip(breaks[:-1], breaks[1:], parts, strict=True)
-    ]
-    grid = np.concatenate([*pieces, [hi]])
-    x, w = np.polynomial.legendre.leggauss(4)
-    mid, half = (grid[1:] + grid[:-1]) / 2, np.diff(grid) / 2
-    z = (mid[:, None] + half[:, None] * x).ravel()
+    z, w = gauss_legendre(breaks[(breaks >= lo) & (breaks <= hi)], nodes=4)
     carried = (per_slice * (f.slice_z < z[:, None])).sum(axis=1)
-    rate = carried / (op.shear_modulus * torsion.along_z(d, z, ref)[0])
-    return float(np.sum((half[:, None] * w).ravel() * rate))
+    return float(w @ (carried / (op.shear_modulus * torsion.along_z(d, z)[0])))
 
 
 @pytest.mark.parametrize("name", ["thesis-table-4.3", "ball"])
@@ -169,14 +160,11 @@ def test_twist_is_the_integral_of_the_carried_torque_over_gj(name):
 
     A ball's J is 0 at its tip, where it carries nothing: the twist is finite.
     """
-    from endmill_gui.mechanics import torsion
-
     d = ToolDesign.preset(name)
     op = Operation(radial_depth=0.3 * d.diameter, axial_depth=10.0, stickout=60.0)
     a = analyse(d, op, n_z=600)
     start = d.tip_z + 1e-3  # J > 0 above a ball's tip point
-    ref = torsion.reference_torsion(d)
-    expected = _gauss_twist(d, op, a.forces, ref, start, d.tip_z + op.stickout)
+    expected = _gauss_twist(d, op, a.forces, start, d.tip_z + op.stickout)
     assert a.twist == pytest.approx(expected, rel=2e-3)
     assert np.isfinite(a.shear_stress).all()
     assert a.shear_stress[0] == 0.0  # nothing below the tip

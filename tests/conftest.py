@@ -43,6 +43,15 @@ def pytest_configure(config):
     config.add_cleanup(stop)
 
 
+def pytest_collection_modifyitems(items):
+    """One xdist group per test module (its module-scoped fixtures are built once), and one
+    for all of tests/cad: its modules share the preset solids `probes.tool_solid` caches."""
+    for item in items:
+        path = item.path.relative_to(item.config.rootpath)
+        group = "cad" if path.parts[:2] == ("tests", "cad") else str(path)
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
 @pytest.fixture(autouse=True)
 def _isolated_settings(tmp_path, request):
     """Every test gets its own QSettings folder, so a developer's configuration is never read."""

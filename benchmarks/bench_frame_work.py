@@ -40,7 +40,7 @@ def main() -> dict:
     import pyqtgraph as pg
     from pyvistaqt import rwi
 
-    from endmill_gui.gui import rebuild
+    from endmill_gui.gui import frame_parts, rebuild
     from endmill_gui.gui.main_window import MainWindow
 
     costs = collections.defaultdict(list)
@@ -79,7 +79,7 @@ def main() -> dict:
     frames = {
         quality: [
             dataclasses.replace(
-                rebuild.compute_frame(e, quality, w.section_z),
+                rebuild.Frame.from_parts(frame_parts.frame_parts(e, quality, w.section_z)),
                 sweep=studies.sweep,
                 splines=studies.splines,
             )

@@ -5,7 +5,7 @@ same with the end ground (`end_mesh.tool_mesh`: the tip zone minus the end's cut
 display meshes the viewport draws (`render.mesh.display_mesh` + `display_polydata`: split by
 region, with normals, end ground), the end cutting edges (`end_geometry.end_edges`) and the
 pieces of the window's preview frame (`render.scene.scene_data` at preview, which
-`gui.rebuild.compute_frame` builds on the worker: display mesh, its PolyData, the edges'
+`gui.frame_parts.frame_parts` builds in the frames process: display mesh, its arrays, the edges'
 polylines, the section outline).
 
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag

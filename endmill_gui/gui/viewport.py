@@ -2,8 +2,9 @@
 
 The same scene draws the off-screen screenshots (``endmill screenshot``), so the window and the
 exported pictures look alike: palette, lighting, camera presets, framing. A frame's scene data
-(display body with normals, edges, envelope, section outline) are built on the worker thread
-(`rebuild.compute_frame`); here they are only swapped into the existing actors (shallow copies)
+(display body with normals, edges, envelope, section outline) are computed in the frames
+process (`frame_parts.frame_parts`) and wrapped into PolyData on arrival
+(`rebuild.Frame.from_parts`); here they are only swapped into the existing actors (shallow copies)
 and rendered, so the camera stays where the user put it while parameters change, unless the
 tool's size changes by more than `REFRAME_RATIO` since it was last framed: then the camera
 frames it again from the same direction (`auto_frame`, View ▸ Re-frame on size changes).

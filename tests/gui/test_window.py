@@ -33,8 +33,10 @@ def _slide(settle, w, name, value):
     return settle(w)
 
 
-def test_window_opens_with_everything_populated(window):
+def test_window_opens_with_everything_populated(window, qtbot):
     w = window
+    # the studies (versus plot, spline table) follow the first full frame
+    qtbot.waitUntil(lambda: w.versus.data is not None and w.frame.splines is not None)
     f = w.frame
     assert f.design == ToolDesign()
     assert len(f.body.triangles) > 1000

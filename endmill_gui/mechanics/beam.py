@@ -103,20 +103,19 @@ class Beam:
         m = self.moment(s, load_s, loads)
         mid = 0.5 * (s[:-1] + s[1:])
         shear = np.matmul((load_s[None, :] > mid[:, None]) * 1.0, loads)
-        k_left, k_right = self._curvature(m[..., :-1, :]), self._curvature(m[..., 1:, :])
-        hh = h[:, None]
-        zero = np.zeros((*loads.shape[:-2], 1, 2))
-        slope = np.concatenate([zero, np.cumsum(hh * (k_left + k_right) / 2, axis=-2)], axis=-2)
-        bend_step = hh * slope[..., :-1, :] + hh**2 * (2 * k_left + k_right) / 6
-        bending = np.concatenate([zero, np.cumsum(bend_step, axis=-2)], axis=-2)
-        shear_step = (hh * self.shear_flexibility[:, None]) * shear
-        return bending, slope, np.concatenate([zero, np.cumsum(shear_step, axis=-2)], axis=-2)
+        # the intervals' axis first, as `_node_sums` wants it
+        k_left, k_right = (
+            np.moveaxis(self._curvature(c), -2, 0) for c in (m[..., :-1, :], m[..., 1:, :])
+        )
+        slope, bending = _node_sums(h, k_left, k_right)
+        shear_step = np.moveaxis((h * self.shear_flexibility)[:, None] * shear, -2, 0)
+        return tuple(np.moveaxis(a, 0, -2) for a in (bending, slope, _from_zero(shear_step)))
 
     def compliance(self, z, load_z) -> np.ndarray:
         """Deflection (mm) at heights ``z`` (Q,) per unit load (N) at ``load_z`` (P,).
 
         Returns (Q, P, 2, 2): u_q = Σ_p C[q, p] F_p, the `deflection` of the 2P unit loads
-        (the same integration as `nodes`, done for all of them at once, interval first).
+        (`_node_sums`, as `nodes` integrates, done for all of them at once).
         """
         s, h = self.s, np.diff(self.s)
         load_s = self.z_clamp - np.asarray(load_z, dtype=float)
@@ -124,21 +123,12 @@ class Beam:
         # curvature (E J)⁻¹ m of each unit load at the ends of each interval: (K, P, 2, 2)
         k_left = arm[:-1, :, None, None] * self.flexibility[:, None]
         k_right = arm[1:, :, None, None] * self.flexibility[:, None]
-        hh = h[:, None, None, None]
-        zero = np.zeros((1, *k_left.shape[1:]))
-        slope = np.concatenate([zero, np.cumsum(hh * (k_left + k_right) / 2, axis=0)])
-        bend_step = hh * slope[:-1] + hh**2 * (2 * k_left + k_right) / 6
-        bending = np.concatenate([zero, np.cumsum(bend_step, axis=0)])
+        slope, bending = _node_sums(h, k_left, k_right)
         mid = 0.5 * (s[:-1] + s[1:])
-        shear_step = (h * self.shear_flexibility)[:, None] * (load_s[None, :] > mid[:, None])
-        shear = np.concatenate([np.zeros((1, len(load_s))), np.cumsum(shear_step, axis=0)])
+        shear = _from_zero((h * self.shear_flexibility)[:, None] * (load_s[None, :] > mid[:, None]))
         i, t, h = self._spans(z)
-        t, h = t[:, :, None, None], h[:, :, None, None]
-        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
-        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
-        u = (h00 * bending[i] + h10 * h * slope[i]
-             + h01 * bending[i + 1] + h11 * h * slope[i + 1])  # fmt: skip
-        t = t[:, :, 0, 0]
+        tt, hh = t[..., None, None], h[..., None, None]  # (Q, 1, 1, 1)
+        u = _hermite(bending[i], slope[i], bending[i + 1], slope[i + 1], tt, hh)
         return u + (shear[i] + t * (shear[i + 1] - shear[i]))[..., None, None] * np.eye(2)
 
     def _spans(self, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -166,11 +156,38 @@ class Beam:
         """
         bending, slope, shear = self.nodes(self.z_clamp - np.asarray(load_z, dtype=float), loads)
         i, t, h = self._spans(z)
-        h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
-        h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
-        u = (h00 * bending[..., i, :] + h10 * h * slope[..., i, :]
-             + h01 * bending[..., i + 1, :] + h11 * h * slope[..., i + 1, :])  # fmt: skip
+        u = _hermite(
+            bending[..., i, :], slope[..., i, :], bending[..., i + 1, :], slope[..., i + 1, :], t, h
+        )
         return u + shear[..., i, :] + t * (shear[..., i + 1, :] - shear[..., i, :])
+
+
+def _from_zero(steps: np.ndarray) -> np.ndarray:
+    """The running sums of ``steps`` along axis 0, starting from 0 (one entry more)."""
+    return np.concatenate([np.zeros_like(steps[:1]), np.cumsum(steps, axis=0)])
+
+
+def _node_sums(h: np.ndarray, k_left: np.ndarray, k_right: np.ndarray) -> tuple:
+    """Slope and bending deflection at the nodes from the curvatures at each interval's ends.
+
+    The intervals (lengths ``h``, K) run along axis 0 of ``k_left`` and ``k_right``; the
+    curvature is linear along each, so the slope is its trapezoid sum and the deflection the
+    exact integral of that slope. Returns two (K + 1, ...) arrays, 0 at the clamp.
+    """
+    hh = h.reshape(-1, *(1,) * (k_left.ndim - 1))
+    slope = _from_zero(hh * (k_left + k_right) / 2)
+    return slope, _from_zero(hh * slope[:-1] + hh**2 * (2 * k_left + k_right) / 6)
+
+
+def _hermite(u0, du0, u1, du1, t, h) -> np.ndarray:
+    """Cubic Hermite interpolation at fractions ``t`` of intervals of length ``h``.
+
+    ``u0``, ``du0``: values and slopes (per unit length) at the intervals' starts; ``u1``,
+    ``du1`` at their ends.
+    """
+    h00, h10 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t
+    h01, h11 = -2 * t**3 + 3 * t**2, t**3 - t**2
+    return h00 * u0 + h10 * h * du0 + h01 * u1 + h11 * h * du1
 
 
 def circle_beam(z_clamp, s, radius, young, shear_modulus, kappa) -> Beam:

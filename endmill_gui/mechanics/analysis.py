@@ -134,9 +134,14 @@ def _bending_stress(d: ToolDesign, op: Operation, z, slice_z, loads) -> np.ndarr
     det = ixc * iyc - ixyc**2
     gx = (ixc * m[:, 0] - ixyc * m[:, 1]) / det  # J⁻¹ m, J = [[iyc, ixyc], [ixyc, ixc]]
     gy = (iyc * m[:, 1] - ixyc * m[:, 0]) / det
-    rings = section.rings(d, z)
-    px, py = rings[..., 0] - rec.cx[:, None], rings[..., 1] - rec.cy[:, None]
-    return np.abs(px * gx[:, None] + py * gy[:, None]).max(axis=1)
+    # p·g over the vertices p = R(ψ)·q of the sections turned by ψ: q·R(-ψ)g, helix-free q
+    unturned, psi = section.unturned_rings(d, z)
+    cos, sin = np.cos(psi), np.sin(psi)
+    hx, hy = cos * gx + sin * gy, cos * gy - sin * gx
+    offset = rec.cx * gx + rec.cy * gy
+    return np.abs(
+        unturned[..., 0] * hx[:, None] + unturned[..., 1] * hy[:, None] - offset[:, None]
+    ).max(axis=1)
 
 
 def _equivalent_diameter(d, op, beam_nodes_z, slice_z, loads, target) -> float:

@@ -19,6 +19,8 @@ need to (they enclose nothing).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
@@ -33,6 +35,7 @@ GRID = 1e-9  # mm: the clipped section's precision grid (module docstring)
 # point on the axis at 1e-21 mm, another at 3e-16) made GEOS's union_all lose whole pieces at
 # 4 of 351 levels of the presets (the union of the same polygons taken pairwise was right)
 SNAP_DIGITS = 12
+STORE_LEVELS = 8192  # heights `_hole_store` keeps per set of cut planes before it starts over
 
 
 def is_clipped(d: ToolDesign, z: float) -> bool:
@@ -50,12 +53,49 @@ def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     return shapely.set_precision(body[0].difference(holes[0]), GRID)
 
 
+def _planes_key(d: ToolDesign) -> tuple:
+    """`cut_slices.planes_key` of `end_geometry.cuts`: what the cuts' slices depend on."""
+    cuts = end_geometry.cuts(d)
+    return cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
+
+
+@functools.lru_cache(maxsize=4)
+def _hole_store(key: tuple) -> dict[float, object]:
+    """The union of the cuts' slices by height (mm) for the cut planes ``key``, filled lazily.
+
+    Keyed on the planes and the height alone, like `cut_slices.polyhedra_of`: a drag of a
+    field the cuts do not depend on (the helix) finds every level's union here.
+    """
+    return {}
+
+
 def _polyhedra(d: ToolDesign) -> cut_slices.Polyhedra:
     """The vertices and edges of `end_geometry.cuts`, found once per set of cut planes."""
-    cuts = end_geometry.cuts(d)
-    return cut_slices.polyhedra_of(
-        cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
-    )
+    return cut_slices.polyhedra_of(_planes_key(d))
+
+
+def _holes(d: ToolDesign, z: np.ndarray) -> np.ndarray:
+    """The union of the cuts' slices at each height ``z`` (K,) mm, ``None`` where there is none.
+
+    Levels not yet in `_hole_store` are sliced and united in one pass (shapely arrays).
+    """
+    store = _hole_store(_planes_key(d))
+    missing = np.array(sorted({float(v) for v in z} - store.keys()))
+    if missing.size:
+        if len(store) + missing.size > STORE_LEVELS:
+            store.clear()
+        polyhedra = _polyhedra(d)
+        s = cut_slices.slices(polyhedra, missing)
+        pieces = np.full((missing.size, polyhedra.count), None, dtype=object)
+        points = np.round(s.points, SNAP_DIGITS)
+        pieces[s.level, s.owner] = shapely.polygons(shapely.linearrings(points, indices=s.index))
+        reached = np.unique(s.level)
+        united = np.full(missing.size, None, dtype=object)
+        united[reached] = shapely.union_all(pieces[reached], axis=1)
+        store.update(zip(missing.tolist(), united, strict=True))
+    holes = np.empty(len(z), dtype=object)
+    holes[:] = [store[float(v)] for v in z]
+    return holes
 
 
 def _bodies_and_holes(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
@@ -65,17 +105,10 @@ def _bodies_and_holes(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndar
     ``None``.
     """
     bodies = shapely.polygons(section.rings(d, z, tol))
-    cuts = end_geometry.cuts(d)
     holes = np.full(len(z), None, dtype=object)
     low = np.flatnonzero(z < end_geometry.zone_top(d))  # `is_clipped`
-    if not cuts or not low.size:
-        return bodies, holes
-    s = cut_slices.slices(_polyhedra(d), z[low])
-    pieces = np.full((len(z), len(cuts)), None, dtype=object)
-    points = np.round(s.points, SNAP_DIGITS)
-    pieces[low[s.level], s.owner] = shapely.polygons(shapely.linearrings(points, indices=s.index))
-    reached = np.unique(low[s.level])
-    holes[reached] = shapely.union_all(pieces[reached], axis=1)
+    if end_geometry.cuts(d) and low.size:
+        holes[low] = _holes(d, z[low])
     return bodies, holes
 
 

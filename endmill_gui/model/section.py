@@ -30,6 +30,7 @@ import numpy as np
 from . import edges, flute, neck
 from .design import ToolDesign
 from .errors import DesignError, check_count, format_range
+from .keyed import cached_on
 
 
 def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
@@ -43,21 +44,55 @@ def rings(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
     tol : float
         Polygon tolerance of the reference section (mm).
     """
-    return _rings(d, z, tol)[0]
+    z = _heights(d, z)
+    radius, angle, _, _ = _polar(d, z, tol)
+    angle = angle + edges.lag_angle(d, np.minimum(z, d.neck_end))[:, None]
+    return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
 
 
-def _rings(d: ToolDesign, z, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """`rings`, the mask (K, M) of vertices on the neck's disk circle and its radius (K,) mm."""
+def _heights(d: ToolDesign, z) -> np.ndarray:
+    """``z`` as a 1-D float array; raises `DesignError` unless every height is on the tool."""
     z = np.atleast_1d(np.asarray(z, dtype=float))
     lo, hi = d.tip_z, d.shank_end
     if z.size and (not np.isfinite(z).all() or z.min() < lo - 1e-9 or z.max() > hi + 1e-9):
         raise DesignError(f"z must lie on the tool, {format_range(lo, hi, 'mm')}", ())
+    return z
+
+
+def _polar(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, ...]:
+    """The sections at ``z`` (K,) before the lag-angle turn, in polar form (mm, rad).
+
+    Returns the radius (K, M) mm, the angle (K, M), the mask (K, M) of vertices on the
+    neck's disk circle and that circle's radius (K,) mm.
+    """
     relative, angle, on_circle = neck.polar_rings(d, z, tol)
     outer = neck.outer_radius(d, z)
-    radius = outer[:, None] * relative
-    angle = angle + edges.lag_angle(d, np.minimum(z, d.neck_end))[:, None]
-    ring = np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
-    return ring, on_circle, outer * neck.disk_radius(d, z)
+    return outer[:, None] * relative, angle, on_circle, outer * neck.disk_radius(d, z)
+
+
+# every field but the helix: the sections before their lag-angle turn do not depend on it
+UNTURNED_FIELDS = tuple(n for n in ToolDesign.field_names() if n != "helix_angle")
+
+
+def unturned_rings(
+    d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE
+) -> tuple[np.ndarray, np.ndarray]:
+    """`rings` before the lag-angle turn, and the turn: what the helix changes is the turn alone.
+
+    Returns the rings (K, M, 2) mm, read-only and cached on `UNTURNED_FIELDS` and ``z``, and
+    the turn ψ (K,) rad: `rings` is each ring turned counter-clockwise by its ψ (to rounding).
+    """
+    z = _heights(d, z)
+    return _unturned_rings(d, z.tobytes(), tol), edges.lag_angle(d, np.minimum(z, d.neck_end))
+
+
+@cached_on(UNTURNED_FIELDS, maxsize=4)
+def _unturned_rings(d: ToolDesign, z: bytes, tol: float) -> np.ndarray:
+    """`unturned_rings`' rings at the heights whose float64 bytes are ``z``."""
+    radius, angle, _, _ = _polar(d, np.frombuffer(z), tol)
+    out = np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
+    out.setflags(write=False)
+    return out
 
 
 def polygon_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE) -> np.ndarray:
@@ -78,12 +113,29 @@ def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     between them: the circular segment between chord and arc is added in closed form
     (sector minus the origin triangle Green's theorem counts). So the shank's section is
     the exact circle, π r⁴/4, and the neck hands over to it without a jump.
+
+    Green's sums are taken of the sections before their lag-angle turn (cached, as
+    `unturned_rings`) and turned: ∫z dA by e^{iψ}, ∫z² dA by e^{2iψ}, z = x + iy; the area
+    and the polar moment do not change.
     """
-    z = np.atleast_1d(np.asarray(z, dtype=float))
+    z = _heights(d, z)
     # every shank section is the same circle: build it once
     unique, index = np.unique(np.minimum(z, d.neck_end), return_inverse=True)
-    ring, on_circle, radius = _rings(d, unique, tol)
-    poly = _as_polygons(ring)
+    first, second, polar, twice_area = _unturned_sums(d, unique.tobytes(), tol)
+    turn = np.exp(1j * edges.lag_angle(d, unique))
+    sums = [(first * turn)[index], (second * (turn * turn))[index], polar[index], twice_area[index]]
+    finite = all(np.isfinite(v).all() for v in sums)
+    if not (finite and (sums[3].real > 0.0).all()):
+        _refuse(finite)
+    return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)
+
+
+@cached_on(UNTURNED_FIELDS, maxsize=8)
+def _unturned_sums(d: ToolDesign, z: bytes, tol: float) -> tuple[np.ndarray, ...]:
+    """`_green_sums` (with the exact arcs) of the unturned sections at the heights ``z`` (bytes)."""
+    heights = np.frombuffer(z)
+    radius, angle, on_circle, disk = _polar(d, heights, tol)
+    poly = np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
     with np.errstate(all="ignore"):
         sums = list(_green_sums(poly))
     arc = on_circle & np.roll(on_circle, -1, axis=1)
@@ -91,7 +143,7 @@ def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     if k.size:
         flat = np.ascontiguousarray(poly).view(np.complex128)[..., 0]
         z0, z1 = flat[k, i], flat[k, (i + 1) % flat.shape[1]]
-        r = radius[k]
+        r = disk[k]
         ua, ub = z0 / np.abs(z0), z1 / np.abs(z1)
         sweep = np.angle(z1 / z0)  # small and positive: the circle runs counter-clockwise
         w = z0.conj() * z1
@@ -104,13 +156,11 @@ def rings_properties(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
         )
         for j, c in enumerate(correction):
             c = np.asarray(c, dtype=complex)
-            sums[j] = sums[j] + np.bincount(k, c.real, len(unique))
-            sums[j] = sums[j] + 1j * np.bincount(k, c.imag, len(unique))
-    sums = [v[index] for v in sums]
-    finite = all(np.isfinite(v).all() for v in sums)
-    if not (finite and (sums[3].real > 0.0).all()):
-        _refuse(finite)
-    return np.rec.fromarrays(_principal(*sums, np), names=PROPERTY_FIELDS)
+            sums[j] = sums[j] + np.bincount(k, c.real, len(heights))
+            sums[j] = sums[j] + 1j * np.bincount(k, c.imag, len(heights))
+    for v in sums:
+        v.setflags(write=False)
+    return tuple(sums)
 
 
 # --- section properties (Green's theorem) -----------------------------------------------------

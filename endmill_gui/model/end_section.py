@@ -99,17 +99,17 @@ def _holes(d: ToolDesign, z: np.ndarray) -> np.ndarray:
 
 
 def _bodies_and_holes(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
-    """The fluted sections (K,) at heights ``z`` and the union of the cuts' slices at each.
+    """The fluted sections (K,) at heights ``z`` as shapely polygons, and `_holes_at` there."""
+    return shapely.polygons(section.rings(d, z, tol)), _holes_at(d, z)
 
-    shapely arrays; a level no cut reaches (at or above `zone_top` among them) has the hole
-    ``None``.
-    """
-    bodies = shapely.polygons(section.rings(d, z, tol))
+
+def _holes_at(d: ToolDesign, z: np.ndarray) -> np.ndarray:
+    """`_holes` at the heights ``z`` (K,) below `zone_top` (`is_clipped`), ``None`` elsewhere."""
     holes = np.full(len(z), None, dtype=object)
-    low = np.flatnonzero(z < end_geometry.zone_top(d))  # `is_clipped`
+    low = np.flatnonzero(z < end_geometry.zone_top(d))
     if end_geometry.cuts(d) and low.size:
         holes[low] = _holes(d, z[low])
-    return bodies, holes
+    return holes
 
 
 def properties_along(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> np.recarray:
@@ -128,23 +128,30 @@ def properties_along(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     columns = np.zeros((len(section.PROPERTY_FIELDS), z.size))
-    bodies, holes = _bodies_and_holes(d, z, tol)
+    xy = section.rings(d, z, tol)
+    rings = np.ascontiguousarray(xy).view(np.complex128)[..., 0]
+    holes = _holes_at(d, z)
     cut = np.flatnonzero(holes != None)  # noqa: E711 (elementwise)
-    shapes = bodies.copy()
-    shapes[cut] = shapely.difference(bodies[cut], holes[cut])
+    shapes = shapely.difference(shapely.polygons(xy[cut]), holes[cut])
     parts, level = shapely.get_parts(shapely.orient_polygons(shapes), return_index=True)
-    rings, part = shapely.get_rings(parts, return_index=True)
-    xy, ring = shapely.get_coordinates(rings, return_index=True)
+    level = cut[level]
+    pieces, part = shapely.get_rings(parts, return_index=True)
+    coordinates, ring = shapely.get_coordinates(pieces, return_index=True)
     # closed rings one after the other: edge i runs from point i to i + 1 within a ring; the
     # step from one ring's last point to the next ring's first becomes a null edge (z1 = z0)
-    points = np.ascontiguousarray(xy).view(np.complex128)[:, 0]
+    points = np.ascontiguousarray(coordinates).view(np.complex128)[:, 0]
     z0, z1 = points[:-1], points[1:].copy()
     jump = ring[1:] != ring[:-1]
     z1[jump] = z0[jump]
     edge_level = level[part[ring[:-1]]]
     start = np.searchsorted(edge_level, np.arange(z.size))
     column = np.arange(edge_level.size) - start[edge_level]
-    rows = np.zeros((2, z.size, int(column.max(initial=-1)) + 1), dtype=np.complex128)
+    width = max(int(column.max(initial=-1)) + 1, rings.shape[1])
+    rows = np.zeros((2, z.size, width), dtype=np.complex128)
+    # the levels no cut reaches: the fluted section's own edges
+    whole = np.setdiff1d(np.arange(z.size), cut)
+    rows[0, whole, : rings.shape[1]] = rings[whole]
+    rows[1, whole, : rings.shape[1]] = np.roll(rings[whole], -1, axis=1)
     rows[0, edge_level, column], rows[1, edge_level, column] = z0, z1
     rec = section.edge_properties(rows[0], rows[1])
     solid = rec.area > 0.0

@@ -1,14 +1,17 @@
 """Benchmark: the sections of the tip zone, clipped by the end's cuts (issues 11 and 12).
 
-The window's along-z curves (`gui.rebuild._along_z`: `inertia.along_z` at 400 heights, of
+The window's along-z curves (`gui.frame_parts.along_z`: `inertia.along_z` at 400 heights, of
 which those below `end_geometry.zone_top` are clipped), the same without the end's cuts, the
-cost of one clipped section (the difference over the clipped levels), and the Cutting dock's
-`analyse` without torsion. "new design" runs step the helix angle by 0.01° each time, as a
-drag does (the cuts, the tool beam and every cache by design are built again); "same" runs
-repeat one design. Medians of wall clock, with the process's CPU time beside them.
+cost of one clipped section (the difference over the clipped levels), `end_section.
+properties_along` at the window's and at the Cutting analysis' clipped levels, and the Cutting
+dock's `analyse` without torsion. "new design" runs step the helix angle by 0.01° each time,
+as a drag does (the cuts, the tool beam and every cache by design are built again; the union
+of the cuts' slices per level, stored per cut planes, and the sections before their lag turn
+are found again); "cold" clears those stores too (a new set of cuts); "same" runs repeat one
+design. Medians of wall clock, with the process's CPU time (min / median) beside them.
 
-Targets (quiet machine): a clipped section <= 0.3 ms, along_z of the window <= 25 ms,
-analyse(default design, default Operation, torsion=False) <= 80 ms.
+Targets (quiet machine): a clipped section <= 0.3 ms, along_z of the window <= 8 ms CPU,
+analyse(default design, default Operation, torsion=False) <= 40 ms CPU.
 """
 
 from __future__ import annotations
@@ -19,30 +22,61 @@ import time
 
 import numpy as np
 
-from endmill_gui.gui.rebuild import _along_z
-from endmill_gui.mechanics import Operation, analyse
-from endmill_gui.model import ToolDesign, end_geometry, inertia
+from endmill_gui.gui.frame_parts import along_z as window_along_z
+from endmill_gui.mechanics import Operation, analyse, cutting_forces, revolution
+from endmill_gui.mechanics.deflection import node_z
+from endmill_gui.model import ToolDesign, end_geometry, end_section, inertia, section
 
 
-def _medians(run, designs) -> tuple[float, float]:
-    """Median wall-clock and CPU milliseconds of ``run(d)`` over ``designs``."""
+def _medians(run, designs, before=None) -> tuple[float, float, float]:
+    """Median wall, min and median CPU milliseconds of ``run(d)`` over ``designs``."""
     run(designs[0])  # warm what depends on nothing but the code
     wall, cpu = [], []
     for d in designs[1:]:
+        if before is not None:
+            before()
         start, start_cpu = time.perf_counter(), time.process_time()
         run(d)
         wall.append(time.perf_counter() - start)
         cpu.append(time.process_time() - start_cpu)
-    return statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3
+    return statistics.median(wall) * 1e3, min(cpu) * 1e3, statistics.median(cpu) * 1e3
+
+
+def _cold() -> None:
+    """Forget the stores a new set of cut planes (or a first call) finds empty."""
+    end_section._hole_store.cache_clear()
+    section._unturned_sums.cache_clear()
+    section._unturned_rings.cache_clear()
+
+
+def _line(label: str, figures: tuple[float, float, float], target: str = "") -> None:
+    wall, cpu_min, cpu_median = figures
+    print(f"{label}: {wall:7.2f} ms (cpu min {cpu_min:6.2f} / median {cpu_median:6.2f}) {target}")
+
+
+_STEPS = iter(range(1, 1_000_000))
+
+
+def _new_designs(d: ToolDesign, count: int) -> list[ToolDesign]:
+    """``count`` designs none seen before: the helix stepped by 0.01° from the last one."""
+    return [d.with_changes(helix_angle=d.helix_angle + 0.01 * next(_STEPS)) for _ in range(count)]
 
 
 def main(repeats: int = 15) -> None:
     d = ToolDesign()
-    new = [d.with_changes(helix_angle=d.helix_angle + 0.01 * (i + 1)) for i in range(repeats)]
     same = [d] * repeats
-    z = _along_z(d)["z"]
-    clipped = int((z < end_geometry.zone_top(d)).sum())
-    print(f"load average {os.getloadavg()[0]:.2f}; {clipped} of {len(z)} window levels clipped")
+    z = window_along_z(d)["z"]
+    top = end_geometry.zone_top(d)
+    clipped = int((z < top).sum())
+    op = Operation()
+    nodes = node_z(d, d.tip_z + op.stickout, cutting_forces(d, op, revolution(360)).slice_z)
+    beam_z = 0.5 * (nodes[:-1] + nodes[1:])
+    stress_z = np.linspace(d.tip_z, d.tip_z + op.stickout, 200)
+    analysis_z = np.concatenate([beam_z[beam_z < top], stress_z[stress_z < top]])
+    print(
+        f"load average {os.getloadavg()[0]:.2f}; {clipped} of {len(z)} window levels clipped; "
+        f"analyse clips {analysis_z.size} levels"
+    )
 
     def cut(x):
         inertia.along_z(x, z)
@@ -50,28 +84,32 @@ def main(repeats: int = 15) -> None:
     def uncut(x):
         inertia.along_z(x, z, end_cuts=False)
 
-    for kind, ds in (("new design", new), ("same design", same)):
-        wall, cpu = _medians(cut, ds)
-        print(
-            f"along_z, window's 400 levels, {kind:11s}: {wall:7.2f} ms (cpu {cpu:7.2f})  "
-            "(target <= 25 ms)"
-        )
-    wall, cpu = _medians(cut, same)
-    wall0, cpu0 = _medians(uncut, same)
+    for kind, before in (("new design", None), ("cold", _cold)):
+        figures = _medians(window_along_z, _new_designs(d, repeats), before)
+        _line(f"window along_z, 400 levels, {kind:10s}", figures, "(target <= 8 ms CPU)")
+    _line(f"window along_z, 400 levels, {'same':10s}", _medians(window_along_z, same))
+    wall, _, cpu = _medians(cut, same)
+    wall0, _, cpu0 = _medians(uncut, same)
     print(
         f"  per clipped section (with - without cuts) / {clipped}: "
         f"{(wall - wall0) / clipped:6.3f} ms (cpu {(cpu - cpu0) / clipped:6.3f})  "
         "(target <= 0.3 ms)"
     )
-    op = Operation()
-    wall, cpu = _medians(lambda x: analyse(x, op, torsion=False), new[:8])
-    print(
-        f"analyse(torsion=False), default design and cut, new design: {wall:7.2f} ms "
-        f"(cpu {cpu:7.2f})  (target <= 80 ms)"
+    for label, levels in (("window's", z[z < top]), ("analysis'", analysis_z)):
+        for kind, before in (("new design", None), ("cold", _cold)):
+            run = lambda x, h=levels: end_section.properties_along(x, h)  # noqa: E731
+            figures = _medians(run, _new_designs(d, repeats), before)
+            _line(
+                f"properties_along at the {label:9s} {levels.size:3d} levels, {kind:10s}", figures
+            )
+    for kind, before in (("new design", None), ("cold", _cold)):
+        figures = _medians(lambda x: analyse(x, op, torsion=False), _new_designs(d, 10), before)
+        _line(f"analyse(torsion=False), default design and cut, {kind:10s}", figures, "(<= 40)")
+    levels = np.linspace(d.tip_z, top, 146, endpoint=False)
+    _line(
+        "along_z at 146 clipped levels, same design",
+        _medians(lambda x: inertia.along_z(x, levels), same),
     )
-    levels = np.linspace(d.tip_z, end_geometry.zone_top(d), 146, endpoint=False)
-    wall, cpu = _medians(lambda x: inertia.along_z(x, levels), same)
-    print(f"along_z at 146 clipped levels, same design: {wall:7.2f} ms (cpu {cpu:7.2f})")
 
 
 if __name__ == "__main__":

@@ -128,11 +128,12 @@ def properties_along(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     """
     z = np.atleast_1d(np.asarray(z, dtype=float))
     columns = np.zeros((len(section.PROPERTY_FIELDS), z.size))
-    xy = section.rings(d, z, tol)
-    rings = np.ascontiguousarray(xy).view(np.complex128)[..., 0]
+    unturned, psi = section.unturned_rings(d, z, tol)  # `section.rings`, to rounding
+    rings = unturned.view(np.complex128)[..., 0] * np.exp(1j * psi)[:, None]
     holes = _holes_at(d, z)
     cut = np.flatnonzero(holes != None)  # noqa: E711 (elementwise)
-    shapes = shapely.difference(shapely.polygons(xy[cut]), holes[cut])
+    xy = rings[cut].view(np.float64).reshape(cut.size, -1, 2)
+    shapes = shapely.difference(shapely.polygons(xy), holes[cut])
     parts, level = shapely.get_parts(shapely.orient_polygons(shapes), return_index=True)
     level = cut[level]
     pieces, part = shapely.get_rings(parts, return_index=True)

@@ -86,7 +86,7 @@ def unturned_rings(
     return _unturned_rings(d, z.tobytes(), tol), edges.lag_angle(d, np.minimum(z, d.neck_end))
 
 
-@cached_on(UNTURNED_FIELDS, maxsize=4)
+@cached_on(UNTURNED_FIELDS, maxsize=8)
 def _unturned_rings(d: ToolDesign, z: bytes, tol: float) -> np.ndarray:
     """`unturned_rings`' rings at the heights whose float64 bytes are ``z``."""
     radius, angle, _, _ = _polar(d, np.frombuffer(z), tol)

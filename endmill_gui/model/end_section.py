@@ -132,7 +132,7 @@ def properties_along(d: ToolDesign, z, tol: float = flute.PROFILE_TOLERANCE) -> 
     rings = unturned.view(np.complex128)[..., 0] * np.exp(1j * psi)[:, None]
     holes = _holes_at(d, z)
     cut = np.flatnonzero(holes != None)  # noqa: E711 (elementwise)
-    xy = rings[cut].view(np.float64).reshape(cut.size, -1, 2)
+    xy = rings[cut].view(np.float64).reshape(cut.size, rings.shape[1], 2)
     shapes = shapely.difference(shapely.polygons(xy), holes[cut])
     parts, level = shapely.get_parts(shapely.orient_polygons(shapes), return_index=True)
     level = cut[level]

@@ -142,3 +142,17 @@ def test_a_store_that_is_full_starts_over(monkeypatch):
     rec = end_section.properties_along(d, z + 1e-3)  # 8 more do not fit: the store restarts
     assert len(end_section._hole_store(end_section._planes_key(d))) == 8
     _check(d, z + 1e-3, rec)
+
+
+@pytest.mark.parametrize("name", ["default", "ball"])
+def test_levels_no_cut_reaches_are_the_fluted_sections(name):
+    """Just below `zone_top` no slice reaches: the fluted polygon's own properties, alone too."""
+    d = ToolDesign.preset(name)
+    z = end_geometry.zone_top(d) - np.array([1e-7, 1e-3])
+    for levels in (z, z[:1]):
+        rec = end_section.properties_along(d, levels)
+        for i, h in enumerate(levels):
+            ref = section.properties(section.polygon_at(d, float(h)))
+            assert rec.area[i] == pytest.approx(ref.area, rel=1e-12)
+            assert rec.i2[i] == pytest.approx(ref.i2, rel=1e-12)
+            assert rec.ix[i] == pytest.approx(ref.ix, rel=1e-12)

@@ -6,6 +6,7 @@ Targets: forces for 360 angles × 100 slices × n teeth <= 20 ms; deflection alo
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 
@@ -41,6 +42,15 @@ def main() -> None:
     fresh = [d.with_changes(helix_angle=30.0 + 0.01 * i) for i in range(10)]
     ms = median_ms(lambda i: analyse(fresh[i], op, torsion=False), repeat=10)
     print(f"the same, new design (beam too):             {ms:6.2f} ms (target <= 45 ms CPU)")
+    cpu = []
+    for i in range(10):  # new designs again: a helix drag, as the dock sees it
+        start = time.process_time()
+        analyse(d.with_changes(helix_angle=31.0 + 0.01 * i), op, torsion=False)
+        cpu.append(1e3 * (time.process_time() - start))
+    print(
+        f"  CPU of a new design: min {min(cpu):6.2f} / median {statistics.median(cpu):6.2f} ms "
+        f"(target <= 40 ms; load average {os.getloadavg()[0]:.2f})"
+    )
 
     times = []
     for k in range(3):

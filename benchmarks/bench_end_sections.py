@@ -1,14 +1,15 @@
 """Benchmark: the sections of the tip zone, clipped by the end's cuts (issues 11 and 12).
 
-The window's along-z curves (`gui.frame_parts.along_z`: `inertia.along_z` at 400 heights, of
-which those below `end_geometry.zone_top` are clipped), the same without the end's cuts, the
-cost of one clipped section (the difference over the clipped levels), `end_section.
-properties_along` at the window's and at the Cutting analysis' clipped levels, and the Cutting
-dock's `analyse` without torsion. "new design" runs step the helix angle by 0.01° each time,
-as a drag does (the cuts, the tool beam and every cache by design are built again; the union
-of the cuts' slices per level, stored per cut planes, and the sections before their lag turn
-are found again); "cold" clears those stores too (a new set of cuts); "same" runs repeat one
-design. Medians of wall clock, with the process's CPU time (min / median) beside them.
+The window's along-z curves (`gui.frame_parts.along_z`, as `gui.rebuild._along_z`:
+`inertia.along_z` at 400 heights, of which those below `end_geometry.zone_top` are clipped),
+the same without the end's cuts, the cost of one clipped section (the difference over the
+clipped levels), `end_section.properties_along` at the window's and at the Cutting analysis'
+clipped levels, and the Cutting dock's `analyse` without torsion. "new design" runs step the
+helix angle by 0.01° each time, as a drag does (the cuts, the tool beam and every cache by
+design are built again; the union of the cuts' slices per level, stored per cut planes, and
+the sections before their lag turn are found again); "cold" clears those stores too (a new
+set of cuts); "same" runs repeat one design. Medians of wall clock, with the process's CPU
+time (min / median) beside them.
 
 Targets (quiet machine): a clipped section <= 0.3 ms, along_z of the window <= 8 ms CPU,
 analyse(default design, default Operation, torsion=False) <= 40 ms CPU.
@@ -22,7 +23,7 @@ import time
 
 import numpy as np
 
-from endmill_gui.gui.frame_parts import along_z as window_along_z
+from endmill_gui.gui.rebuild import _along_z as window_along_z
 from endmill_gui.mechanics import Operation, analyse, cutting_forces, revolution
 from endmill_gui.mechanics.deflection import node_z
 from endmill_gui.model import ToolDesign, end_geometry, end_section, inertia, section

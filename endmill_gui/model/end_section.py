@@ -8,7 +8,11 @@ may have holes; its properties are Green's theorem summed over the rings
 (`section.rings_properties_sum`). Above the tip zone it is the fluted section itself.
 `properties_along` does many heights at once (shapely over arrays of geometries, Green's
 theorem over every ring of every level in one pass): what `inertia.along_z` and the
-mechanics use.
+mechanics use. The union of the slices at a level depends on the cut planes and the height
+alone: it is stored per set of planes (`_hole_store`), so a drag of a field the planes do
+not follow (the helix of a flat or small-corner end; a ball's and a tapered end's planes
+follow it) pays for the difference only; the fluted rings are turned from
+`section.unturned_rings`, cached on every field but the helix.
 
 Neighbouring cuts share planes (a gash and the next tooth's land meet on the mid-gap
 plane), so their slices share edges up to rounding: the difference can leave zero-width
@@ -35,7 +39,7 @@ GRID = 1e-9  # mm: the clipped section's precision grid (module docstring)
 # point on the axis at 1e-21 mm, another at 3e-16) made GEOS's union_all lose whole pieces at
 # 4 of 351 levels of the presets (the union of the same polygons taken pairwise was right)
 SNAP_DIGITS = 12
-STORE_LEVELS = 8192  # heights `_hole_store` keeps per set of cut planes before it starts over
+STORE_LEVELS = 4096  # heights `_hole_store` keeps per set of cut planes before it starts over
 
 
 def is_clipped(d: ToolDesign, z: float) -> bool:
@@ -64,7 +68,7 @@ def _hole_store(key: tuple) -> dict[float, object]:
     """The union of the cuts' slices by height (mm) for the cut planes ``key``, filled lazily.
 
     Keyed on the planes and the height alone, like `cut_slices.polyhedra_of`: a drag of a
-    field the cuts do not depend on (the helix) finds every level's union here.
+    field the planes do not depend on (the helix, for most ends) finds every level's union here.
     """
     return {}
 

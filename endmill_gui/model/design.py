@@ -271,16 +271,21 @@ class ToolDesign(FieldTable):
     # --------------------------------------------------------------------------------------
     def __post_init__(self):
         ball = self.end_type == "ball"
-        for f in dataclasses.fields(self):
-            if ball and f.name == "corner_radius":
+        for name, info, plain in _FIELD_TYPES:
+            if ball and name == "corner_radius":
                 continue  # derived from D below
-            info = f.metadata["info"]
-            check_field(f.name, getattr(self, f.name), info)
-            value = getattr(self, f.name)
+            value = getattr(self, name)
+            if type(value) is plain and (
+                value in info.choices if info.choices else info.minimum <= value <= info.maximum
+            ):
+                continue  # what `check_field` passes as it is (numeric ranges are finite)
+            if value is None and info.auto:
+                continue
+            check_field(name, value, info)
             if info.integer:  # 4.0 from a file or a spin box is the whole number 4
-                object.__setattr__(self, f.name, int(value))
+                object.__setattr__(self, name, int(value))
             elif info.numeric and value is not None and type(value) not in (int, float):
-                object.__setattr__(self, f.name, float(value))  # e.g. numpy scalars
+                object.__setattr__(self, name, float(value))  # e.g. numpy scalars
         if ball:
             object.__setattr__(self, "corner_radius", self.ball_radius)
         _check_combination(self)
@@ -460,6 +465,18 @@ class ToolDesign(FieldTable):
     def from_json(cls, path: str | os.PathLike) -> ToolDesign:
         """Read a design file; a missing, unreadable or damaged file raises `DesignError`."""
         return cls.from_json_text(read_text(path))
+
+
+def _plain_type(info: FieldInfo) -> type:
+    """The type a valid value of the field has after `ToolDesign`'s conversions."""
+    return str if info.choices else int if info.integer else float
+
+
+# (name, info, plain type) of every field, for `ToolDesign.__post_init__`'s fast path
+_FIELD_TYPES = tuple(
+    (f.name, f.metadata["info"], _plain_type(f.metadata["info"]))
+    for f in dataclasses.fields(ToolDesign)
+)
 
 
 # --- design files ----------------------------------------------------------------------------

@@ -2,7 +2,9 @@
 
 `check_profile` refuses a design whose gap cannot be built, with a `DesignError` naming the
 input fields a designer can change (`stated`: the panel's label, the field, the ratio and its
-mm). `ToolDesign` runs it last; `ranges` bounds the sliders by the same rules.
+mm). `ToolDesign` runs it last; `ranges` bounds the sliders by the same rules. Its outcome is
+cached on `CHECKED_FIELDS` (`profile_refusal`): a drag of the helix, a length or an end
+field does not check the profile again.
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ import numpy as np
 from .design import ToolDesign
 from .edges import turned
 from .errors import DesignError, format_number
-from .flute import FLUTE, PROFILE_TOLERANCE, gap_polyline, thesis_profile
+from .flute import FLUTE, PROFILE_TOLERANCE, SECTION_FIELDS, gap_polyline, profile
+from .keyed import cached_on
 
 _EPS = 1e-9
 
@@ -23,6 +26,8 @@ _PROFILE_FIELDS = ("rake_angle", "relief_angle", "clearance_angle")
 CONTROL_FIELDS = ("p1_distance_ratio", "p2_radius_ratio", "p2_angle", "p3_radius_ratio",
                   "p3_angle", "p4_distance_ratio", "p5_distance_ratio", "p6_distance_ratio",
                   "w1", "w2", "w3", "w4", "w5", "w6", "core_contact_angle")  # fmt: skip
+# every field `check_profile` reads (the neck check's too, and the keys of the caches they use)
+CHECKED_FIELDS = SECTION_FIELDS
 MOVE_CONTROL_POINTS = (
     "move the flute control points P1-P6 (their distance, radius and angle fields, in the "
     "Flute control points group), change their weights w1-w6 or the core contact angle (α0)"
@@ -85,13 +90,35 @@ def _overlapping_gaps(chain: np.ndarray, n: int) -> list[int]:
 def check_profile(d: ToolDesign) -> None:
     """Raise `DesignError` naming the fields to change if the gap profile cannot be built.
 
+    The checks of `profile_refusal` (cached on `CHECKED_FIELDS`).
+    """
+    refusal = profile_refusal(d)
+    if refusal is not None:
+        raise DesignError(*refusal)
+
+
+@cached_on(CHECKED_FIELDS, maxsize=512)
+def profile_refusal(d: ToolDesign) -> tuple[str, tuple[str, ...]] | None:
+    """The message and fields of the `DesignError` `_check_profile` raises, or ``None``."""
+    try:
+        _check_profile(d)
+    except DesignError as exc:
+        return str(exc), exc.fields
+    return None
+
+
+def _check_profile(d: ToolDesign) -> None:
+    """Raise `DesignError` naming the fields to change if the gap profile cannot be built.
+
     Checks, in order: E and D inside the tool circle, the core below B and D, the flute inside
     the annulus r0 .. R_K, the gap progressing counter-clockwise without crossing itself,
     neighbouring gaps not overlapping, and the neck's sections simple (`neck.check`). So every
     section the body is built from is simple: the fluted ones are similar copies of the
     reference section, the shank's is a circle.
     """
-    points, control, weights, _ = thesis_profile(d)
+    prof = profile(d)  # cached, and the gap polyline below is made from it
+    flip = np.array([1.0, prof.mirror])
+    points = {k: v * flip for k, v in prof.points.items()}  # thesis frame, as thesis_profile
     rk, r0 = d.reference_radius, d.core_radius
     radius = {k: float(np.linalg.norm(v)) for k, v in points.items()}
 

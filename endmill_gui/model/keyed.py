@@ -6,12 +6,14 @@ A drag of a field such a result does not read (the helix for the flute section) 
 (and ``args``): the first design seen with those values computes it, and its result serves
 every design that agrees with it there. ``names`` must hold every field the result reads;
 tests/model/test_keyed.py checks that changing any other field leaves the uncached result
-(``func.__wrapped__``) unchanged.
+(``func.__wrapped__``) unchanged. A zero's sign counts (-0.0 is not 0.0): a message may
+print it.
 """
 
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 
 from .design import ToolDesign
@@ -20,17 +22,23 @@ from .design import ToolDesign
 class _Fields:
     """A design seen through some of its fields: equal and hashed by their values alone."""
 
-    __slots__ = ("design", "values")
+    __slots__ = ("design", "signs", "values")
 
     def __init__(self, d: ToolDesign, names: tuple[str, ...]):
         self.design = d
         self.values = tuple(getattr(d, n) for n in names)
+        # equal values have their zeros in the same places: their signs, in order
+        self.signs = tuple(
+            math.copysign(1.0, v) for v in self.values if v == 0.0 and type(v) is float
+        )
 
     def __hash__(self) -> int:
         return hash(self.values)
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Fields) and self.values == other.values
+        return (
+            isinstance(other, _Fields) and self.values == other.values and self.signs == other.signs
+        )
 
 
 def cached_on(names: tuple[str, ...], maxsize: int) -> Callable:

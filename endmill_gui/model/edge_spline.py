@@ -203,7 +203,9 @@ def _exceeds(spline: BSpline, reference: tuple, limit: float) -> bool:
     return _error_above(spline, reference, None, limit, limit) > limit
 
 
-def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop: float) -> float:
+def _error_above(
+    spline: BSpline, reference: tuple, u_start, floor: float, stop: float, basis=None
+) -> float:
     """max(``floor``, `_max_error`), or an error > ``stop`` as soon as one is found.
 
     Every distance of `_max_error` has a cheap upper bound: |S(u_i) - H_i| for a reference
@@ -211,7 +213,9 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
     its distance to the nearer of the two reference points around its parameter
     (`_to_polyline` measures to the chords at the nearest vertex, never farther than that
     vertex). Every `_FIRST_STRIDE`-th reference point is measured first; then only the points
-    whose bound exceeds the largest distance found so far (or ``floor``) are.
+    whose bound exceeds the largest distance found so far (or ``floor``) are. ``basis``, the
+    `_basis` of the spline's knots, evaluates it at the reference parameters and the samples
+    (``u_start`` must then be ``None``).
     """
     u, points, tree = reference
     start = u if u_start is None else u_start
@@ -219,7 +223,8 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
     found = max(floor, float(np.max(_distances(spline, points[every], start[every]))))
     if found > stop:
         return found
-    offset = spline(start) - points
+    at_reference, at_samples = (None, None) if basis is None else basis(spline)
+    offset = (spline(start) if at_reference is None else at_reference) - points
     chosen = np.flatnonzero(_squared(offset) > found * found)
     if chosen.size:
         exact = _distances(spline, points[chosen], start[chosen], offset[chosen])
@@ -227,7 +232,7 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
     if found > stop:
         return found
     t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
-    samples = spline(t)
+    samples = spline(t) if at_samples is None else at_samples
     near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
     bound = np.sqrt(
         np.minimum(_squared(samples - points[near]), _squared(samples - points[near + 1]))
@@ -241,6 +246,29 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
 def _squared(v: np.ndarray) -> np.ndarray:
     """Squared lengths (N,) of the vectors ``v`` (N, 3)."""
     return np.einsum("ij,ij->i", v, v)
+
+
+@functools.lru_cache(maxsize=64)
+def _basis_matrices(knots: bytes, k: int) -> tuple:
+    """B-spline basis (sparse) at the reference parameters and at the spline samples.
+
+    Keyed on the knot vector's bytes: the same for every design where the knots are (the
+    interpolating splines of N points), so a design's fit reuses its predecessor's.
+    """
+    t = np.frombuffer(knots)
+    return (
+        BSpline.design_matrix(np.linspace(0.0, 1.0, N_REFERENCE), t, k),
+        BSpline.design_matrix(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES), t, k),
+    )
+
+
+def _basis(spline: BSpline) -> tuple[np.ndarray, np.ndarray]:
+    """The spline at the reference parameters and the samples, by `_basis_matrices`.
+
+    The same sums of the same products as ``spline(u)``, so the same values.
+    """
+    at_reference, at_samples = _basis_matrices(spline.t.tobytes(), spline.k)
+    return at_reference @ spline.c, at_samples @ spline.c
 
 
 def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:
@@ -383,24 +411,23 @@ def _fit_taylor(d: ToolDesign, tol: float, k: int):
 def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
     """Smallest N (doubling, then bisection) whose interpolating spline meets ε.
 
-    Each attempt is decided by `_exceeds`; only the chosen spline's error is measured.
+    Each attempt measures its error only until it exceeds ε (`_error_above`); a passing
+    attempt's is the whole `_max_error`. The spline's values at the reference parameters
+    come from `_basis`: its knots depend on N alone.
     """
     cache = {}
 
     def attempt(n):
         if n not in cache:
             u = np.linspace(0.0, 1.0, n)
-            cache[n] = make_interp_spline(u, _edge_at(d, u), k=k)
+            spline = make_interp_spline(u, _edge_at(d, u), k=k)
+            cache[n] = spline, _error_above(spline, reference, None, 0.0, tol, _basis)
         return cache[n]
 
     n = _smallest_passing(
-        lambda n: not _exceeds(attempt(n), reference, tol),
-        k + 1,
-        lambda n: 2 * n,
-        tol,
-        "interpolated points",
+        lambda n: attempt(n)[1] <= tol, k + 1, lambda n: 2 * n, tol, "interpolated points"
     )
-    return attempt(n), _max_error(attempt(n), reference)
+    return attempt(n)
 
 
 def _smallest_passing(passes, start: int, grow, tol: float, what: str) -> int:
@@ -440,11 +467,14 @@ class _LsqProblem:
         The analytic reference of `_reference`.
     n_data : int
         About how many data points to fit (at least 60 per surface).
+    top_degree : int
+        The highest degree searched (the knot densities of all come from one jet).
     """
 
-    def __init__(self, d: ToolDesign, reference, n_data: int):
+    def __init__(self, d: ToolDesign, reference, n_data: int, top_degree: int):
         self.d = d
         self.reference = reference
+        self.top_degree = top_degree
         self.surfaces = _surfaces(d)
         _, self.u_t = _lengths(d)
         parts, owners = [], []
@@ -461,15 +491,31 @@ class _LsqProblem:
         self.points = _edge_at(d, self.u)
         self._densities = {}
         self._plain = {}
+        self._layouts = {}
+        self._jets = None
+
+    def _surface_jets(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per surface: (200 parameters u, the edge's jets there up to order top_degree + 1).
+
+        A jet's coefficients do not depend on its order (`jets`), so one serves every degree.
+        """
+        if self._jets is None:
+            self._jets = []
+            for on_torus, u0, u1 in self.surfaces:
+                u = np.linspace(u0, u1, 200)
+                v_origin, dv_du = _surface_map(self.d, on_torus)
+                jet = _edge_jets(self.d, on_torus, v_origin + u * dv_du, self.top_degree + 1)
+                self._jets.append((u, jet))
+        return self._jets
 
     def density(self, k: int) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per surface: (u, cumulative ∫ |d^(k+1)H/du^(k+1)|^(1/(k+1)) du)."""
         if k not in self._densities:
             result = []
-            for on_torus, u0, u1 in self.surfaces:
-                u = np.linspace(u0, u1, 200)
-                v_origin, dv_du = _surface_map(self.d, on_torus)
-                taylor = _edge_jets(self.d, on_torus, v_origin + u * dv_du, k + 1)
+            for (on_torus, _, _), (u, taylor) in zip(
+                self.surfaces, self._surface_jets(), strict=True
+            ):
+                _, dv_du = _surface_map(self.d, on_torus)
                 derivative = math.factorial(k + 1) * dv_du ** (k + 1) * taylor[k + 1]
                 rho = np.linalg.norm(derivative, axis=0) ** (1.0 / (k + 1))
                 rho = np.maximum(rho, 1e-3 * rho.max() + 1e-300)
@@ -485,6 +531,12 @@ class _LsqProblem:
         shared between torus and cone in proportion to its integral. The tangency knot has
         multiplicity 1 (C^(k-1)) or k - 1 (C1, which lets the curvature jump there).
         """
+        if (k, n) not in self._layouts:
+            self._layouts[(k, n)] = self._spread(k, n)
+        return self._layouts[(k, n)]
+
+    def _spread(self, k: int, n: int) -> list[np.ndarray]:
+        """The knot vectors of `layouts`, computed."""
         free = n - (k + 1)
         density = self.density(k)
         if len(self.surfaces) == 1:
@@ -512,14 +564,28 @@ class _LsqProblem:
 
         Sorted by error; the error is taken at the data points.
         """
-        if (k, n) not in self._plain:
-            fits = []
-            for knots in self.layouts(k, n):
-                spline = make_lsq_spline(self.u, self.points, knots, k)
-                error = float(np.max(np.linalg.norm(spline(self.u) - self.points, axis=1)))
-                fits.append((error, spline, knots))
-            self._plain[(k, n)] = sorted(fits, key=lambda f: f[0])
-        return self._plain[(k, n)]
+        fits = [self._plain_fit(k, n, i) for i in range(len(self.layouts(k, n)))]
+        return sorted(fits, key=lambda f: f[0])
+
+    def meets(self, degrees, n: int, tol: float) -> bool:
+        """Whether a plain fit of some degree and layout with n control points meets ``tol``.
+
+        Fits are made only until one does.
+        """
+        return any(
+            self._plain_fit(k, n, i)[0] <= tol
+            for k in degrees
+            for i in range(len(self.layouts(k, n)))
+        )
+
+    def _plain_fit(self, k: int, n: int, i: int) -> tuple[float, BSpline, np.ndarray]:
+        """The plain fit of layout i of `layouts(k, n)`: (error at the data, spline, knots)."""
+        if (k, n, i) not in self._plain:
+            knots = self.layouts(k, n)[i]
+            spline = make_lsq_spline(self.u, self.points, knots, k)
+            error = float(np.max(np.linalg.norm(spline(self.u) - self.points, axis=1)))
+            self._plain[(k, n, i)] = (error, spline, knots)
+        return self._plain[(k, n, i)]
 
     def improved(self, knots: np.ndarray, k: int, tol: float):
         """Parameter correction and Lawson reweighting of one layout (module docstring).
@@ -571,20 +637,20 @@ def _fit_lsq(d: ToolDesign, tol: float, degrees, reference):
     def problem(n):
         size = max(_LSQ_DATA, 1 << (8 * n - 1).bit_length())
         if size not in problems:
-            problems[size] = _LsqProblem(d, reference, size)
+            problems[size] = _LsqProblem(d, reference, size, max(degrees))
         return problems[size]
 
     def best_plain(n):
         fits = [(f[0], k, f[1]) for k in degrees for f in problem(n).plain(k, n)[:1]]
         return min(fits, key=lambda f: f[0]) if fits else None
 
-    def meets(n):
-        fit = best_plain(n)
-        return fit is not None and fit[0] <= tol
-
     # 1. smallest n whose plain fit meets the tolerance
     n = _smallest_passing(
-        meets, min(degrees) + 1, lambda n: n + max(1, n // 8), tol, "control points"
+        lambda n: problem(n).meets(degrees, n, tol),
+        min(degrees) + 1,
+        lambda n: n + max(1, n // 8),
+        tol,
+        "control points",
     )
     # 2. improved fits with fewer control points
     for fewer in range(max(min(degrees) + 1, n - 3), n):

@@ -348,13 +348,16 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
         reach = v1 - b
         while True:
             grid = b + reach * np.linspace(0.0, 1.0, 257)[1:]
-            over = np.flatnonzero(deviation(coef, b, grid) > tol)
+            off = deviation(coef, b, grid)
+            over = np.flatnonzero(off > tol)
             if over.size == 0:
                 end = v1
                 break
             if over[0] > 0:
                 lo, hi = grid[over[0] - 1], grid[over[0]]
-                excess = partial(_excess, deviation, coef, b, tol)
+                # brentq starts at the ends, whose deviations the grid has (the same values)
+                known = {float(lo): float(off[over[0] - 1]), float(hi): float(off[over[0]])}
+                excess = partial(_excess, deviation, coef, b, tol, known)
                 end = brentq(excess, lo, hi, xtol=1e-14)
                 break
             reach = grid[0] - b
@@ -375,9 +378,13 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
     return pieces
 
 
-def _excess(deviation, coef: np.ndarray, b: float, tol: float, v: float) -> float:
-    """Deviation of a Taylor piece from the edge at v, minus ε (root = break point)."""
-    return float(deviation(coef, b, [v])[0]) - tol
+def _excess(deviation, coef: np.ndarray, b: float, tol: float, known: dict, v: float) -> float:
+    """Deviation of a Taylor piece from the edge at v, minus ε (root = break point).
+
+    ``known`` holds deviations already evaluated, by v.
+    """
+    off = known[v] if v in known else float(deviation(coef, b, [v])[0])
+    return off - tol
 
 
 def _bezier(coef: np.ndarray, width: float) -> np.ndarray:

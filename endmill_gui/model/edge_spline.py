@@ -40,6 +40,7 @@ import functools
 import math
 from dataclasses import dataclass
 from functools import partial
+from typing import NamedTuple
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
@@ -158,17 +159,29 @@ def _surfaces(d: ToolDesign) -> list[tuple[bool, float, float]]:
 
 
 # --- error ---------------------------------------------------------------------------------
+class _Reference(NamedTuple):
+    """The analytic edge every fit is measured against (`_reference`), read-only arrays."""
+
+    u: np.ndarray  # (N_REFERENCE,) parameters, evenly spaced on [0, 1]
+    points: np.ndarray  # (N_REFERENCE, 3) edge points H(u) in mm
+    tree: cKDTree  # of the points
+    around: tuple[np.ndarray, np.ndarray]  # the points just before and after each spline sample
+
+
 @functools.lru_cache(maxsize=4)
-def _reference(d: ToolDesign) -> tuple[np.ndarray, np.ndarray, cKDTree]:
+def _reference(d: ToolDesign) -> _Reference:
     """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree.
 
-    Cached (the three methods of one design share it); the arrays are read-only.
+    Cached (the three methods of one design share it).
     """
     u = np.linspace(0.0, 1.0, N_REFERENCE)
     points = _edge_at(d, u)
-    u.setflags(write=False)
-    points.setflags(write=False)
-    return u, points, cKDTree(points)
+    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
+    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
+    around = (points[near], points[near + 1])
+    for array in (u, points, *around):
+        array.setflags(write=False)
+    return _Reference(u, points, cKDTree(points), around)
 
 
 def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray, offset=None) -> np.ndarray:
@@ -217,7 +230,7 @@ def _error_above(
     `_basis` of the spline's knots, evaluates it at the reference parameters and the samples
     (``u_start`` must then be ``None``).
     """
-    u, points, tree = reference
+    u, points, tree, _ = reference
     start = u if u_start is None else u_start
     every = slice(None, None, _FIRST_STRIDE)
     found = max(floor, float(np.max(_distances(spline, points[every], start[every]))))
@@ -231,12 +244,9 @@ def _error_above(
         found = max(found, float(np.max(exact)))
     if found > stop:
         return found
-    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
-    samples = spline(t) if at_samples is None else at_samples
-    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
-    bound = np.sqrt(
-        np.minimum(_squared(samples - points[near]), _squared(samples - points[near + 1]))
-    )
+    samples = spline(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)) if at_samples is None else at_samples
+    before, after = reference.around
+    bound = np.sqrt(np.minimum(_squared(samples - before), _squared(samples - after)))
     chosen = np.flatnonzero(bound > found)
     if chosen.size:
         found = max(found, float(np.max(_to_polyline(samples[chosen], points, tree))))
@@ -470,7 +480,7 @@ class _LsqProblem:
     Parameters
     ----------
     d : ToolDesign
-    reference : (u, points, tree)
+    reference : _Reference
         The analytic reference of `_reference`.
     n_data : int
         About how many data points to fit (at least 60 per surface).
@@ -620,7 +630,7 @@ class _LsqProblem:
 
     def verified(self, spline: BSpline, u_data=None) -> float:
         """Error against the 10,000 reference points (module docstring)."""
-        start = None if u_data is None else np.interp(self.reference[0], self.u, u_data)
+        start = None if u_data is None else np.interp(self.reference.u, self.u, u_data)
         return _max_error(spline, self.reference, start)
 
 

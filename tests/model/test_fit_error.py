@@ -19,7 +19,7 @@ from endmill_gui.model import DesignError, ToolDesign, edge_spline
 
 def plain_parts(spline, reference, u_start=None):
     """(reference points -> spline, spline -> polyline) distances of every point, in mm."""
-    u, points, tree = reference
+    u, points, tree = reference.u, reference.points, reference.tree
     to_spline = edge_spline._distances(spline, points, u if u_start is None else u_start)
     samples = spline(np.linspace(0.0, 1.0, edge_spline.N_SPLINE_SAMPLES))
     return float(np.max(to_spline)), float(np.max(edge_spline._to_polyline(samples, points, tree)))
@@ -79,7 +79,7 @@ def test_max_error_and_exceeds_agree_with_measuring_every_point(d, tol, method):
 def test_lsq_measure_from_corrected_parameters_agrees():
     d = ToolDesign()
     reference = edge_spline._reference(d)
-    u_start = np.clip(reference[0] + 2e-4 * np.sin(40 * reference[0]), 0.0, 1.0)
+    u_start = np.clip(reference.u + 2e-4 * np.sin(40 * reference.u), 0.0, 1.0)
     spline = edge_spline.fit(d, 0.01, "lsq").spline
     expected = plain_max_error(spline, reference, u_start)
     assert edge_spline._max_error(spline, reference, u_start) == pytest.approx(expected, rel=1e-12)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import statistics
 import time
 
+from endmill_gui.gui import studies
 from endmill_gui.model import ToolDesign, edge_spline, edges
 
 # Thesis Table 2.3: (tolerance mm, CATIA points, CATIA control points, CATIA error mm,
@@ -88,6 +89,47 @@ def timings(repeat: int = 30) -> dict[str, float]:
     }
 
 
+def cpu_ms(funcs, warm: int = 3) -> tuple[float, float]:
+    """(min, median) CPU ms (`time.process_time`) of the calls ``funcs`` (after ``warm`` runs).
+
+    CPU time, so that the other processes of a loaded machine count less than in wall time.
+    """
+    times = []
+    for i, func in enumerate(funcs):
+        start = time.process_time()
+        func()
+        if i >= warm:
+            times.append(time.process_time() - start)
+    return 1e3 * min(times), 1e3 * statistics.median(times)
+
+
+def studies_ms(repeat: int = 20) -> dict[str, tuple[float, float]]:
+    """(min, median) CPU ms of the studies job and of a design's validation, new designs.
+
+    The studies job (`gui.studies.studies`: inertia over 2..8 flutes and the three fits) of
+    the default design with a new helix angle each time, target <= 25 ms (issue 11); its
+    caches warm from the designs before, as in the worker process. Validation:
+    `ToolDesign.with_changes` of the default design, a new value each call; a helix step
+    (target <= 0.5 ms), a core step (the flute profile built and checked anew).
+    """
+    d0 = ToolDesign()
+    sweep = ("flutes", tuple(range(2, 9)))
+    designs = [d0.with_changes(helix_angle=30.0 + 0.5 * i) for i in range(repeat + 3)]
+    helix = [30.0 + 0.01 * i for i in range(10 * repeat + 3)]
+    core = [0.55 + 0.0005 * i for i in range(10 * repeat + 3)]
+    return {
+        "studies job, new design (flutes 2..8, fits)": cpu_ms(
+            [lambda d=d: studies.studies(d, sweep, True) for d in designs]
+        ),
+        "with_changes(helix_angle), validated": cpu_ms(
+            [lambda h=h: d0.with_changes(helix_angle=h) for h in helix]
+        ),
+        "with_changes(core_ratio), validated": cpu_ms(
+            [lambda c=c: d0.with_changes(core_ratio=c) for c in core]
+        ),
+    }
+
+
 def main() -> dict:
     """Print the Table 2.3 comparison and the timing medians; return both."""
     rows = table_2_3()
@@ -111,7 +153,10 @@ def main() -> dict:
     print()
     for name, value in times.items():
         print(f"{name:<45} median {value:8.3f} ms")
-    return {"table_2_3": rows, "timings_ms": times}
+    cpu = studies_ms()
+    for name, (low, middle) in cpu.items():
+        print(f"{name:<45} CPU min {low:7.3f} median {middle:7.3f} ms")
+    return {"table_2_3": rows, "timings_ms": times, "cpu_ms": cpu}
 
 
 if __name__ == "__main__":

@@ -211,11 +211,6 @@ def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
     return _error_above(spline, reference, u_start, 0.0, math.inf)
 
 
-def _exceeds(spline: BSpline, reference: tuple, limit: float) -> bool:
-    """Whether ``_max_error(spline, reference) > limit``, at a fraction of its cost."""
-    return _error_above(spline, reference, None, limit, limit) > limit
-
-
 def _error_above(
     spline: BSpline, reference: tuple, u_start, floor: float, stop: float, basis=None
 ) -> float:

@@ -1,9 +1,10 @@
 """The edge fits' error measure and the interpolate search, against their plain versions.
 
-`edge_spline._max_error` and `_exceeds` measure only the points whose cheap bound can matter;
-the references here measure every point (the code before that change, kept only here), and
-the interpolate fit must choose exactly the N the plain doubling-then-bisection search over
-the plain error chooses.
+`edge_spline._max_error` and `_error_above` measure only the points whose cheap bound can
+matter; the references here measure every point (the code before that change, kept only
+here), and the interpolate fit must choose exactly the N the plain doubling-then-bisection
+search over the plain error chooses. The interpolating splines' values from the cached basis
+of their knots (`_basis`) are the spline's own, bit for bit.
 """
 
 import math
@@ -62,7 +63,7 @@ CASES = [
 
 @pytest.mark.parametrize(("d", "tol"), CASES)
 @pytest.mark.parametrize("method", edge_spline.METHODS)
-def test_max_error_and_exceeds_agree_with_measuring_every_point(d, tol, method):
+def test_max_error_and_the_stopped_measure_agree_with_measuring_every_point(d, tol, method):
     fit = edge_spline.fit(d, tol, method)
     reference = edge_spline._reference(d)
     parts = plain_parts(fit.spline, reference)
@@ -70,10 +71,15 @@ def test_max_error_and_exceeds_agree_with_measuring_every_point(d, tol, method):
     if method != "lsq":  # lsq measures from its corrected parameters (the test below)
         assert fit.max_error == pytest.approx(error, rel=1e-12)
     assert edge_spline._max_error(fit.spline, reference) == pytest.approx(error, rel=1e-12)
-    # limits just around the error, between the two one-sided errors, and far off
+    # limits just around the error, between the two one-sided errors, and far off: above a
+    # limit the measure stops with some error above it, within it gives the whole error
     limits = [error * (1 + 1e-9), error * (1 - 1e-9), 0.5 * sum(parts), 0.1 * error, 10 * error]
     for limit in limits:
-        assert edge_spline._exceeds(fit.spline, reference, limit) == (error > limit), limit
+        measured = edge_spline._error_above(fit.spline, reference, None, 0.0, limit)
+        if error > limit:
+            assert measured > limit, limit
+        else:
+            assert measured == pytest.approx(error, rel=1e-12), limit
 
 
 def test_lsq_measure_from_corrected_parameters_agrees():
@@ -102,3 +108,20 @@ def test_interpolate_chooses_the_plain_searchs_n(d, exponent):
     fit = edge_spline.fit(d, tol, "interpolate")
     assert fit.n_control_points == expected
     assert math.isclose(fit.max_error, plain_max_error(fit.spline, edge_spline._reference(d)))
+
+
+@pytest.mark.parametrize("n", [4, 9, 71, 200])
+def test_the_basis_gives_the_interpolating_splines_own_values(n):
+    d = ToolDesign.preset("thesis-table-2.1")
+    u = np.linspace(0.0, 1.0, n)
+    spline = edge_spline.make_interp_spline(u, edge_spline._edge_at(d, u), k=3)
+    at_reference, at_samples = edge_spline._basis(spline)
+    assert np.array_equal(at_reference, spline(edge_spline._reference(d).u))
+    assert np.array_equal(at_samples, spline(np.linspace(0.0, 1.0, edge_spline.N_SPLINE_SAMPLES)))
+    reference = edge_spline._reference(d)
+    for stop in (math.inf, 1e-4):
+        plain = edge_spline._error_above(spline, reference, None, 0.0, stop)
+        assert (
+            edge_spline._error_above(spline, reference, None, 0.0, stop, edge_spline._basis)
+            == plain
+        )

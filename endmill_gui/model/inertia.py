@@ -174,7 +174,7 @@ def versus(d: ToolDesign, field: str, values) -> list[StudyPoint]:
     An invalid design at one value is reported in its `StudyPoint` (with the `DesignError`
     message), not raised; an unknown or non-numeric field raises `DesignError`.
     """
-    if field not in ToolDesign.numeric_field_names():
+    if field not in ToolDesign.field_names() or not ToolDesign.field_info(field).numeric:
         raise DesignError(
             f"{field!r} is not a numeric design field; choose one of "
             f"{', '.join(ToolDesign.numeric_field_names())}",

@@ -253,13 +253,9 @@ def _squared(v: np.ndarray) -> np.ndarray:
     return np.einsum("ij,ij->i", v, v)
 
 
-@functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=16)
 def _basis_matrices(knots: bytes, k: int) -> tuple:
-    """B-spline basis (sparse) at the reference parameters and at the spline samples.
-
-    Keyed on the knot vector's bytes: the same for every design where the knots are (the
-    interpolating splines of N points), so a design's fit reuses its predecessor's.
-    """
+    """B-spline basis (sparse) at the reference parameters and at the spline samples."""
     t = np.frombuffer(knots)
     return (
         BSpline.design_matrix(np.linspace(0.0, 1.0, N_REFERENCE), t, k),
@@ -267,12 +263,24 @@ def _basis_matrices(knots: bytes, k: int) -> tuple:
     )
 
 
-def _basis(spline: BSpline) -> tuple[np.ndarray, np.ndarray]:
-    """The spline at the reference parameters and the samples, by `_basis_matrices`.
+_SEEN_KNOTS: dict[tuple[bytes, int], None] = {}  # knot vectors seen once, oldest first
 
-    The same sums of the same products as ``spline(u)``, so the same values.
+
+def _basis(spline: BSpline) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The spline at the reference parameters and the samples, from its knots' basis.
+
+    The basis costs three evaluations; it is made the second time the knots come (an
+    interpolating spline's depend on N alone, so a new design's fit meets its
+    predecessor's); the first time, and when the knots differ, ``(None, None)``. The
+    sums of products are the same as ``spline(u)``'s, so are the values.
     """
-    at_reference, at_samples = _basis_matrices(spline.t.tobytes(), spline.k)
+    key = (spline.t.tobytes(), spline.k)
+    if key not in _SEEN_KNOTS:
+        _SEEN_KNOTS[key] = None
+        if len(_SEEN_KNOTS) > 256:
+            del _SEEN_KNOTS[next(iter(_SEEN_KNOTS))]
+        return None, None
+    at_reference, at_samples = _basis_matrices(*key)
     return at_reference @ spline.c, at_samples @ spline.c
 
 

@@ -115,6 +115,7 @@ def test_the_basis_gives_the_interpolating_splines_own_values(n):
     d = ToolDesign.preset("thesis-table-2.1")
     u = np.linspace(0.0, 1.0, n)
     spline = edge_spline.make_interp_spline(u, edge_spline._edge_at(d, u), k=3)
+    edge_spline._basis(spline)  # the knots seen once
     at_reference, at_samples = edge_spline._basis(spline)
     assert np.array_equal(at_reference, spline(edge_spline._reference(d).u))
     assert np.array_equal(at_samples, spline(np.linspace(0.0, 1.0, edge_spline.N_SPLINE_SAMPLES)))

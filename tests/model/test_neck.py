@@ -9,7 +9,7 @@ import pytest
 from shapely import affinity
 from shapely.geometry import LinearRing, Point, Polygon
 
-from endmill_gui.model import DesignError, ToolDesign, edges, flute, neck, section
+from endmill_gui.model import DesignError, ToolDesign, edges, flute, flute_check, neck, section
 
 
 def neck_heights(d: ToolDesign, count: int = 400) -> np.ndarray:
@@ -34,6 +34,8 @@ def test_accepted_hooks_give_simple_neck_sections(p5):
 def test_the_check_refuses_exactly_the_designs_whose_neck_crosses_itself(monkeypatch, p5):
     check = neck.check
     monkeypatch.setattr(neck, "check", lambda d, tol=flute.PROFILE_TOLERANCE: None)
+    # validate uncached meanwhile: no outcome of the patched check may be cached, none used
+    monkeypatch.setattr(flute_check, "profile_refusal", flute_check.profile_refusal.__wrapped__)
     d = ToolDesign.from_sizes(p5_distance=p5)
     crossing = any(not LinearRing(r).is_simple for r in section.rings(d, neck_heights(d, 2000)))
     try:

@@ -36,6 +36,7 @@ edge points but strays between them or overshoots the edge's ends does not pass.
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 from dataclasses import dataclass
@@ -263,7 +264,7 @@ def _basis_matrices(knots: bytes, k: int) -> tuple:
     )
 
 
-_SEEN_KNOTS: dict[tuple[bytes, int], None] = {}  # knot vectors seen once, oldest first
+_SEEN_KNOTS: collections.OrderedDict[tuple[bytes, int], None] = collections.OrderedDict()
 
 
 def _basis(spline: BSpline) -> tuple[np.ndarray | None, np.ndarray | None]:
@@ -275,10 +276,10 @@ def _basis(spline: BSpline) -> tuple[np.ndarray | None, np.ndarray | None]:
     sums of products are the same as ``spline(u)``'s, so are the values.
     """
     key = (spline.t.tobytes(), spline.k)
-    if key not in _SEEN_KNOTS:
+    if key not in _SEEN_KNOTS:  # seen once: the last 256 knot vectors, oldest first
         _SEEN_KNOTS[key] = None
         if len(_SEEN_KNOTS) > 256:
-            del _SEEN_KNOTS[next(iter(_SEEN_KNOTS))]
+            _SEEN_KNOTS.popitem(last=False)
         return None, None
     at_reference, at_samples = _basis_matrices(*key)
     return at_reference @ spline.c, at_samples @ spline.c

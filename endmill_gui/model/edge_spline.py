@@ -36,10 +36,12 @@ edge points but strays between them or overshoots the edge's ends does not pass.
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 from dataclasses import dataclass
 from functools import partial
+from typing import NamedTuple
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
@@ -158,17 +160,29 @@ def _surfaces(d: ToolDesign) -> list[tuple[bool, float, float]]:
 
 
 # --- error ---------------------------------------------------------------------------------
+class _Reference(NamedTuple):
+    """The analytic edge every fit is measured against (`_reference`), read-only arrays."""
+
+    u: np.ndarray  # (N_REFERENCE,) parameters, evenly spaced on [0, 1]
+    points: np.ndarray  # (N_REFERENCE, 3) edge points H(u) in mm
+    tree: cKDTree  # of the points
+    around: tuple[np.ndarray, np.ndarray]  # the points just before and after each spline sample
+
+
 @functools.lru_cache(maxsize=4)
-def _reference(d: ToolDesign) -> tuple[np.ndarray, np.ndarray, cKDTree]:
+def _reference(d: ToolDesign) -> _Reference:
     """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree.
 
-    Cached (the three methods of one design share it); the arrays are read-only.
+    Cached (the three methods of one design share it).
     """
     u = np.linspace(0.0, 1.0, N_REFERENCE)
     points = _edge_at(d, u)
-    u.setflags(write=False)
-    points.setflags(write=False)
-    return u, points, cKDTree(points)
+    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
+    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
+    around = (points[near], points[near + 1])
+    for array in (u, points, *around):
+        array.setflags(write=False)
+    return _Reference(u, points, cKDTree(points), around)
 
 
 def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray, offset=None) -> np.ndarray:
@@ -198,12 +212,9 @@ def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
     return _error_above(spline, reference, u_start, 0.0, math.inf)
 
 
-def _exceeds(spline: BSpline, reference: tuple, limit: float) -> bool:
-    """Whether ``_max_error(spline, reference) > limit``, at a fraction of its cost."""
-    return _error_above(spline, reference, None, limit, limit) > limit
-
-
-def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop: float) -> float:
+def _error_above(
+    spline: BSpline, reference: tuple, u_start, floor: float, stop: float, basis=None
+) -> float:
     """max(``floor``, `_max_error`), or an error > ``stop`` as soon as one is found.
 
     Every distance of `_max_error` has a cheap upper bound: |S(u_i) - H_i| for a reference
@@ -211,27 +222,27 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
     its distance to the nearer of the two reference points around its parameter
     (`_to_polyline` measures to the chords at the nearest vertex, never farther than that
     vertex). Every `_FIRST_STRIDE`-th reference point is measured first; then only the points
-    whose bound exceeds the largest distance found so far (or ``floor``) are.
+    whose bound exceeds the largest distance found so far (or ``floor``) are. ``basis``, the
+    `_basis` of the spline's knots, evaluates it at the reference parameters and the samples
+    (``u_start`` must then be ``None``).
     """
-    u, points, tree = reference
+    u, points, tree, _ = reference
     start = u if u_start is None else u_start
     every = slice(None, None, _FIRST_STRIDE)
     found = max(floor, float(np.max(_distances(spline, points[every], start[every]))))
     if found > stop:
         return found
-    offset = spline(start) - points
+    at_reference, at_samples = (None, None) if basis is None else basis(spline)
+    offset = (spline(start) if at_reference is None else at_reference) - points
     chosen = np.flatnonzero(_squared(offset) > found * found)
     if chosen.size:
         exact = _distances(spline, points[chosen], start[chosen], offset[chosen])
         found = max(found, float(np.max(exact)))
     if found > stop:
         return found
-    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
-    samples = spline(t)
-    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
-    bound = np.sqrt(
-        np.minimum(_squared(samples - points[near]), _squared(samples - points[near + 1]))
-    )
+    samples = spline(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)) if at_samples is None else at_samples
+    before, after = reference.around
+    bound = np.sqrt(np.minimum(_squared(samples - before), _squared(samples - after)))
     chosen = np.flatnonzero(bound > found)
     if chosen.size:
         found = max(found, float(np.max(_to_polyline(samples[chosen], points, tree))))
@@ -241,6 +252,37 @@ def _error_above(spline: BSpline, reference: tuple, u_start, floor: float, stop:
 def _squared(v: np.ndarray) -> np.ndarray:
     """Squared lengths (N,) of the vectors ``v`` (N, 3)."""
     return np.einsum("ij,ij->i", v, v)
+
+
+@functools.lru_cache(maxsize=16)
+def _basis_matrices(knots: bytes, k: int) -> tuple:
+    """B-spline basis (sparse) at the reference parameters and at the spline samples."""
+    t = np.frombuffer(knots)
+    return (
+        BSpline.design_matrix(np.linspace(0.0, 1.0, N_REFERENCE), t, k),
+        BSpline.design_matrix(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES), t, k),
+    )
+
+
+_SEEN_KNOTS: collections.OrderedDict[tuple[bytes, int], None] = collections.OrderedDict()
+
+
+def _basis(spline: BSpline) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The spline at the reference parameters and the samples, from its knots' basis.
+
+    The basis costs three evaluations; it is made the second time the knots come (an
+    interpolating spline's depend on N alone, so a new design's fit meets its
+    predecessor's); the first time, and when the knots differ, ``(None, None)``. The
+    sums of products are the same as ``spline(u)``'s, so are the values.
+    """
+    key = (spline.t.tobytes(), spline.k)
+    if key not in _SEEN_KNOTS:  # seen once: the last 256 knot vectors, oldest first
+        _SEEN_KNOTS[key] = None
+        if len(_SEEN_KNOTS) > 256:
+            _SEEN_KNOTS.popitem(last=False)
+        return None, None
+    at_reference, at_samples = _basis_matrices(*key)
+    return at_reference @ spline.c, at_samples @ spline.c
 
 
 def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:
@@ -320,13 +362,16 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
         reach = v1 - b
         while True:
             grid = b + reach * np.linspace(0.0, 1.0, 257)[1:]
-            over = np.flatnonzero(deviation(coef, b, grid) > tol)
+            off = deviation(coef, b, grid)
+            over = np.flatnonzero(off > tol)
             if over.size == 0:
                 end = v1
                 break
             if over[0] > 0:
                 lo, hi = grid[over[0] - 1], grid[over[0]]
-                excess = partial(_excess, deviation, coef, b, tol)
+                # brentq starts at the ends, whose deviations the grid has (the same values)
+                known = {float(lo): float(off[over[0] - 1]), float(hi): float(off[over[0]])}
+                excess = partial(_excess, deviation, coef, b, tol, known)
                 end = brentq(excess, lo, hi, xtol=1e-14)
                 break
             reach = grid[0] - b
@@ -347,9 +392,13 @@ def _taylor_pieces(d: ToolDesign, on_torus: bool, v0: float, v1: float, tol: flo
     return pieces
 
 
-def _excess(deviation, coef: np.ndarray, b: float, tol: float, v: float) -> float:
-    """Deviation of a Taylor piece from the edge at v, minus ε (root = break point)."""
-    return float(deviation(coef, b, [v])[0]) - tol
+def _excess(deviation, coef: np.ndarray, b: float, tol: float, known: dict, v: float) -> float:
+    """Deviation of a Taylor piece from the edge at v, minus ε (root = break point).
+
+    ``known`` holds deviations already evaluated, by v.
+    """
+    off = known[v] if v in known else float(deviation(coef, b, [v])[0])
+    return off - tol
 
 
 def _bezier(coef: np.ndarray, width: float) -> np.ndarray:
@@ -383,24 +432,23 @@ def _fit_taylor(d: ToolDesign, tol: float, k: int):
 def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
     """Smallest N (doubling, then bisection) whose interpolating spline meets ε.
 
-    Each attempt is decided by `_exceeds`; only the chosen spline's error is measured.
+    Each attempt measures its error only until it exceeds ε (`_error_above`); a passing
+    attempt's is the whole `_max_error`. The spline's values at the reference parameters
+    come from `_basis`: its knots depend on N alone.
     """
     cache = {}
 
     def attempt(n):
         if n not in cache:
             u = np.linspace(0.0, 1.0, n)
-            cache[n] = make_interp_spline(u, _edge_at(d, u), k=k)
+            spline = make_interp_spline(u, _edge_at(d, u), k=k)
+            cache[n] = spline, _error_above(spline, reference, None, 0.0, tol, _basis)
         return cache[n]
 
     n = _smallest_passing(
-        lambda n: not _exceeds(attempt(n), reference, tol),
-        k + 1,
-        lambda n: 2 * n,
-        tol,
-        "interpolated points",
+        lambda n: attempt(n)[1] <= tol, k + 1, lambda n: 2 * n, tol, "interpolated points"
     )
-    return attempt(n), _max_error(attempt(n), reference)
+    return attempt(n)
 
 
 def _smallest_passing(passes, start: int, grow, tol: float, what: str) -> int:
@@ -436,15 +484,18 @@ class _LsqProblem:
     Parameters
     ----------
     d : ToolDesign
-    reference : (u, points, tree)
+    reference : _Reference
         The analytic reference of `_reference`.
     n_data : int
         About how many data points to fit (at least 60 per surface).
+    top_degree : int
+        The highest degree searched (the knot densities of all come from one jet).
     """
 
-    def __init__(self, d: ToolDesign, reference, n_data: int):
+    def __init__(self, d: ToolDesign, reference, n_data: int, top_degree: int):
         self.d = d
         self.reference = reference
+        self.top_degree = top_degree
         self.surfaces = _surfaces(d)
         _, self.u_t = _lengths(d)
         parts, owners = [], []
@@ -461,15 +512,31 @@ class _LsqProblem:
         self.points = _edge_at(d, self.u)
         self._densities = {}
         self._plain = {}
+        self._layouts = {}
+        self._jets = None
+
+    def _surface_jets(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per surface: (200 parameters u, the edge's jets there up to order top_degree + 1).
+
+        A jet's coefficients do not depend on its order (`jets`), so one serves every degree.
+        """
+        if self._jets is None:
+            self._jets = []
+            for on_torus, u0, u1 in self.surfaces:
+                u = np.linspace(u0, u1, 200)
+                v_origin, dv_du = _surface_map(self.d, on_torus)
+                jet = _edge_jets(self.d, on_torus, v_origin + u * dv_du, self.top_degree + 1)
+                self._jets.append((u, jet))
+        return self._jets
 
     def density(self, k: int) -> list[tuple[np.ndarray, np.ndarray]]:
         """Per surface: (u, cumulative ∫ |d^(k+1)H/du^(k+1)|^(1/(k+1)) du)."""
         if k not in self._densities:
             result = []
-            for on_torus, u0, u1 in self.surfaces:
-                u = np.linspace(u0, u1, 200)
-                v_origin, dv_du = _surface_map(self.d, on_torus)
-                taylor = _edge_jets(self.d, on_torus, v_origin + u * dv_du, k + 1)
+            for (on_torus, _, _), (u, taylor) in zip(
+                self.surfaces, self._surface_jets(), strict=True
+            ):
+                _, dv_du = _surface_map(self.d, on_torus)
                 derivative = math.factorial(k + 1) * dv_du ** (k + 1) * taylor[k + 1]
                 rho = np.linalg.norm(derivative, axis=0) ** (1.0 / (k + 1))
                 rho = np.maximum(rho, 1e-3 * rho.max() + 1e-300)
@@ -485,6 +552,12 @@ class _LsqProblem:
         shared between torus and cone in proportion to its integral. The tangency knot has
         multiplicity 1 (C^(k-1)) or k - 1 (C1, which lets the curvature jump there).
         """
+        if (k, n) not in self._layouts:
+            self._layouts[(k, n)] = self._spread(k, n)
+        return self._layouts[(k, n)]
+
+    def _spread(self, k: int, n: int) -> list[np.ndarray]:
+        """The knot vectors of `layouts`, computed."""
         free = n - (k + 1)
         density = self.density(k)
         if len(self.surfaces) == 1:
@@ -512,14 +585,28 @@ class _LsqProblem:
 
         Sorted by error; the error is taken at the data points.
         """
-        if (k, n) not in self._plain:
-            fits = []
-            for knots in self.layouts(k, n):
-                spline = make_lsq_spline(self.u, self.points, knots, k)
-                error = float(np.max(np.linalg.norm(spline(self.u) - self.points, axis=1)))
-                fits.append((error, spline, knots))
-            self._plain[(k, n)] = sorted(fits, key=lambda f: f[0])
-        return self._plain[(k, n)]
+        fits = [self._plain_fit(k, n, i) for i in range(len(self.layouts(k, n)))]
+        return sorted(fits, key=lambda f: f[0])
+
+    def meets(self, degrees, n: int, tol: float) -> bool:
+        """Whether a plain fit of some degree and layout with n control points meets ``tol``.
+
+        Fits are made only until one does.
+        """
+        return any(
+            self._plain_fit(k, n, i)[0] <= tol
+            for k in degrees
+            for i in range(len(self.layouts(k, n)))
+        )
+
+    def _plain_fit(self, k: int, n: int, i: int) -> tuple[float, BSpline, np.ndarray]:
+        """The plain fit of layout i of `layouts(k, n)`: (error at the data, spline, knots)."""
+        if (k, n, i) not in self._plain:
+            knots = self.layouts(k, n)[i]
+            spline = make_lsq_spline(self.u, self.points, knots, k)
+            error = float(np.max(np.linalg.norm(spline(self.u) - self.points, axis=1)))
+            self._plain[(k, n, i)] = (error, spline, knots)
+        return self._plain[(k, n, i)]
 
     def improved(self, knots: np.ndarray, k: int, tol: float):
         """Parameter correction and Lawson reweighting of one layout (module docstring).
@@ -547,7 +634,7 @@ class _LsqProblem:
 
     def verified(self, spline: BSpline, u_data=None) -> float:
         """Error against the 10,000 reference points (module docstring)."""
-        start = None if u_data is None else np.interp(self.reference[0], self.u, u_data)
+        start = None if u_data is None else np.interp(self.reference.u, self.u, u_data)
         return _max_error(spline, self.reference, start)
 
 
@@ -571,20 +658,20 @@ def _fit_lsq(d: ToolDesign, tol: float, degrees, reference):
     def problem(n):
         size = max(_LSQ_DATA, 1 << (8 * n - 1).bit_length())
         if size not in problems:
-            problems[size] = _LsqProblem(d, reference, size)
+            problems[size] = _LsqProblem(d, reference, size, max(degrees))
         return problems[size]
 
     def best_plain(n):
         fits = [(f[0], k, f[1]) for k in degrees for f in problem(n).plain(k, n)[:1]]
         return min(fits, key=lambda f: f[0]) if fits else None
 
-    def meets(n):
-        fit = best_plain(n)
-        return fit is not None and fit[0] <= tol
-
     # 1. smallest n whose plain fit meets the tolerance
     n = _smallest_passing(
-        meets, min(degrees) + 1, lambda n: n + max(1, n // 8), tol, "control points"
+        lambda n: problem(n).meets(degrees, n, tol),
+        min(degrees) + 1,
+        lambda n: n + max(1, n // 8),
+        tol,
+        "control points",
     )
     # 2. improved fits with fewer control points
     for fewer in range(max(min(degrees) + 1, n - 3), n):

@@ -4,18 +4,21 @@ Pure numpy from the model (no Qt, no PyVista: an import-linter contract), so a w
 builds them (`gui.frame_parts`) and the UI process only wraps them into PolyData
 (`scene.scene_from`, ~1 ms). What is only drawn (display normals, the edge, envelope and
 section polylines) is float32: a pixel of a 1000-pixel view of an 80 mm tool is 0.1 mm, and
-float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 (`SceneArrays.mesh`).
+float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 points
+(`SceneArrays.mesh`); every vertex index is int32 (a display mesh has well under 2³¹ points),
+which halves the bytes a frame carries from the worker process.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..model import edges, end_geometry, end_mesh, end_section, envelope, solid
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
+from ..model.keyed import cached_on
 
 EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
@@ -28,7 +31,10 @@ DISPLAY = {
     "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
     "full": solid.QUALITIES["coarse"],
 }
+# the fields the envelope (`envelope`: its radius and meridian) reads
+ENVELOPE_FIELDS = ("diameter", "corner_radius", "taper_angle", "flute_length")
 DRAWN = np.float32  # what is only drawn
+INDEX = np.int32  # vertex indices of the body
 
 
 @dataclass(frozen=True)
@@ -49,7 +55,7 @@ class SceneArrays:
     quality : str
         ``"preview"`` or ``"full"`` (`DISPLAY`).
     mesh : solid.BodyMesh
-        The closed body at display resolution, float64.
+        The closed body at display resolution: float64 points, int32 triangles.
     body_vertices : (P,) int32 ndarray
         The display body's vertices: indices into ``mesh.points``, one per (vertex, region)
         pair (`split_by_region`).
@@ -141,8 +147,12 @@ def edge_lines(d: ToolDesign, n_points: int = EDGE_POINTS) -> tuple[list, Lines]
     return cutting, polylines(cutting + end_geometry.end_edges(d))
 
 
+@cached_on(ENVELOPE_FIELDS, maxsize=16)
 def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
-    """(points (M, 3), quad faces): the envelope (torus + cone, eq. 2.1-2.2) of the fluted part."""
+    """(points (M, 3), quad faces): the envelope (torus + cone, eq. 2.1-2.2) of the fluted part.
+
+    Read-only, cached by `ENVELOPE_FIELDS` (a drag of the helix or the flute reuses it).
+    """
     around, along = resolution
     s_torus, s_cone = envelope.meridian_length(d)
     z = envelope.z_at_meridian(d, np.linspace(0.0, s_torus + s_cone, along))
@@ -154,7 +164,10 @@ def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
     k, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
     a, b = k * around + i, k * around + (i + 1) % around
     quads = np.stack([np.full(a.shape, 4), a, b, b + around, a + around], -1)
-    return points.astype(DRAWN), quads.ravel()
+    out = points.astype(DRAWN), quads.ravel()
+    for array in out:
+        array.setflags(write=False)
+    return out
 
 
 def section_outline(d: ToolDesign, z: float) -> Lines | None:
@@ -194,9 +207,9 @@ def scene_arrays(
     return SceneArrays(
         design=d,
         quality=quality,
-        mesh=body,
-        body_vertices=vertices.astype(np.int32),
-        body_triangles=triangles.astype(np.int32),
+        mesh=replace(body, triangles=body.triangles.astype(INDEX)),
+        body_vertices=vertices.astype(INDEX),
+        body_triangles=triangles.astype(INDEX),
         body_normals=point_normals(body.points[vertices], triangles).astype(DRAWN),
         cutting_edges=cutting,
         edges=lines,

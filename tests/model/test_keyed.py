@@ -13,6 +13,7 @@ import shapely
 from strategies import AUTOMATIC
 
 from endmill_gui.model import DesignError, ToolDesign, end_geometry, flute, neck
+from endmill_gui.render import arrays
 
 CACHED = {
     "profile": (flute.profile, ()),
@@ -20,6 +21,7 @@ CACHED = {
     "labelled_reference_polygon": (flute.labelled_reference_polygon, (0.02, None)),
     "polar_reference": (neck.polar_reference, (flute.PROFILE_TOLERANCE,)),
     "reference_ring": (end_geometry._reference_ring, ()),
+    "envelope_surface": (arrays.envelope_surface, (arrays.ENVELOPE_RESOLUTION,)),
 }
 BASES = ["default", "thesis-table-2.1", "ball", "thesis-table-4.3"]
 

@@ -1,0 +1,47 @@
+"""The frames process keeps the memory it frees (`frame_parts.keep_freed_memory`).
+
+Counted by the page faults of a fresh interpreter that builds frames again and again: with
+glibc's defaults every frame's large temporary arrays are faulted in afresh; kept, the next
+frames reuse the pages. Page faults are counted, not timed (no wall clock in tests).
+"""
+
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+
+import pytest
+
+SCRIPT = """
+import resource, sys
+from endmill_gui.gui import frame_parts
+from endmill_gui.model import ToolDesign
+from endmill_gui.render import arrays
+if sys.argv[1] == "keep":
+    assert frame_parts.keep_freed_memory()
+d = ToolDesign()
+for i in range(6):
+    if i == 3:
+        start = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    arrays.scene_arrays(d.with_changes(helix_angle=30 + i), "full")
+print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - start)
+"""
+
+
+def faults(mode: str) -> int:
+    """Minor page faults of the last three of six full frames' scene arrays in a new process."""
+    run = subprocess.run(
+        [sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, check=True
+    )
+    return int(run.stdout.split()[-1])
+
+
+@pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")
+def test_kept_memory_spares_the_page_faults_of_later_frames():
+    kept, default = faults("keep"), faults("default")
+    # a full frame's temporaries are tens of MB: thousands of 4 kB pages faulted in a frame
+    # (about 3000, 9000 in three frames); kept, a few hundred (Python's own small-object
+    # arenas are mapped apart from glibc's heap)
+    assert default > 4000
+    assert kept < default / 4

@@ -88,20 +88,67 @@ class SceneArrays:
     section_z: float
 
 
-def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """u × v of (3, ...) arrays, component by component: (3, ...)."""
+    out = np.empty_like(u)
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+    return out
+
+
+def face_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(3, T): each triangle's u × v (corner 1 - corner 0, corner 2 - corner 0), twice its area."""
     corner = points.T[:, triangles.T]  # (xyz, corner, T)
-    u, v = corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]
-    face = np.empty_like(u)  # u × v, its length twice the area: area weighting
-    face[0] = u[1] * v[2] - u[2] * v[1]
-    face[1] = u[2] * v[0] - u[0] * v[2]
-    face[2] = u[0] * v[1] - u[1] * v[0]
+    return _cross(corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0])
+
+
+def _side_grid(mesh: solid.BodyMesh) -> tuple[int, int]:
+    """(K, M) when ``mesh`` begins with `solid.side_triangles` of its K rings of M vertices.
+
+    As `solid.body_mesh` and `end_mesh.tool_mesh` build it (checked, not assumed); else (0, 0).
+    """
+    k, tri = len(mesh.ring_z), mesh.triangles
+    m = int(tri[0, 2]) - 1 if len(tri) else 0
+    n = 2 * m * (k - 1)
+    if k < 2 or m < 3 or n > len(tri) or k * m > len(mesh.points):
+        return 0, 0
+    return (k, m) if np.array_equal(tri[:n], solid.side_triangles(k, m)) else (0, 0)
+
+
+def mesh_face_normals(mesh: solid.BodyMesh) -> np.ndarray:
+    """`face_normals` of ``mesh``, the same bits; its quads between rings without gathering.
+
+    The corners of the quads of `solid.side_triangles` are neighbours in the (K, M) grid of
+    ring vertices: shifted views of it, not K·M·6 indexed reads.
+    """
+    k, m = _side_grid(mesh)
+    n = 2 * m * (k - 1)
+    out = np.empty((3, len(mesh.triangles)))
+    if n:
+        ring = mesh.points[: k * m].T.reshape(3, k, m)
+        a, e = ring[:, :-1], ring[:, 1:]  # vertex i of ring k and of ring k + 1
+        b, c = np.roll(a, -1, axis=2), np.roll(e, -1, axis=2)  # vertex i + 1
+        quads = out[:, :n].reshape(3, k - 1, m, 2)
+        quads[..., 0] = _cross(b - a, c - a)  # triangle (a, b, c)
+        quads[..., 1] = _cross(c - a, e - a)  # triangle (a, c, e)
+    out[:, n:] = face_normals(mesh.points, mesh.triangles[n:])
+    return out
+
+
+def vertex_normals(faces: np.ndarray, triangles: np.ndarray, n: int) -> np.ndarray:
+    """Unit normals (n, 3) of the vertices: sums of the (3, T) ``faces`` of their triangles."""
     corners = triangles.T.ravel()
-    normals = np.empty((len(points), 3))
+    normals = np.empty((n, 3))
     for j in range(3):
-        normals[:, j] = np.bincount(corners, np.tile(face[j], 3), len(points))
+        normals[:, j] = np.bincount(corners, np.tile(faces[j], 3), n)
     length = np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
     return normals / np.where(length > 0, length, 1.0)
+
+
+def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
+    return vertex_normals(face_normals(points, triangles), triangles, len(points))
 
 
 def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
@@ -204,13 +251,15 @@ def scene_arrays(
     z = d.flute_end / 2 if section_z is None else section_z
     z = float(np.clip(z, d.tip_z, d.shank_end))
     cutting, lines = edge_lines(d, edge_points)
+    # the split body's vertices are the mesh's: the same faces, summed per (vertex, region)
+    normals = vertex_normals(mesh_face_normals(body), triangles, len(vertices))
     return SceneArrays(
         design=d,
         quality=quality,
         mesh=replace(body, triangles=body.triangles.astype(INDEX)),
         body_vertices=vertices.astype(INDEX),
         body_triangles=triangles.astype(INDEX),
-        body_normals=point_normals(body.points[vertices], triangles).astype(DRAWN),
+        body_normals=normals.astype(DRAWN),
         cutting_edges=cutting,
         edges=lines,
         envelope=envelope_surface(d),

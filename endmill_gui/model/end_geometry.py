@@ -303,26 +303,54 @@ def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
     return list(_cuts(d, overlap))
 
 
-@functools.lru_cache(maxsize=32)
-def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
-    """`cuts`, built once per design (the sections of the tip zone ask for them per height)."""
-    if has_end(d):
-        centre = centre_cutting(d)
-        out = tuple(
-            cut
-            for k, theta in enumerate(edges.tooth_angles(d))
-            for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
-        )
-        if not centre.any() and sizes(d).gap > 0.0:
-            out += (centre_hole(d),)
-    else:
-        from .ball_end import cuts as ball_cuts
+# every field the cuts of an end with end teeth (`has_end`) read: the end's own, the sizes
+# (the edge's outer end, the corner, the core) and the tip zone's box (`zone_top`, `_box`:
+# the radius at the end of the flutes)
+END_CUT_FIELDS = (
+    "diameter", "corner_radius", "taper_angle", "flute_length", "flutes", "hand", "core_ratio",
+    "dish_angle", "end_relief_angle", "end_clearance_angle", "end_land_ratio",
+    "centre_gap_ratio", "centre_teeth", "gash_depth_ratio", "long_gash_depth_ratio",
+    "gash_angle", "gash_rake_angle",
+)  # fmt: skip
 
-        out = tuple(ball_cuts(d, overlap))
-    for cut in out:
+
+def _cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
+    """`cuts`, read-only, built once per set of the fields they read.
+
+    An end with end teeth reads `END_CUT_FIELDS` only (a drag of the helix or the flute
+    reuses them); a ball's or large corner's follows the cutting edge: once per design.
+    """
+    return _end_cuts(d, overlap) if has_end(d) else _corner_cuts(d, overlap)
+
+
+@cached_on(END_CUT_FIELDS, maxsize=32)
+def _end_cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
+    """The cuts of an end with end teeth (`has_end`), read-only."""
+    centre = centre_cutting(d)
+    out = tuple(
+        cut
+        for k, theta in enumerate(edges.tooth_angles(d))
+        for cut in tooth_cuts(d, k, float(theta), bool(centre[k]), overlap)
+    )
+    if not centre.any() and sizes(d).gap > 0.0:
+        out += (centre_hole(d),)
+    return _read_only(out)
+
+
+@functools.lru_cache(maxsize=32)
+def _corner_cuts(d: ToolDesign, overlap: float) -> tuple[Cut, ...]:
+    """The cuts of an end without end teeth (`ball_end.cuts`), read-only."""
+    from .ball_end import cuts as ball_cuts
+
+    return _read_only(tuple(ball_cuts(d, overlap)))
+
+
+def _read_only(cuts: tuple[Cut, ...]) -> tuple[Cut, ...]:
+    """``cuts`` with their arrays made read-only (they are shared by a cache)."""
+    for cut in cuts:
         cut.normals.setflags(write=False)
         cut.offsets.setflags(write=False)
-    return out
+    return cuts
 
 
 def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:

@@ -170,10 +170,43 @@ def gap_rings(d: ToolDesign, z: np.ndarray, tol: float = flute.PROFILE_TOLERANCE
     following the vertices cheaply.
     """
     z = np.asarray(z, dtype=float)
+    return turned_gap(d, z, *_unturned_gap(d, z, tol))
+
+
+def _unturned_gap(d: ToolDesign, z: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """`gap_rings` before the lag-angle turn: radius (mm) and polar angle, each (K, M/n)."""
     radius, angle, _ = _gap_polar(d, disk_radius(d, z), tol)
-    radius = radius * outer_radius(d, z)[:, None]
+    return radius * outer_radius(d, z)[:, None], angle
+
+
+def turned_gap(d: ToolDesign, z: np.ndarray, radius: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """The gap of `gap_rings` from its unturned polar form at ``z``: turned by ψ, (K, M/n, 2)."""
     angle = angle + edges.lag_angle(d, np.minimum(z, d.neck_end))[:, None]
     return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1)
+
+
+# every field the run-out's unturned gaps read: the section and the envelope at the end of the
+# flutes, the wheel's depth and run-out, the shank
+RUN_OUT_FIELDS = (
+    *flute.SECTION_FIELDS, "core_ratio", "corner_radius", "taper_angle", "flute_length",
+    "neck_runout_length", "shank_diameter",
+)  # fmt: skip
+
+
+@cached_on(RUN_OUT_FIELDS, maxsize=32)
+def run_out_gaps(d: ToolDesign, count: int, tol: float) -> tuple[np.ndarray, ...]:
+    """Heights (count,) at equal steps over the run-out and `gap_rings` there, unturned.
+
+    Returns z (mm; the first just above L - Ls, on the neck side), the radius (mm) and the
+    polar angle (count, M/n) before the lag-angle turn (`turned_gap`), all read-only: a drag
+    of the helix turns them without following the vertices again.
+    """
+    z = np.linspace(d.flute_end, d.neck_end, count)
+    z[0] = np.nextafter(d.flute_end, np.inf)  # on the neck side (the same section)
+    out = (z, *_unturned_gap(d, z, tol))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def check(d: ToolDesign, tol: float = flute.PROFILE_TOLERANCE) -> None:

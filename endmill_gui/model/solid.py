@@ -176,9 +176,8 @@ def neck_levels(d: ToolDesign, quality: Quality) -> np.ndarray:
     interpolation, falling with the square of the step) against the fluted part's chord sag
     R_K·lag_step²/8; the change of the depth fraction g against ``depth_step``.
     """
-    z = np.linspace(d.flute_end, d.neck_end, 2 * _NECK_SAMPLES + 1)
-    z[0] = np.nextafter(d.flute_end, np.inf)  # on the neck side (the same section)
-    ring = neck.gap_rings(d, z, quality.tolerance)  # the other gaps are turned copies
+    z, radius, angle = neck.run_out_gaps(d, 2 * _NECK_SAMPLES + 1, quality.tolerance)
+    ring = neck.turned_gap(d, z, radius, angle)  # the other gaps are turned copies
     radius = np.linalg.norm(ring[2::2], axis=2)
     step = (np.linalg.norm(ring[2::2] - ring[:-2:2], axis=2) / radius).max(axis=1)
     sag = np.linalg.norm(ring[1::2] - (ring[2::2] + ring[:-2:2]) / 2, axis=2).max(axis=1)

@@ -5,7 +5,7 @@ builds them (`gui.frame_parts`) and the UI process only wraps them into PolyData
 (`scene.scene_from`, ~1 ms). What is only drawn (display normals, the edge, envelope and
 section polylines) is float32: a pixel of a 1000-pixel view of an 80 mm tool is 0.1 mm, and
 float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 points
-(`SceneArrays.mesh`); every vertex index is int32 (a display mesh has well under 2³¹ points),
+(`SceneArrays.mesh`); the body's and the envelope's indices are int32 (well under 2³¹ points),
 which halves the bytes a frame carries from the worker process.
 """
 
@@ -34,7 +34,7 @@ DISPLAY = {
 # the fields the envelope (`envelope`: its radius and meridian) reads
 ENVELOPE_FIELDS = ("diameter", "corner_radius", "taper_angle", "flute_length")
 DRAWN = np.float32  # what is only drawn
-INDEX = np.int32  # vertex indices of the body
+INDEX = np.int32  # vertex indices of the body and the envelope
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ class SceneArrays:
     edges : Lines
         The cutting edges, then the end cutting edges, one polyline each.
     envelope : (points (M, 3), faces) of ndarray
-        The envelope surface (quads).
+        The envelope surface (quads): float32 points, int32 faces.
     section : Lines or None
         The section outline at ``section_z``; ``None`` at the end plane (nothing is left).
     section_z : float
@@ -211,7 +211,7 @@ def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
     k, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
     a, b = k * around + i, k * around + (i + 1) % around
     quads = np.stack([np.full(a.shape, 4), a, b, b + around, a + around], -1)
-    out = points.astype(DRAWN), quads.ravel()
+    out = points.astype(DRAWN), quads.ravel().astype(INDEX)
     for array in out:
         array.setflags(write=False)
     return out

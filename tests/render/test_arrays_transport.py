@@ -59,6 +59,7 @@ def test_a_frame_carries_four_bytes_per_index():
 def test_the_envelope_comes_read_only_from_its_cache():
     d = ToolDesign()
     points, faces = arrays.envelope_surface(d)
+    assert faces.dtype == np.int32
     assert not points.flags.writeable
     assert not faces.flags.writeable
     again = arrays.envelope_surface(d.with_changes(helix_angle=d.helix_angle + 1.0))

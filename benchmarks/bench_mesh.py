@@ -8,6 +8,12 @@ pieces of the window's preview frame (`render.scene.scene_data` at preview, whic
 `gui.frame_parts.frame_parts` builds in the frames process: display mesh, its arrays, the edges'
 polylines, the section outline).
 
+Last, the frames process's own figures: `frame_parts` at preview and full (the full frame
+without `along_z`, which bench_end_sections times) and the bytes a frame's arrays carry to
+the UI (`worker_process.Parcel`'s shared memory). The first `frame_parts` call makes this
+process keep the memory it frees (`frame_parts.keep_freed_memory`), as the frames process
+does: those lines come last so that the others keep glibc's defaults.
+
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag
 does: nothing cached by design helps, only what depends on the cut planes alone); "same" runs
 rebuild one design (caches by design warm). The CPU time of the process is printed beside the
@@ -17,9 +23,12 @@ wall clock: on a shared machine it is the steadier figure.
 from __future__ import annotations
 
 import os
+import pickle
 import statistics
 import time
+from unittest import mock
 
+from endmill_gui.gui import frame_parts
 from endmill_gui.gui.rebuild import EDGE_SAMPLES
 from endmill_gui.model import ToolDesign, end_geometry, end_mesh, solid
 from endmill_gui.render import mesh, scene
@@ -89,6 +98,35 @@ def main(repeats: int = 21) -> None:
     )  # fmt: skip
     for name, build, note in pieces:
         _line(name, build, designs, note)
+    _frame_lines(d, designs)
+
+
+def _frame_bytes(parts: frame_parts.FrameParts) -> int:
+    """Bytes of the arrays `worker_process.Parcel` puts in shared memory for ``parts``."""
+    buffers = []
+    pickle.dumps(parts, protocol=5, buffer_callback=buffers.append)
+    return sum(b.raw().nbytes for b in buffers)
+
+
+def _frame_lines(d, designs: dict) -> None:
+    """`frame_parts` at preview and full (without `along_z`), CPU min and median, and bytes."""
+    z = d.flute_end / 2
+    for quality in ("preview", "full"):
+        cpu = {}
+        # the full frame's along_z left out (bench_end_sections times it)
+        with mock.patch.object(frame_parts, "along_z", return_value=None):
+            for kind, ds in designs.items():
+                frame_parts.frame_parts(ds[0], quality, z)  # warm (and keep freed memory)
+                times = []
+                for x in ds:
+                    start = time.process_time()
+                    frame_parts.frame_parts(x, quality, z)
+                    times.append(time.process_time() - start)
+                cpu[kind] = (min(times) * 1e3, statistics.median(times) * 1e3)
+        size = _frame_bytes(frame_parts.frame_parts(d, quality, z))
+        label = "frame_parts " + ("preview" if quality == "preview" else "full - along_z")
+        parts = "  ".join(f"{k} cpu min {a:6.2f} median {b:6.2f} ms" for k, (a, b) in cpu.items())
+        print(f"{label:28s} {parts}  {size / 1e6:.2f} MB of arrays per frame")
 
 
 if __name__ == "__main__":

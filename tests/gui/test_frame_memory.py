@@ -18,9 +18,9 @@ import resource, sys
 from endmill_gui.gui import frame_parts
 from endmill_gui.model import ToolDesign
 from endmill_gui.render import arrays
-if sys.argv[1] == "keep":
-    assert frame_parts.keep_freed_memory()
 d = ToolDesign()
+if sys.argv[1] == "frames":  # the first frame keeps the memory freed from then on
+    frame_parts.frame_parts(d, "preview", 0.0)
 for i in range(6):
     if i == 3:
         start = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -30,7 +30,11 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - start)
 
 
 def faults(mode: str) -> int:
-    """Minor page faults of the last three of six full frames' scene arrays in a new process."""
+    """Minor page faults of the last three of six full frames' scene arrays in a new process.
+
+    ``mode`` ``"frames"``: after a preview frame (`frame_parts.frame_parts`); else glibc's
+    defaults.
+    """
     run = subprocess.run(
         [sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, check=True
     )
@@ -39,7 +43,7 @@ def faults(mode: str) -> int:
 
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")
 def test_kept_memory_spares_the_page_faults_of_later_frames():
-    kept, default = faults("keep"), faults("default")
+    kept, default = faults("frames"), faults("default")
     # a full frame's temporaries are tens of MB: thousands of 4 kB pages faulted in a frame
     # (about 3000, 9000 in three frames); kept, a few hundred (Python's own small-object
     # arenas are mapped apart from glibc's heap)

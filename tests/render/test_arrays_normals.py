@@ -22,14 +22,20 @@ from endmill_gui.render import arrays
 PRESETS = [ToolDesign.preset(n) for n in ToolDesign.preset_names()]
 
 
-def reference_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """`point_normals` as it was before the ring grid: every corner gathered."""
+def reference_faces(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(3, T) face normals (twice the area) as `point_normals` had them: corners gathered."""
     corner = points.T[:, triangles.T]  # (xyz, corner, T)
     u, v = corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]
     face = np.empty_like(u)
     face[0] = u[1] * v[2] - u[2] * v[1]
     face[1] = u[2] * v[0] - u[0] * v[2]
     face[2] = u[0] * v[1] - u[1] * v[0]
+    return face
+
+
+def reference_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """`point_normals` as it was before the ring grid."""
+    face = reference_faces(points, triangles)
     corners = triangles.T.ravel()
     normals = np.empty((len(points), 3))
     for j in range(3):
@@ -80,10 +86,14 @@ def test_face_normals_of_any_mesh_are_the_gathered_ones(quality):
         np.testing.assert_array_equal(
             arrays.vertex_normals(faces, mesh.triangles, len(mesh.points)), expected
         )
-        # a mesh whose triangles do not begin with the ring quads takes the gathering path
-        turned = dataclasses.replace(mesh, triangles=mesh.triangles[:, [1, 2, 0]])
-        assert arrays._side_grid(turned) == (0, 0)
-        np.testing.assert_array_equal(
-            arrays.mesh_face_normals(turned), arrays.face_normals(mesh.points, turned.triangles)
-        )
+        # meshes whose triangles do not begin with the ring quads take the gathering path:
+        # corners turned, the first two triangles swapped (the first still looks like a quad's)
+        swapped = mesh.triangles.copy()
+        swapped[[0, 1]] = swapped[[1, 0]]
+        for triangles in (mesh.triangles[:, [1, 2, 0]], swapped):
+            other = dataclasses.replace(mesh, triangles=triangles)
+            assert arrays._side_grid(other) == (0, 0)
+            np.testing.assert_array_equal(
+                arrays.mesh_face_normals(other), reference_faces(mesh.points, triangles)
+            )
         np.testing.assert_array_equal(arrays.point_normals(mesh.points, mesh.triangles), expected)

@@ -193,6 +193,17 @@ def _largest_piece(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return label[triangles[:, 0]] == np.argmax(volume)
 
 
+def _main_piece(result: manifold3d.Manifold, points: np.ndarray, triangles: np.ndarray):
+    """`_largest_piece` of ``result``'s mesh (``points``, ``triangles``): all of a single piece.
+
+    manifold3d counts the pieces of an evaluated boolean cheaply (`Manifold.decompose`); the
+    graph search runs only where there are slivers to drop.
+    """
+    if len(result.decompose()) == 1:
+        return np.ones(len(triangles), dtype=bool)
+    return _largest_piece(points, triangles)
+
+
 def _manifold(points: np.ndarray, triangles: np.ndarray) -> manifold3d.Manifold:
     """A manifold of a closed mesh whose face ids are the triangle indices."""
     mesh = manifold3d.Mesh64(
@@ -280,10 +291,11 @@ def tool_mesh(d: ToolDesign, quality: str | solid.Quality = "preview") -> solid.
     points, triangles, lower_regions, keep = _tip_zone(d, q, s, top)
     n_lower = len(lower_regions)
     # 2. minus the cuts
-    out = (_manifold(points, triangles) - cuts).to_mesh64()
+    result = _manifold(points, triangles) - cuts
+    out = result.to_mesh64()
     pts = np.asarray(out.vert_properties)[:, :3]
     tri = np.asarray(out.tri_verts, dtype=np.int64)
-    main = _largest_piece(pts, tri)
+    main = _main_piece(result, pts, tri)
     run_index = np.asarray(out.run_index) // 3
     run_id = np.asarray(out.run_original_id)
     origin = run_id[np.searchsorted(run_index, np.arange(len(tri)), side="right") - 1]

@@ -4,18 +4,21 @@ Pure numpy from the model (no Qt, no PyVista: an import-linter contract), so a w
 builds them (`gui.frame_parts`) and the UI process only wraps them into PolyData
 (`scene.scene_from`, ~1 ms). What is only drawn (display normals, the edge, envelope and
 section polylines) is float32: a pixel of a 1000-pixel view of an 80 mm tool is 0.1 mm, and
-float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 (`SceneArrays.mesh`).
+float32 keeps 1e-5 mm there. The closed body mesh keeps the model's float64 points
+(`SceneArrays.mesh`); the body's and the envelope's indices are int32 (well under 2³¹ points),
+which halves the bytes a frame carries from the worker process.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..model import edges, end_geometry, end_mesh, end_section, envelope, solid
 from ..model.design import ToolDesign
 from ..model.errors import DesignError
+from ..model.keyed import cached_on
 
 EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
@@ -28,7 +31,10 @@ DISPLAY = {
     "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
     "full": solid.QUALITIES["coarse"],
 }
+# the fields the envelope (`envelope`: its radius and meridian) reads
+ENVELOPE_FIELDS = ("diameter", "corner_radius", "taper_angle", "flute_length")
 DRAWN = np.float32  # what is only drawn
+INDEX = np.int32  # vertex indices of the body and the envelope
 
 
 @dataclass(frozen=True)
@@ -49,7 +55,7 @@ class SceneArrays:
     quality : str
         ``"preview"`` or ``"full"`` (`DISPLAY`).
     mesh : solid.BodyMesh
-        The closed body at display resolution, float64.
+        The closed body at display resolution: float64 points, int32 triangles.
     body_vertices : (P,) int32 ndarray
         The display body's vertices: indices into ``mesh.points``, one per (vertex, region)
         pair (`split_by_region`).
@@ -62,7 +68,7 @@ class SceneArrays:
     edges : Lines
         The cutting edges, then the end cutting edges, one polyline each.
     envelope : (points (M, 3), faces) of ndarray
-        The envelope surface (quads).
+        The envelope surface (quads): float32 points, int32 faces.
     section : Lines or None
         The section outline at ``section_z``; ``None`` at the end plane (nothing is left).
     section_z : float
@@ -82,20 +88,67 @@ class SceneArrays:
     section_z: float
 
 
-def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """u × v of (3, ...) arrays, component by component: (3, ...)."""
+    out = np.empty_like(u)
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+    return out
+
+
+def face_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(3, T): each triangle's u × v (corner 1 - corner 0, corner 2 - corner 0), twice its area."""
     corner = points.T[:, triangles.T]  # (xyz, corner, T)
-    u, v = corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0]
-    face = np.empty_like(u)  # u × v, its length twice the area: area weighting
-    face[0] = u[1] * v[2] - u[2] * v[1]
-    face[1] = u[2] * v[0] - u[0] * v[2]
-    face[2] = u[0] * v[1] - u[1] * v[0]
+    return _cross(corner[:, 1] - corner[:, 0], corner[:, 2] - corner[:, 0])
+
+
+def _side_grid(mesh: solid.BodyMesh) -> tuple[int, int]:
+    """(K, M) when ``mesh`` begins with `solid.side_triangles` of its K rings of M vertices.
+
+    As `solid.body_mesh` and `end_mesh.tool_mesh` build it (checked, not assumed); else (0, 0).
+    """
+    k, tri = len(mesh.ring_z), mesh.triangles
+    m = int(tri[0, 2]) - 1 if len(tri) else 0
+    n = 2 * m * (k - 1)
+    if k < 2 or m < 3 or n > len(tri) or k * m > len(mesh.points):
+        return 0, 0
+    return (k, m) if np.array_equal(tri[:n], solid.side_triangles(k, m)) else (0, 0)
+
+
+def mesh_face_normals(mesh: solid.BodyMesh) -> np.ndarray:
+    """`face_normals` of ``mesh``, the same bits; its quads between rings without gathering.
+
+    The corners of the quads of `solid.side_triangles` are neighbours in the (K, M) grid of
+    ring vertices: shifted views of it, not K·M·6 indexed reads.
+    """
+    k, m = _side_grid(mesh)
+    n = 2 * m * (k - 1)
+    out = np.empty((3, len(mesh.triangles)))
+    if n:
+        ring = mesh.points[: k * m].T.reshape(3, k, m)
+        a, e = ring[:, :-1], ring[:, 1:]  # vertex i of ring k and of ring k + 1
+        b, c = np.roll(a, -1, axis=2), np.roll(e, -1, axis=2)  # vertex i + 1
+        quads = out[:, :n].reshape(3, k - 1, m, 2)
+        quads[..., 0] = _cross(b - a, c - a)  # triangle (a, b, c)
+        quads[..., 1] = _cross(c - a, e - a)  # triangle (a, c, e)
+    out[:, n:] = face_normals(mesh.points, mesh.triangles[n:])
+    return out
+
+
+def vertex_normals(faces: np.ndarray, triangles: np.ndarray, n: int) -> np.ndarray:
+    """Unit normals (n, 3) of the vertices: sums of the (3, T) ``faces`` of their triangles."""
     corners = triangles.T.ravel()
-    normals = np.empty((len(points), 3))
+    normals = np.empty((n, 3))
     for j in range(3):
-        normals[:, j] = np.bincount(corners, np.tile(face[j], 3), len(points))
+        normals[:, j] = np.bincount(corners, np.tile(faces[j], 3), n)
     length = np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
     return normals / np.where(length > 0, length, 1.0)
+
+
+def point_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Unit vertex normals (N, 3): area-weighted sums of the outward face normals."""
+    return vertex_normals(face_normals(points, triangles), triangles, len(points))
 
 
 def display_mesh(d: ToolDesign, quality: str = "full") -> solid.BodyMesh:
@@ -141,8 +194,12 @@ def edge_lines(d: ToolDesign, n_points: int = EDGE_POINTS) -> tuple[list, Lines]
     return cutting, polylines(cutting + end_geometry.end_edges(d))
 
 
+@cached_on(ENVELOPE_FIELDS, maxsize=16)
 def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
-    """(points (M, 3), quad faces): the envelope (torus + cone, eq. 2.1-2.2) of the fluted part."""
+    """(points (M, 3), quad faces): the envelope (torus + cone, eq. 2.1-2.2) of the fluted part.
+
+    Read-only, cached by `ENVELOPE_FIELDS` (a drag of the helix or the flute reuses it).
+    """
     around, along = resolution
     s_torus, s_cone = envelope.meridian_length(d)
     z = envelope.z_at_meridian(d, np.linspace(0.0, s_torus + s_cone, along))
@@ -154,7 +211,10 @@ def envelope_surface(d: ToolDesign, resolution=ENVELOPE_RESOLUTION) -> tuple:
     k, i = np.meshgrid(np.arange(along - 1), np.arange(around), indexing="ij")
     a, b = k * around + i, k * around + (i + 1) % around
     quads = np.stack([np.full(a.shape, 4), a, b, b + around, a + around], -1)
-    return points.astype(DRAWN), quads.ravel()
+    out = points.astype(DRAWN), quads.ravel().astype(INDEX)
+    for array in out:
+        array.setflags(write=False)
+    return out
 
 
 def section_outline(d: ToolDesign, z: float) -> Lines | None:
@@ -191,13 +251,15 @@ def scene_arrays(
     z = d.flute_end / 2 if section_z is None else section_z
     z = float(np.clip(z, d.tip_z, d.shank_end))
     cutting, lines = edge_lines(d, edge_points)
+    # the split body's vertices are the mesh's: the same faces, summed per (vertex, region)
+    normals = vertex_normals(mesh_face_normals(body), triangles, len(vertices))
     return SceneArrays(
         design=d,
         quality=quality,
-        mesh=body,
-        body_vertices=vertices.astype(np.int32),
-        body_triangles=triangles.astype(np.int32),
-        body_normals=point_normals(body.points[vertices], triangles).astype(DRAWN),
+        mesh=replace(body, triangles=body.triangles.astype(INDEX)),
+        body_vertices=vertices.astype(INDEX),
+        body_triangles=triangles.astype(INDEX),
+        body_normals=normals.astype(DRAWN),
         cutting_edges=cutting,
         edges=lines,
         envelope=envelope_surface(d),

@@ -28,6 +28,7 @@ from .parameter_panel import ParameterPanel
 from .plots import AlongZPlot, SectionView, SplinePanel, VersusPlot
 from .plots import style as plot_style
 from .rebuild import Frame, Rebuilder
+from .status_text import StatusText
 from .viewport import Viewport
 
 APP_NAME = "EndMill Studio"
@@ -80,7 +81,7 @@ class MainWindow(QMainWindow):
         self.docks: dict[str, QDockWidget] = docks.create_docks(self)
 
         # --- status bar -----------------------------------------------------------------
-        self.rebuild_label = QLabel("")
+        self.rebuild_label = StatusText()  # a new text each frame: repaints only itself
         self.busy = BusyIndicator()
         self.statusBar().addPermanentWidget(self.busy)
         self.statusBar().addPermanentWidget(self.rebuild_label)

@@ -33,7 +33,7 @@ from matplotlib.colors import ListedColormap
 
 from ..model import solid
 from ..model.design import ToolDesign
-from . import arrays, mesh
+from . import arrays, fxaa, mesh
 
 REGION_COLORS = solid.REGION_COLORS  # one table for every representation
 EDGE_COLOR = "#ff8000"
@@ -242,8 +242,9 @@ class ToolScene:
     gradient : bool
         Light vertical gradient background; ``False`` for the plain `BACKGROUND`.
     anti_aliasing : str or None
-        ``"fxaa"`` (cheap, the default), ``"ssaa"`` or ``"msaa"``; ``None`` for none. Preview
-        frames are drawn without FXAA: in a software renderer it costs as much as the body.
+        ``"fxaa"`` (cheap, the default; kept to the tool's screen box, `fxaa.FXAABox`),
+        ``"ssaa"`` or ``"msaa"``; ``None`` for none. Preview frames are drawn without FXAA:
+        in a software renderer it costs as much as the body.
     axes : bool
         An x-y-z axis triad in the lower left corner.
     """
@@ -274,6 +275,8 @@ class ToolScene:
         self._fxaa = anti_aliasing == "fxaa"
         if anti_aliasing:
             plotter.enable_anti_aliasing(anti_aliasing)
+        # FXAA over the tool's screen box only: the same picture for half the render
+        self.fxaa_box = fxaa.FXAABox(plotter.renderer) if self._fxaa else None
         if axes:
             add_triad(plotter)
 
@@ -309,6 +312,9 @@ class ToolScene:
         )  # fmt: skip
         for name, visible in self._visible.items():
             self._actors[name].SetVisibility(visible)
+        if self.fxaa_box is not None:
+            for actor in self._actors.values():
+                self.fxaa_box.watch(actor.GetMapper())
 
     def update(self, d: ToolDesign, quality: str = "full") -> None:
         """Show design ``d``: `scene_data` then `show` (camera kept, reset the first time)."""

@@ -152,9 +152,10 @@ class SectionView(QWidget):
         ):
             label = legend.getLabel(curve)
             if label.text != text:
-                resized |= len(label.text) != len(text)
+                size = label.minimumSize()  # the text's box, what the legend's layout uses
                 label.setText(text)
-        if resized or frame.quality == "full":  # a preview step keeps the legend's layout
+                resized |= label.minimumSize() != size
+        if resized:  # the same sizes keep the legend's layout (a refit costs ~3 ms)
             self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):

@@ -58,8 +58,10 @@ class SplinePanel(QWidget):
         self.table.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self._plain = QFont()
         self._bold = QFont()
         self._bold.setBold(True)
+        self._sized = False  # the table's height fitted to its rows (once: the rows keep it)
         self._reserve_width()
         layout.addWidget(self.table)
         layout.addStretch(1)
@@ -83,7 +85,11 @@ class SplinePanel(QWidget):
         self.table.clearContents()  # empty until the first fits arrive
 
     def show_frame(self, frame: Frame) -> None:
-        """Fill the table from ``frame.splines`` (full frames only)."""
+        """Fill the table from ``frame.splines`` (full frames only), its cells in place.
+
+        A cell's text, font and tooltip are set only where they change: a table set anew
+        re-lays out and repaints its dock, and the window's layout with it.
+        """
         if frame.splines is None:
             return
         d = frame.design
@@ -94,6 +100,7 @@ class SplinePanel(QWidget):
             label = ("▶ " if chosen else "   ") + METHOD_LABELS[method]
             if "error" in result:
                 cells = (label, "—", result["error"], "—")
+                tip = result["error"]
             else:
                 torus, cone = result["pieces"]
                 cells = (
@@ -102,22 +109,34 @@ class SplinePanel(QWidget):
                     f"{result['max_error']:.3g}",
                     f"{torus} / {cone}",
                 )
+                tip = "The fit method chosen in the Spline conversion group" if chosen else ""
             for col, text in enumerate(cells):
-                cell = QTableWidgetItem(text)
-                cell.setFont(self._bold if chosen else QFont())
-                if col:
-                    cell.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
-                if "error" in result:
-                    cell.setToolTip(result["error"])
-                elif chosen:
-                    cell.setToolTip("The fit method chosen in the Spline conversion group")
-                self.table.setItem(row, col, cell)
-        self.table.resizeRowsToContents()
-        rows = self.table.verticalHeader().length()
-        header_height = self.table.horizontalHeader().sizeHint().height()
-        self.table.setFixedHeight(rows + header_height + 2 * self.table.frameWidth())
-        self.summary.setText(
+                self._set_cell(row, col, text, self._bold if chosen else self._plain, tip)
+        if not self._sized:
+            self._sized = True
+            self.table.resizeRowsToContents()
+            rows = self.table.verticalHeader().length()
+            header_height = self.table.horizontalHeader().sizeHint().height()
+            self.table.setFixedHeight(rows + header_height + 2 * self.table.frameWidth())
+        summary = (
             f"Cutting edge of tooth 0 as a B-spline, tolerance ε = {d.spline_tolerance:g} mm"
             f" (Taylor order {d.taylor_order}); ▶ marks the chosen method. Fewer control points"
             " for the same error is better (thesis Table 2.3)."
         )
+        if self.summary.text() != summary:
+            self.summary.setText(summary)
+
+    def _set_cell(self, row: int, col: int, text: str, font: QFont, tip: str) -> None:
+        """Show ``text`` in ``font`` with tooltip ``tip`` at (``row``, ``col``); only changes."""
+        cell = self.table.item(row, col)
+        if cell is None:
+            cell = QTableWidgetItem()
+            if col:
+                cell.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
+            self.table.setItem(row, col, cell)
+        if cell.text() != text:
+            cell.setText(text)
+        if cell.font() != font:
+            cell.setFont(font)
+        if cell.toolTip() != tip:
+            cell.setToolTip(tip)

@@ -102,6 +102,7 @@ class VersusPlot(QWidget):
             row.addWidget(QLabel(label))
             row.addWidget(box)
         self._custom: tuple[float, float, int] | None = None  # the user's range, if any
+        self._ranged: tuple | None = None  # what the spin boxes show (`_show_range`)
         layout.addLayout(row)
         self.plot = style.PlotFrame("Inertia versus flutes", "Flutes n", "I [mm⁴]", 3)
         layout.addWidget(self.plot)
@@ -148,6 +149,8 @@ class VersusPlot(QWidget):
         self.plot.scene().sigMouseMoved.connect(self._hover)
         self.highlight_x: float | None = None
         self.data: dict | None = None
+        self._shown: tuple | None = None  # (sweep, current value, rule of thumb) drawn
+        self._titled: str | None = None  # the field the title and the axis labels name
 
     @property
     def field(self) -> str:
@@ -168,7 +171,11 @@ class VersusPlot(QWidget):
         self.fieldChosen.emit(self.field)
 
     def _show_range(self, name: str, values: np.ndarray) -> None:
-        """The spin boxes show the range swept (without emitting)."""
+        """The spin boxes show the range swept (without emitting); set only when it changed."""
+        shown = (name, float(values.min()), float(values.max()), len(values), self._custom)
+        if shown == self._ranged:
+            return  # a spin box set again repaints, and the window's layout with it
+        self._ranged = shown
         info = ToolDesign.field_info(name)
         for box in (self.start, self.stop, self.steps):
             box.blockSignals(True)
@@ -186,22 +193,37 @@ class VersusPlot(QWidget):
             box.blockSignals(False)
 
     def show_frame(self, frame: Frame) -> None:
-        """Redraw from ``frame.sweep`` (kept from the last full frame during a drag)."""
+        """Redraw from ``frame.sweep`` (kept from the last full frame during a drag).
+
+        Nothing is redrawn when the plot shows it already: the same sweep (the rebuilder keeps
+        one object per sweep), the same current value and the same rule of thumb.
+        """
         sweep = frame.sweep
         if sweep is None or sweep["field"] != self.field:
             return
-        self.data = sweep
         d, name = frame.design, sweep["field"]
-        self._show_range(name, sweep["values"])
-        info = ToolDesign.field_info(name)
         x, i1, i2 = sweep["values"], sweep["i1"], sweep["i2"]
         bad = np.array([bool(e) for e in sweep["errors"]])
         value = getattr(d, name)
+        approx = _rule_of_thumb(d, name, x, ~bad)
+        shown = self._shown
+        if (
+            shown is not None
+            and shown[0] is sweep
+            and shown[1] == value
+            and np.array_equal(shown[2], approx, equal_nan=True)
+        ):
+            return
+        self._shown = (sweep, value, approx)
+        self.data = sweep
+        self._show_range(name, x)
+        info = ToolDesign.field_info(name)
         item = self.plot.getPlotItem()
-        unit = f" [{style.unit_text(info.unit)}]" if info.unit else ""
-        x_label = f"{info.label} {info.symbol}{unit}".replace("  ", " ")
-        self.plot.set_labels(x_label, "I [mm⁴]")
-        item.setTitle(f"Inertia at R_K versus {info.label.lower()}", size=style.TITLE_SIZE)
+        if self._titled != name:
+            self._titled = name
+            unit = f" [{style.unit_text(info.unit)}]" if info.unit else ""
+            self.plot.set_labels(f"{info.label} {info.symbol}{unit}".replace("  ", " "), "I [mm⁴]")
+            item.setTitle(f"Inertia at R_K versus {info.label.lower()}", size=style.TITLE_SIZE)
         bars = info.integer
         for thing in (self.bars_i1, self.bars_i2):
             thing.setVisible(bars)
@@ -238,7 +260,7 @@ class VersusPlot(QWidget):
         self.invalid.setOpts(
             x=x[bad], height=np.full(int(bad.sum()), top), width=0.9 * spacing if not bars else 0.9
         )
-        self.approx.setData(x, _rule_of_thumb(d, name, x, ~bad), connect="finite")
+        self.approx.setData(x, approx, connect="finite")
         self.plot.setToolTip("")
         if bars:
             item.setRange(xRange=(x.min() - 0.7, x.max() + 0.7), yRange=(0, top), padding=0)

@@ -74,17 +74,21 @@ def test_fxaa_in_the_box_gives_the_picture_of_fxaa_everywhere(name, view, parall
     assert np.count_nonzero(smoothed) > 300
 
 
-def test_no_box_for_a_camera_among_the_props():
-    """A camera inside the props' bounding box: no box (FXAA everywhere), not a wrong one."""
+def test_the_box_is_the_projected_bounding_box_and_none_from_inside_it():
+    """A 4 mm cube 30 mm in front of a 30° camera: its near face spans 2·(2/28)/tan 15° of
+    the frame's height, centred, plus `MARGIN`; a camera inside it: no box (FXAA everywhere).
+    """
     plotter = pv.Plotter(off_screen=True, window_size=list(SIZE))
     try:
         plotter.add_mesh(pv.Cube(center=(0, 0, 0), x_length=4, y_length=4, z_length=4))
-        plotter.camera.position = (0.0, 0.0, 1.0)
-        plotter.camera.focal_point = (0.0, 0.0, 0.0)
-        assert fxaa.screen_box(plotter.renderer) is None
-        plotter.camera.position = (0.0, 0.0, 30.0)
+        camera = plotter.camera
+        camera.focal_point, camera.up, camera.view_angle = (0.0, 0.0, 0.0), (0, 1, 0), 30.0
+        camera.position = (0.0, 0.0, 30.0)
+        half = 2 / 28 / np.tan(np.radians(15)) * SIZE[1] / 2 + fxaa.MARGIN  # px
         x, y, width, height = fxaa.screen_box(plotter.renderer)
-        assert 0 <= x and x + width <= SIZE[0] and 0 <= y and y + height <= SIZE[1]
-        assert width < SIZE[0]
+        np.testing.assert_allclose([x, y], np.array(SIZE) / 2 - half, atol=1.5)
+        np.testing.assert_allclose([width, height], 2 * half, atol=2.5)
+        camera.position = (0.0, 0.0, 1.0)
+        assert fxaa.screen_box(plotter.renderer) is None
     finally:
         plotter.close()

@@ -11,7 +11,8 @@ followed by the event-loop turns that paint it; per frame, minimum and median ov
 - all of it (the frame handed over until its paints are done), and the rest of it: mostly Qt
   composing the viewport's widget into its window and swapping (llvmpipe runs the queued
   blit there too);
-- the viewport's render with one of its parts switched off (`PARTS`), to see what each costs.
+- the viewport's render with one of its parts switched off (`PARTS`), to see what each costs,
+  and a full one with FXAA over the whole frame instead of the tool's box (`render.fxaa`).
 
 CPU time (``time.process_time``, llvmpipe's threads included) rather than wall time: the
 machine may be shared, and a busy machine stretches waits, not work.
@@ -139,6 +140,8 @@ PARTS = ("body", "edges", "section", "gradient", "triad", "fxaa")
 
 def _parts(w, frames, turns) -> dict:
     """The viewport's render (no data change) with each of `PARTS` off in turn, CPU ms."""
+    from endmill_gui.render import fxaa as render_fxaa
+
     plotter = w.viewport.plotter
     renderer, actors = plotter.renderer, w.viewport.scene._actors
     switches = {
@@ -166,6 +169,15 @@ def _parts(w, frames, turns) -> dict:
                 switches[part](True)
             label = "render" if part == "nothing" else f"render without {part}"
             result[f"{quality}: {label}"] = (min(times), statistics.median(times))
+    if fxaa:
+        box, render_fxaa.screen_box = render_fxaa.screen_box, lambda _renderer: None
+        times = []
+        for _ in range(REPEATS):
+            start = time.process_time()
+            plotter.render()
+            times.append(_ms(start))
+        render_fxaa.screen_box = box
+        result["full: render, FXAA over the whole frame"] = (min(times), statistics.median(times))
     return result
 
 

@@ -272,11 +272,9 @@ class ToolScene:
         else:
             plotter.set_background(BACKGROUND)
         self._light()
-        self._fxaa = anti_aliasing == "fxaa"
         if anti_aliasing:
             plotter.enable_anti_aliasing(anti_aliasing)
-        # FXAA over the tool's screen box only: the same picture for half the render
-        self.fxaa_box = fxaa.FXAABox(plotter.renderer) if self._fxaa else None
+        self.fxaa_box = fxaa.FXAABox(plotter.renderer) if anti_aliasing == "fxaa" else None
         if axes:
             add_triad(plotter)
 
@@ -330,7 +328,7 @@ class ToolScene:
         self.design = data.design
         for name in ("body", "edges", "envelope", "section"):
             getattr(self, name).copy_from(getattr(data, name), deep=False)
-        if self._fxaa:
+        if self.fxaa_box is not None:
             self.plotter.renderer.SetUseFXAA(data.quality != "preview")
         if first:
             self._add()

@@ -133,3 +133,29 @@ def test_status_text_grows_to_its_widest_text_and_shows_the_last(qtbot):
     text.setText("full rebuild 9 ms")
     assert text.text() == "full rebuild 9 ms"
     assert text.sizeHint().width() == wide
+
+
+def test_section_handles_follow_each_frame_and_lose_the_invalid_red(qtbot):
+    """A handle left red by a drag to an invalid design gets its own pen back with the next
+    frame, and every handle sits on its control point of that frame's design."""
+    from endmill_gui.gui import frame_parts
+    from endmill_gui.gui.controller import DesignController
+    from endmill_gui.gui.plots import SectionView
+    from endmill_gui.gui.plots import style as plot_style
+    from endmill_gui.gui.rebuild import Frame, reference_profile_at
+
+    view = SectionView(DesignController())
+    qtbot.addWidget(view)
+    d = ToolDesign()
+    z = 0.5 * (d.tip_z + d.flute_end)
+    view.show_frame(Frame.from_parts(frame_parts.frame_parts(d, "preview", z)))
+    view.handles["P2"].setPen(plot_style.pen("invalid_handle", 2.5))
+    e = d.with_changes(rake_angle=d.rake_angle + 3.0)
+    frame = Frame.from_parts(frame_parts.frame_parts(e, "preview", z))
+    view.show_frame(frame)
+    own = plot_style.pen("control", 1.5)
+    assert all(h.pen == own for h in view.handles.values())
+    at = reference_profile_at(e, frame.placement)
+    for name, handle in view.handles.items():
+        np.testing.assert_allclose([handle.pos().x(), handle.pos().y()], at[name], atol=1e-9)
+    view.plot.close()

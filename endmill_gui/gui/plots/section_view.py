@@ -87,11 +87,12 @@ class SectionView(QWidget):
         # thin lines from a point to a label a reader could pair with another point
         self.leaders = item.plot(pen=style.pen("#9a9a9a", 1))
         self.handles: dict[str, pg.TargetItem] = {}
+        self._handle_pen = style.pen("control", 1.5)  # a handle's pen but while it is invalid
         for name in CONTROL_NAMES:
             handle = pg.TargetItem(
                 size=11,
                 symbol="o" if name in ("P2", "P3") else "s",
-                pen=style.pen("control", 1.5),
+                pen=self._handle_pen,
                 brush=pg.mkBrush("#ffffffd0"),
                 hoverBrush=pg.mkBrush(style.COLORS["control"]),
             )
@@ -195,7 +196,8 @@ class SectionView(QWidget):
             handle.blockSignals(True)
             handle.setPos(*at[name])
             handle.blockSignals(False)
-            handle.setPen(style.pen("control", 1.5))
+            if handle.pen != self._handle_pen:  # red while dragged to an invalid design
+                handle.setPen(self._handle_pen)
 
     def place_labels(self) -> None:
         """Put each of the labels A-F, P1-P6 beside its point where it overlaps nothing.
@@ -257,7 +259,7 @@ class SectionView(QWidget):
         if frame is None or frame.placement is None:
             return
         if self._dragging is not None:
-            self.handles[self._dragging].setPen(style.pen("control", 1.5))
+            self.handles[self._dragging].setPen(self._handle_pen)
             return  # the handle under the mouse stays there; the next frame follows it
         self._place_handles(reference_profile_at(self.controller.design, frame.placement))
 

@@ -92,3 +92,19 @@ def test_the_box_is_the_projected_bounding_box_and_none_from_inside_it():
         assert fxaa.screen_box(plotter.renderer) is None
     finally:
         plotter.close()
+
+
+def test_a_scaled_screenshot_is_the_same_with_the_box(monkeypatch):
+    """A 2x screenshot (VTK renders it in pieces): the box changes no pixel of it either."""
+    plotter = pv.Plotter(off_screen=True, window_size=list(SIZE))
+    try:
+        scene = ToolScene(plotter, axes=True)
+        scene.update(ToolDesign(), "full")
+        plotter.render()
+        boxed = np.asarray(plotter.screenshot(None, return_img=True, scale=2), dtype=int)
+        monkeypatch.setattr(fxaa, "screen_box", lambda _renderer: None)
+        everywhere = np.asarray(plotter.screenshot(None, return_img=True, scale=2), dtype=int)
+        assert boxed.shape == (2 * SIZE[1], 2 * SIZE[0], 3)
+        assert np.count_nonzero(np.abs(boxed - everywhere).max(axis=-1)) == 0
+    finally:
+        plotter.close()

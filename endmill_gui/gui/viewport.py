@@ -17,7 +17,7 @@ slider step, a label, a plot) redrew and swapped the full 1600×1000 window, 15-
 A software renderer's time goes with the pixels, not the triangles: preview frames (a drag)
 are rendered at `PREVIEW_SCALE` of the viewport's pixels per side and stretched to it by the
 blit, three times faster; a full frame, a click or the wheel in the viewport restores the full
-resolution.
+resolution. A full frame's FXAA shades only the tool's screen box (`render.fxaa`).
 """
 
 from __future__ import annotations

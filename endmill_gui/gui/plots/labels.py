@@ -64,9 +64,8 @@ def place(points: np.ndarray, sizes: np.ndarray, inside: tuple) -> np.ndarray:
         angle = away + turns * math.pi / 8
         c = p + np.column_stack([(w / 2 + gaps) * np.cos(angle), (h / 2 + gaps) * np.sin(angle)])
         candidates = np.hstack([c - (w / 2, h / 2), c + (w / 2, h / 2)])
-        cost = np.zeros(len(RING))
-        for column in overlaps(candidates, taken).T:  # summed in order, as one at a time
-            cost += column
+        # summed in order, as one at a time: cumsum adds the columns left to right
+        cost = np.cumsum(overlaps(candidates, taken), axis=1)[:, -1]
         cost += w * h - overlaps(candidates, frame)[:, 0]  # the part outside the plot
         cost += np.where(nearer_to_another(c, i, points), MISLEADING, 0.0)
         # the first free one, else the first of the least costly before it (the costs carry

@@ -33,7 +33,7 @@ from matplotlib.colors import ListedColormap
 
 from ..model import solid
 from ..model.design import ToolDesign
-from . import arrays, mesh
+from . import arrays, fxaa, mesh
 
 REGION_COLORS = solid.REGION_COLORS  # one table for every representation
 EDGE_COLOR = "#ff8000"
@@ -242,8 +242,9 @@ class ToolScene:
     gradient : bool
         Light vertical gradient background; ``False`` for the plain `BACKGROUND`.
     anti_aliasing : str or None
-        ``"fxaa"`` (cheap, the default), ``"ssaa"`` or ``"msaa"``; ``None`` for none. Preview
-        frames are drawn without FXAA: in a software renderer it costs as much as the body.
+        ``"fxaa"`` (cheap, the default; kept to the tool's screen box, `fxaa.FXAABox`),
+        ``"ssaa"`` or ``"msaa"``; ``None`` for none. Preview frames are drawn without FXAA:
+        in a software renderer it costs as much as the body.
     axes : bool
         An x-y-z axis triad in the lower left corner.
     """
@@ -271,9 +272,9 @@ class ToolScene:
         else:
             plotter.set_background(BACKGROUND)
         self._light()
-        self._fxaa = anti_aliasing == "fxaa"
         if anti_aliasing:
             plotter.enable_anti_aliasing(anti_aliasing)
+        self.fxaa_box = fxaa.FXAABox(plotter.renderer) if anti_aliasing == "fxaa" else None
         if axes:
             add_triad(plotter)
 
@@ -309,6 +310,9 @@ class ToolScene:
         )  # fmt: skip
         for name, visible in self._visible.items():
             self._actors[name].SetVisibility(visible)
+        if self.fxaa_box is not None:
+            for actor in self._actors.values():
+                self.fxaa_box.watch(actor.GetMapper())
 
     def update(self, d: ToolDesign, quality: str = "full") -> None:
         """Show design ``d``: `scene_data` then `show` (camera kept, reset the first time)."""
@@ -324,7 +328,7 @@ class ToolScene:
         self.design = data.design
         for name in ("body", "edges", "envelope", "section"):
             getattr(self, name).copy_from(getattr(data, name), deep=False)
-        if self._fxaa:
+        if self.fxaa_box is not None:
             self.plotter.renderer.SetUseFXAA(data.quality != "preview")
         if first:
             self._add()

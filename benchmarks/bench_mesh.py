@@ -10,9 +10,9 @@ polylines, the section outline).
 
 Last, the frames process's own figures: `frame_parts` at preview and full (the full frame
 without `along_z`, which bench_end_sections times) and the bytes a frame's arrays carry to
-the UI (`worker_process.Parcel`'s shared memory). The first `frame_parts` call makes this
-process keep the memory it frees (`frame_parts.keep_freed_memory`), as the frames process
-does: those lines come last so that the others keep glibc's defaults.
+the UI (`worker_process.Parcel`'s shared memory). They first make this process keep the
+memory it frees (`worker_process.keep_freed_memory`), as every worker process does: those
+lines come last so that the others keep glibc's defaults.
 
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag
 does: nothing cached by design helps, only what depends on the cut planes alone); "same" runs
@@ -28,7 +28,7 @@ import statistics
 import time
 from unittest import mock
 
-from endmill_gui.gui import frame_parts
+from endmill_gui.gui import frame_parts, worker_process
 from endmill_gui.gui.rebuild import EDGE_SAMPLES
 from endmill_gui.model import ToolDesign, end_geometry, end_mesh, solid
 from endmill_gui.render import mesh, scene
@@ -111,12 +111,13 @@ def _frame_bytes(parts: frame_parts.FrameParts) -> int:
 def _frame_lines(d, designs: dict) -> None:
     """`frame_parts` at preview and full (without `along_z`), CPU min and median, and bytes."""
     z = d.flute_end / 2
+    worker_process.keep_freed_memory()
     for quality in ("preview", "full"):
         cpu = {}
         # the full frame's along_z left out (bench_end_sections times it)
         with mock.patch.object(frame_parts, "along_z", return_value=None):
             for kind, ds in designs.items():
-                frame_parts.frame_parts(ds[0], quality, z)  # warm (and keep freed memory)
+                frame_parts.frame_parts(ds[0], quality, z)  # warm
                 times = []
                 for x in ds:
                     start = time.process_time()

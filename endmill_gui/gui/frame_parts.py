@@ -9,9 +9,6 @@ imports Qt or PyVista (an import-linter contract).
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
-import functools
 import math
 import time
 from dataclasses import dataclass
@@ -24,9 +21,6 @@ from ..render.arrays import SceneArrays, scene_arrays
 
 ALONG_Z_SAMPLES = 400
 EDGE_SAMPLES = {"preview": 120, "full": 400}
-# glibc's `mallopt` parameters and the values `keep_freed_memory` sets (bytes)
-_M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3
-_HEAP = {_M_TRIM_THRESHOLD: 1 << 30, _M_TOP_PAD: 64 << 20, _M_MMAP_THRESHOLD: 64 << 20}
 
 
 @dataclass(frozen=True)
@@ -68,30 +62,11 @@ def along_z(d: ToolDesign) -> dict[str, np.ndarray]:
     return out
 
 
-@functools.cache
-def keep_freed_memory() -> bool:
-    """Let this process's allocator keep the memory it frees (glibc only); whether it could.
-
-    A frame allocates and frees tens of MB of temporary arrays. By default glibc gives
-    blocks above 128 kB back to the system when they are freed (their own mappings, a
-    trimmed heap), and every page of the next frame's arrays is then faulted in afresh: a
-    third of a full frame's CPU time on a virtual machine. Here they come from the heap,
-    which is never trimmed below 1 GB: the process keeps its peak (about 100 MB).
-    """
-    name = ctypes.util.find_library("c")
-    libc = ctypes.CDLL(name) if name else None
-    if libc is None or not hasattr(libc, "mallopt"):
-        return False
-    return all(libc.mallopt(option, value) == 1 for option, value in _HEAP.items())
-
-
 def frame_parts(d: ToolDesign, quality: str, z: float) -> FrameParts:
     """Everything of ``d``'s frame at ``quality`` with the section at ``z`` (mm, clipped).
 
-    A preview leaves ``along_z`` out (the curves along z follow on the full frame). The
-    first call lets the process keep the memory it frees (`keep_freed_memory`).
+    A preview leaves ``along_z`` out (the curves along z follow on the full frame).
     """
-    keep_freed_memory()
     start = time.perf_counter()
     z = min(max(z, d.tip_z), d.shank_end)
     polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)

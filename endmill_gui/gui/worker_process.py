@@ -9,25 +9,53 @@ the mechanics, the display arrays and what they use.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import functools
 import os
 import pickle
 import time
 from multiprocessing.shared_memory import SharedMemory
 
 SHARED_BYTES = 256 * 1024  # results whose arrays hold less go through the pipe whole
+# glibc's `mallopt` parameters and the values `keep_freed_memory` sets (bytes)
+_M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3
+_HEAP = {_M_TRIM_THRESHOLD: 1 << 30, _M_TOP_PAD: 64 << 20, _M_MMAP_THRESHOLD: 64 << 20}
 
 
 def warm(niceness: int = 0) -> None:
     """Import what the jobs use, once at the process's start (the first job pays no import).
 
     ``niceness`` is added to the process's (lower priority: its work may wait for another's).
+    The process keeps the memory it frees (`keep_freed_memory`).
     """
     os.nice(niceness)
+    keep_freed_memory()
     import sectionproperties.analysis.section  # noqa: F401 -- torsion's finite elements
 
     from .. import mechanics, model  # noqa: F401
     from ..mechanics import analysis, study  # noqa: F401
     from . import frame_parts, studies  # noqa: F401
+
+
+@functools.cache
+def keep_freed_memory() -> bool:
+    """Let this process's allocator keep the memory it frees (glibc only); whether it could.
+
+    A frame, a study or an analysis allocates and frees tens of MB of temporary arrays, and
+    the UI process copies every result out of its parcel. By default glibc gives blocks
+    above 128 kB back to the system when they are freed (their own mappings, a trimmed heap),
+    and every page of the next job's arrays is then faulted in afresh: a third of a full
+    frame's CPU time on a virtual machine. Here they come from the heap, which is never
+    trimmed below 1 GB: the process keeps its peak (about 100 MB for the frames). Every
+    worker process calls it at its start (`warm`), the UI process when its lanes start
+    (`jobs.start`).
+    """
+    name = ctypes.util.find_library("c")
+    libc = ctypes.CDLL(name) if name else None
+    if libc is None or not hasattr(libc, "mallopt"):
+        return False
+    return all(libc.mallopt(option, value) == 1 for option, value in _HEAP.items())
 
 
 def call(fn, args: tuple, kwargs: dict) -> tuple:

@@ -1,6 +1,7 @@
-"""The frames process keeps the memory it frees (`frame_parts.keep_freed_memory`).
+"""A worker process keeps the memory it frees (`worker_process.keep_freed_memory`).
 
-Counted by the page faults of a fresh interpreter that builds frames again and again: with
+Counted by the page faults of a fresh interpreter that warms up as a worker process does
+(`worker_process.warm`) and then builds frames again and again: with
 glibc's defaults every frame's large temporary arrays are faulted in afresh; kept, the next
 frames reuse the pages. Page faults are counted, not timed (no wall clock in tests).
 """
@@ -15,12 +16,12 @@ import pytest
 
 SCRIPT = """
 import resource, sys
-from endmill_gui.gui import frame_parts
+from endmill_gui.gui import worker_process
 from endmill_gui.model import ToolDesign
 from endmill_gui.render import arrays
 d = ToolDesign()
-if sys.argv[1] == "frames":  # the first frame keeps the memory freed from then on
-    frame_parts.frame_parts(d, "preview", 0.0)
+if sys.argv[1] == "worker":  # a worker process keeps the memory freed from its start
+    worker_process.warm(0)
 for i in range(6):
     if i == 3:
         start = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -32,8 +33,8 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - start)
 def faults(mode: str) -> int:
     """Minor page faults of the last three of six full frames' scene arrays in a new process.
 
-    ``mode`` ``"frames"``: after a preview frame (`frame_parts.frame_parts`); else glibc's
-    defaults.
+    ``mode`` ``"worker"``: warmed up as a worker process (`worker_process.warm`); else
+    glibc's defaults.
     """
     run = subprocess.run(
         [sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, check=True
@@ -43,7 +44,7 @@ def faults(mode: str) -> int:
 
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")
 def test_kept_memory_spares_the_page_faults_of_later_frames():
-    kept, default = faults("frames"), faults("default")
+    kept, default = faults("worker"), faults("default")
     # a full frame's temporaries are tens of MB: thousands of 4 kB pages faulted in a frame
     # (about 3000, 9000 in three frames); kept, a few hundred (Python's own small-object
     # arenas are mapped apart from glibc's heap)

@@ -12,6 +12,11 @@ design or the conditions change, the chunks not yet run are dropped, so the next
 waits for one chunk at most. Each is one `jobs.Slot`: a newer request waits for the step
 running (it cannot be stopped), replacing any older one that waits; results of stale
 requests are dropped.
+
+Work is done for what can be seen (`docks.on_screen`): while the dock is closed or a tab behind
+another, a request only remembers its design and conditions, and the analysis starts when the
+dock comes on screen (`follow_sight`); the versus study runs while its tab is on screen and
+stops (its chunks dropped) when it is not.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ from PySide6.QtWidgets import QScrollArea, QSplitter, QWidget
 from ..mechanics import analyse, study
 from ..mechanics.analysis import with_torsion
 from ..model import DesignError, ToolDesign
-from . import jobs, rebuild
+from . import docks, jobs, rebuild
 from .operation_controller import OperationController
 from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
@@ -68,11 +73,23 @@ class CuttingDock(QSplitter):
         controller.operationChanged.connect(lambda _op: self.request())
         self.plot.versus.fieldChosen.connect(lambda _field: self.request_study())
 
+    def follow_sight(self) -> None:
+        """Work while on screen: analyse when the dock comes on screen, study while its tab is.
+
+        Call once the dock is in the window (its `QDockWidget` and tabs are watched).
+        """
+        docks.when_shown(self, self.request)
+        study = docks.Sight(self.plot.versus)
+        study.changed.connect(lambda shown: self.study_when_shown() if shown else self.drop_study())
+
     def request(self, d: ToolDesign | None = None) -> None:
-        """Analyse ``d`` (default: the last design asked for) with the current conditions."""
+        """Analyse ``d`` (default: the last design asked for) with the current conditions.
+
+        Off screen, only remembered: the dock analyses it when it comes on screen.
+        """
         if d is not None:
             self._design = d
-        if self._design is None:
+        if self._design is None or not docks.on_screen(self):
             return
         job = (self._design, self.controller.operation)
         if job == self._asked:  # its study may have been dropped meanwhile (a drag and back)
@@ -107,10 +124,14 @@ class CuttingDock(QSplitter):
             self.study_when_shown()
 
     def study_when_shown(self) -> None:
-        """Start the versus study once the analysis and all else of the design is shown."""
+        """Start the versus study once the analysis and all else of the design is shown.
+
+        Only while the study's tab is on screen.
+        """
         job = (self._design, self.controller.operation)
         if not self.busy and self.shown == job and self.others_shown(self._design):
-            self.request_study()
+            if docks.on_screen(self.plot.versus):
+                self.request_study()
 
     def design_changed(self, d: ToolDesign) -> None:
         """The window's design is now ``d``: a running versus study of another one stops."""
@@ -189,7 +210,9 @@ def install(window) -> CuttingDock:
     """The Cutting dock's widget for ``window``, wired (`docks.DOCKS` places it by the versus plot).
 
     Its controller pushes onto the design controller's undo stack; the design of every full
-    frame asked for is analysed at once, its versus study once the window shows all else of it.
+    frame asked for is analysed at once if the dock is on screen (else when it comes on screen:
+    `CuttingDock.follow_sight`, once the docks exist), its versus study once the window shows
+    all else of it.
     """
     design = window.controller
     controller = OperationController(design.undo_stack, lambda: design.design, parent=window)

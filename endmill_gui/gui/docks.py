@@ -3,15 +3,17 @@
 `DOCKS` lists every dock once; `MainWindow` creates them from it and `apply_default_layout`
 (View ▸ Reset layout, and the first start) places and sizes them from it. Adding a dock is one
 row: say which window attribute holds its widget, its area, and beside which dock it goes
-(split or tabbed).
+(split or tabbed). `on_screen` and `watch` tell what of a dock can be seen, so that work is done
+only for what is (a closed dock, or a tab behind another, computes nothing).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QDockWidget, QMainWindow
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QDockWidget, QMainWindow, QTabWidget, QWidget
 
 Area = Qt.DockWidgetArea
 Orientation = Qt.Orientation
@@ -150,3 +152,49 @@ def apply_default_layout(w: QMainWindow, docks: dict[str, QDockWidget]) -> None:
         span = width - left - right if spec.orientation == horizontal else height - 60
         mine = int(spec.share * span)
         w.resizeDocks([docks[spec.beside], docks[spec.key]], [span - mine, mine], spec.orientation)
+
+
+def on_screen(widget: QWidget) -> bool:
+    """Whether some of ``widget`` can be seen: its window shown, its dock neither closed nor a
+    tab behind another, its page of a `QTabWidget` the current one."""
+    return widget.isVisible() and not widget.visibleRegion().isEmpty()
+
+
+class Sight(QObject):
+    """Follows whether ``widget`` is `on_screen`: ``changed(bool)`` when that changes.
+
+    Every change of its docks (``visibilityChanged``, ``topLevelChanged``) and tab widgets
+    (``currentChanged``) up to the window is looked at on the next event-loop turn, once the
+    layout has placed the widget (the signals' own flags do not say, e.g. when a dock floats).
+    """
+
+    changed = Signal(bool)
+
+    def __init__(self, widget: QWidget):
+        super().__init__(widget)
+        self.widget = widget
+        self.shown = on_screen(widget)
+        parent = widget
+        while parent is not None:
+            if isinstance(parent, QDockWidget):
+                parent.visibilityChanged.connect(self._later)
+                parent.topLevelChanged.connect(self._later)
+            elif isinstance(parent, QTabWidget):
+                parent.currentChanged.connect(self._later)
+            parent = parent.parentWidget()
+
+    def _later(self, *_args) -> None:
+        QTimer.singleShot(0, self, self._look)
+
+    def _look(self) -> None:
+        shown = on_screen(self.widget)
+        if shown != self.shown:
+            self.shown = shown
+            self.changed.emit(shown)
+
+
+def when_shown(widget: QWidget, callback: Callable[[], None]) -> Sight:
+    """Call ``callback()`` each time ``widget`` comes on screen (`Sight`)."""
+    sight = Sight(widget)
+    sight.changed.connect(lambda shown: shown and callback())
+    return sight

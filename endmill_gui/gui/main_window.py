@@ -78,6 +78,10 @@ class MainWindow(QMainWindow):
         self.spline = SplinePanel()
         self.cutting = cutting_dock.install(self)  # before the docks: one of them holds it
         self.docks: dict[str, QDockWidget] = docks.create_docks(self)
+        self.cutting.follow_sight()
+        self.rebuilder.wants = lambda: (docks.on_screen(self.versus), docks.on_screen(self.spline))
+        for view in (self.versus, self.spline):
+            docks.when_shown(view, self._studies_shown)
 
         # --- status bar -----------------------------------------------------------------
         self.rebuild_label = QLabel("")
@@ -138,6 +142,12 @@ class MainWindow(QMainWindow):
         d = self.controller.design
         self.busy.start("Rebuilding…")
         self.rebuilder.request(d, quality, self.section_z, self.versus.sweep(d))
+
+    def _studies_shown(self) -> None:
+        """A study's dock came on screen: its study of the current design, unless dragging."""
+        d = self.controller.design
+        if not self.controller.dragging and self.rebuilder.request_studies(d, self.versus.sweep(d)):
+            self.busy.start("Rebuilding…")
 
     def _rebuild_failed(self, error: Exception) -> None:
         """Say in the status bar that a rebuild failed; log it with its traceback."""

@@ -10,7 +10,9 @@ arrays into the viewport's PolyData (`Frame.from_parts`). While a slider is drag
 is busy replace one another and the latest starts when it is free); after the drag a `full`
 frame and, with it, its studies, shown as they arrive (the frame first).
 
-Work whose inputs did not change is skipped: the studies' results are kept by what they
+Only the studies whose docks are on screen are computed (`Rebuilder.wants`); one that comes on
+screen later asks for its part then (`Rebuilder.request_studies`). Work whose inputs did not
+change is skipped: the studies' results are kept by what they
 depend on (`studies.sweep_key`, `studies.spline_key`).
 """
 
@@ -20,6 +22,7 @@ import dataclasses
 import functools
 import math
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -72,10 +75,10 @@ class Frame:
         ``None`` on a preview frame (the curves along z follow on the full frame).
     sweep : dict or None
         ``"field"``, ``"values"``, ``"i1"``, ``"i2"`` (NaN where invalid), ``"errors"``;
-        ``None`` until computed (`studies.versus`).
+        ``None`` until computed (`studies.versus`), or while its plot is not on screen.
     splines : dict of str to dict or None
         Per fit method: ``"n_control_points"``, ``"max_error"`` (mm), or ``"error"``;
-        ``None`` until computed (`studies.splines`).
+        ``None`` until computed (`studies.splines`), or while its table is not on screen.
     seconds : float
         Time the worker process spent computing the frame (its studies not included).
     studies_pid : int or None
@@ -198,9 +201,14 @@ class Rebuilder(QObject):
     """Schedules a design's frame and studies in worker processes (`jobs`); latest wins.
 
     A frame request waits while a frame is computed, replacing any request waiting. A full
-    request also starts its studies at once in their own lane; the full frame comes first
-    without them if they are not in yet, then again with them (unless a newer request came
-    meanwhile); `busy` until then.
+    request also starts its studies at once in their own lane, those that ``wants()`` says
+    are on screen; the full frame comes first without them if they are not in yet, then again
+    with them (unless a newer request came meanwhile); `busy` until then.
+
+    Attributes
+    ----------
+    wants : callable () -> (bool, bool)
+        Whether the versus study and the spline fits are on screen (default: both).
 
     Signals
     -------
@@ -226,8 +234,9 @@ class Rebuilder(QObject):
         self._computing: Any = None  # the future of the frame in the "frames" lane
         self._serial = 0  # of the last frame started; an older one's result is dropped
         self._kept = _Kept()
-        self._running: tuple | None = None  # (keys, future) of the studies job in its process
-        self._wanted: tuple | None = None  # (design, keys) of the latest full request's studies
+        self._running: tuple | None = None  # (job keys, future) of the studies job running
+        self._wanted: tuple | None = None  # (design, keys, on screen) of the latest full's studies
+        self.wants: Callable[[], tuple[bool, bool]] = lambda: (True, True)
         self._studies_pid: int | None = None  # where they ran (``None``: kept from before)
         self.last: Frame | None = None
 
@@ -280,11 +289,15 @@ class Rebuilder(QObject):
         self.frameReady.emit(frame)
 
     def _studied(self, frame: Frame) -> bool:
-        """Show ``frame`` with its studies if they are in (``False``: they are not yet)."""
+        """Show ``frame`` with its studies on screen if they are in (``False``: not yet).
+
+        A study off screen comes along if it was kept for this design, else it is ``None``.
+        """
         if self._wanted is None or self._wanted[0] != frame.design:
             return False
-        sweep, splines = (self._kept.get(k) for k in self._wanted[1])
-        if sweep is None or splines is None:
+        _, keys, on = self._wanted
+        sweep, splines = found = [self._kept.get(k) for k in keys]
+        if any(wanted and value is None for wanted, value in zip(on, found, strict=True)):
             return False
         self._wanted = None
         self.last = dataclasses.replace(
@@ -293,33 +306,54 @@ class Rebuilder(QObject):
         self.frameReady.emit(self.last)
         return True
 
+    def request_studies(self, d: ToolDesign, spec: SweepSpec) -> bool:
+        """A study came on screen: compute those of ``d`` on screen that are not in yet.
+
+        Only while a full frame of ``d`` is asked for or shown (a drag's release asks anew).
+        Returns whether any is to come (`busy` until they are shown with the frame).
+        """
+        asked = self._wanted is not None and self._wanted[0] == d
+        last = self.last
+        shown = last is not None and last.quality == "full" and last.design == d
+        if not asked and not (shown and not self._frame_busy):
+            return False
+        if not asked:
+            have = (last.sweep is not None, last.splines is not None)
+            if all(h or not w for h, w in zip(have, self.wants(), strict=True)):
+                return False  # the frame shown has every study on screen
+        self._start_studies(d, spec)
+        self._studiesIn.emit()  # those kept are shown at once
+        return True
+
     def _start_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
-        """Ask for ``d``'s studies: kept ones at once, the others from the studies process."""
+        """Ask for ``d``'s studies on screen: kept ones at once, others from the studies process."""
         keys = (studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d))
-        self._wanted, self._studies_pid = (d, keys), None
-        sweep, splines = (self._kept.get(k) for k in keys)
-        if sweep is not None and splines is not None:
+        on = tuple(self.wants())
+        self._wanted, self._studies_pid = (d, keys, on), None
+        missing = [w and self._kept.get(k) is None for k, w in zip(keys, on, strict=True)]
+        if not any(missing):
             return
-        if self._running is not None and self._running[0] == keys:
+        job = tuple(k if m else None for k, m in zip(keys, missing, strict=True))
+        if self._running is not None and self._running[0] == job:
             return  # the same studies are already running (e.g. only the section moved)
         if self._running is not None:
             self._running[1].cancel()  # stale; a running job's result is kept on arrival
         future = jobs.submit(
             "studies",
-            functools.partial(self._studies_done, keys),
+            functools.partial(self._studies_done, keys, job),
             studies.studies,
             d,
-            (spec.field, spec.values) if sweep is None else None,
-            splines is None,
+            (spec.field, spec.values) if missing[0] else None,
+            missing[1],
         )
-        self._running = (keys, future)
+        self._running = (job, future)
 
-    def _studies_done(self, keys: tuple, outcome: jobs.Outcome) -> None:
-        if self._running is not None and self._running[0] == keys:
+    def _studies_done(self, keys: tuple, job: tuple, outcome: jobs.Outcome) -> None:
+        if self._running is not None and self._running[0] == job:
             self._running = None
         if outcome.error is None:
-            for key, value in zip(keys, outcome.value, strict=True):
-                if value is not None:
+            for key, value in zip(job, outcome.value, strict=True):
+                if key is not None and value is not None:
                     self._kept.keep(key, value)
         if self._wanted is None or self._wanted[1] != keys:
             return  # a newer request came since: dropped (the results are kept)

@@ -155,8 +155,11 @@ def apply_default_layout(w: QMainWindow, docks: dict[str, QDockWidget]) -> None:
 
 
 def on_screen(widget: QWidget) -> bool:
-    """Whether some of ``widget`` can be seen: its window shown, its dock neither closed nor a
-    tab behind another, its page of a `QTabWidget` the current one."""
+    """Whether some of ``widget`` can be seen.
+
+    Its window is shown, its dock neither closed nor a tab behind another, its page of a
+    `QTabWidget` the current one.
+    """
     return widget.isVisible() and not widget.visibleRegion().isEmpty()
 
 

@@ -5,11 +5,11 @@ label, meaning and valid range in the tooltip); choice fields are combo boxes; a
 fields (``None`` allowed) have an "auto" check box and show the resolved value. A field given
 as a multiple of the diameter D shows its size in mm in the label. The slider spans what the
 current design allows (`ranges.field_range`; the flute profile's limits are refined a moment
-after an edit, one field per idle tick); the spin box takes any value of the field's own range
-and the banner explains a refusal. Choosing an end type adjusts what has to follow
-(`end_type.with_end_type`) and says so under the envelope. Derived sizes are shown read-only at
-the top. The panel holds no state: it sends edits to the `DesignController` and mirrors
-``controller.value(name)`` inside ``signals_blocked``.
+after an edit, one field per job in the "studies" worker process, off the UI thread); the spin
+box takes any value of the field's own range and the banner explains a refusal. Choosing an
+end type adjusts what has to follow (`end_type.with_end_type`) and says so under the envelope.
+Derived sizes are shown read-only at the top. The panel holds no state: it sends edits to the
+`DesignController` and mirrors ``controller.value(name)`` inside ``signals_blocked``.
 
 While a slider is dragged the panel follows at most every `DRAG_REFRESH_MS` (the held slider
 shows its own value), so a drag's steps go to the 3D preview; an editor touches only the
@@ -19,6 +19,8 @@ for the drag's end.
 
 from __future__ import annotations
 
+import functools
+import logging
 import math
 
 from PySide6.QtCore import Qt, QTimer, Signal
@@ -44,9 +46,11 @@ from ..model.errors import format_number, format_range
 from ..model.fields import GROUPS, UNIT_TEXT
 from ..model.flute import automatic_value
 from ..model.ranges import REFINED, field_range
+from . import jobs
 from .controller import DesignController
 from .wheel_guard import guard_wheel
 
+_log = logging.getLogger(__name__)
 _UNIT_SUFFIX = {unit: f" {text}" if text else "" for unit, text in UNIT_TEXT.items()}
 REFINE_DELAY_MS = 250
 DRAG_REFRESH_MS = 100  # the panel's refresh interval during a drag (the last state always shown)
@@ -334,6 +338,8 @@ class ParameterPanel(QScrollArea):
         self._refine_timer = QTimer(self, singleShot=True, interval=REFINE_DELAY_MS)
         self._refine_timer.timeout.connect(self._refine_next)
         self._to_refine: list[str] = []
+        self._refiner = jobs.Slot("studies")
+        self._refine_serial = 0  # of the last refinement scheduled; older results are dropped
         self._noted: ToolDesign | None = None  # the design `end_note` describes
         self._drag_refresh = qthrottled(
             self._refresh_now, timeout=DRAG_REFRESH_MS, leading=False, parent=self
@@ -385,15 +391,30 @@ class ParameterPanel(QScrollArea):
         self._to_refine = [
             n for n in REFINED if self.groups[ToolDesign.field_info(n).group].isExpanded()
         ]
+        self._refine_serial += 1
         self._refine_timer.start()
 
+    @property
+    def refining(self) -> bool:
+        """Whether slider ranges wait to be refined or are being refined."""
+        return self._refine_timer.isActive() or bool(self._to_refine) or self._refiner.busy
+
     def _refine_next(self) -> None:
+        """Refine the next field's range in the worker; the others follow one at a time."""
         if self.controller.dragging or not self._to_refine:
             return
         d, name = self.controller.design, self._to_refine.pop(0)
-        self.editors[name].show_design(d, field_range(d, name, refine=True))
-        if self._to_refine:
-            self._refine_timer.start(0)
+        done = functools.partial(self._refined, self._refine_serial, d, name)
+        self._refiner.submit(done, field_range, d, name, refine=True)
+
+    def _refined(self, serial: int, d: ToolDesign, name: str, outcome: jobs.Outcome) -> None:
+        if serial != self._refine_serial or d != self.controller.design:
+            return  # the design changed since: its refinement is scheduled anew
+        if outcome.error is not None:
+            _log.error("slider range of %s not refined", name, exc_info=outcome.error)
+        else:
+            self.editors[name].show_design(d, outcome.value)
+        self._refine_next()
 
     def refresh(self, *_args) -> None:
         """Mirror the controller's current values and clear the error outlines.

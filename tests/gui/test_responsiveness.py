@@ -138,7 +138,7 @@ def test_the_panel_follows_a_drag_in_few_refreshes_and_catches_up(window, qtbot,
     core = w.panel.editors["core_ratio"]
     assert core.label.text().endswith(f"= {d.core_ratio * d.diameter:.3f} mm")
     # the tooltip's range is the final design's (refined a moment after the drag)
-    qtbot.waitUntil(lambda: not w.panel._to_refine and not w.panel._refine_timer.isActive())
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
     valid = field_range(d, "core_ratio", refine=True)
     assert core.toolTip() == field_tooltip("core_ratio", core.info, d, valid)
     assert f"({valid[0] * 16:.3f} .. {valid[1] * 16:.3f} mm)" in core.toolTip()

@@ -9,8 +9,12 @@ window). Measures, as medians over repeats:
     the largest gap between ticks of a 1 ms QTimer heartbeat;
 (c) the release -> the full frame painted in the viewport, -> its studies shown (versus plot
     and edge-spline table), -> the Cutting dock's analysis shown (torsion included), and ->
-    everything shown (all three); then -> the Cutting dock's versus study shown; and the
-    longest UI-thread block from the release to everything shown (heartbeat as in (b)).
+    everything shown; then -> the Cutting dock's versus study shown; and the longest UI-thread
+    block from the release to everything shown (heartbeat as in (b)). In both layouts:
+    ``cutting_behind``, the default, where the Cutting dock is a tab behind the versus plot
+    and computes nothing, and ``cutting_raised``, its tab (and in it the versus study's tab)
+    in front. "Everything shown" is everything on screen: the frame and the studies behind,
+    those and the Cutting analysis raised (its versus study, last by design, apart).
 
 Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
 drag (b) and from a release to everything shown (c), and the round trip of an empty job
@@ -65,6 +69,74 @@ def _empty_round_trip(app, jobs, repeats: int = 20) -> float:
             time.sleep(0.0002)
         times.append(1000 * (time.perf_counter() - t))
     return statistics.median(times)
+
+
+def _cutting_shown(w) -> bool:
+    """Whether the Cutting dock shows the analysis (torsion included) of the current design."""
+    dock = w.cutting
+    return dock.shown == (w.controller.design, dock.controller.operation) and not dock.busy
+
+
+def _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown) -> dict:
+    """(c) for the layout as it is: `RELEASES` releases of the helix slider, medians (ms).
+
+    Marks the full frame painted, the studies shown, and, when the Cutting dock is on screen,
+    its analysis (torsion included); "everything shown" once every mark on screen is, then
+    (on screen) the Cutting dock's versus study. Keys say ``cutting_behind`` or
+    ``cutting_raised``.
+    """
+    from endmill_gui.gui.docks import on_screen
+
+    heartbeat, gaps, last = heartbeat_state
+    layout = "cutting_raised" if on_screen(w.cutting) else "cutting_behind"
+    release = collections.defaultdict(list)
+    compute_ms, release_gaps, release_cpu = [], [], []
+    checks = {
+        "full frame painted": painted("full"),
+        "studies shown": lambda: settled() and w.frame.splines is not None,
+    }
+    if layout == "cutting_raised":
+        checks["cutting analysis shown"] = functools.partial(_cutting_shown, w)
+    for k in range(RELEASES):
+        idle()
+        wait(lambda: not w.cutting.study_busy, 120.0)
+        slider.setSliderDown(True)
+        slider.setValue(36.0 + k + (4 if layout == "cutting_raised" else 0))
+        wait(painted("preview"))
+        idle()
+        shown.clear()
+        marks = {}
+        heartbeat.start()
+        t = last[0] = time.perf_counter()
+        cpu = time.thread_time()
+        gaps.clear()
+        slider.setSliderDown(False)
+        while len(marks) <= len(checks):
+            app.processEvents()
+            time.sleep(0.0005)
+            for name, done in checks.items():
+                if name not in marks and done():
+                    marks[name] = 1000 * (time.perf_counter() - t)
+            if len(marks) == len(checks):
+                marks["everything shown"] = 1000 * (time.perf_counter() - t)
+                release_gaps.append(max(gaps[1:], default=0.0))
+                release_cpu.append(1000 * (time.thread_time() - cpu))
+        heartbeat.stop()
+        if layout == "cutting_raised":
+            wait(lambda: not w.cutting.study_busy, 120.0)
+            marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
+        for name, ms in marks.items():
+            release[name].append(ms)
+        compute_ms.append(1000 * w.frame.seconds)
+    return {
+        **{
+            f"{layout}_release_{name.replace(' ', '_')}_median_ms": statistics.median(ms)
+            for name, ms in release.items()
+        },
+        f"{layout}_release_ui_block_max_ms": max(release_gaps),
+        f"{layout}_release_ui_thread_cpu_median_ms": statistics.median(release_cpu),
+        f"{layout}_full_compute_worker_median_ms": statistics.median(compute_ms),
+    }
 
 
 def main() -> dict:
@@ -125,10 +197,7 @@ def main() -> dict:
         wait(settled)
         wait(lambda: False, 0.05)  # let queued paints finish
 
-    def cutting_shown():
-        return w.cutting.shown == (w.controller.design, w.cutting.controller.operation) and not (
-            w.cutting.busy
-        )
+    cutting_shown = functools.partial(_cutting_shown, w)
 
     def painted(quality=None):
         return lambda: (
@@ -138,7 +207,6 @@ def main() -> dict:
         )
 
     wait(lambda: settled() and w.frame.quality == "full" and w.frame.splines is not None)
-    wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
 
     # (a) value change -> preview frame painted
     latencies = []
@@ -188,58 +256,22 @@ def main() -> dict:
     drag_block = max(gaps[1:])
 
     # (c) release -> full frame painted, -> studies, -> Cutting analysis (helix: no cache hit)
-    release = collections.defaultdict(list)
-    compute_ms, release_gaps, release_cpu = [], [], []
-    for k in range(RELEASES):
-        idle()
-        wait(lambda: not w.cutting.study_busy, 120.0)
-        if k:
-            slider.setSliderDown(True)
-            slider.setValue(36.0 + k)
-            wait(painted("preview"))
-            idle()
-        shown.clear()
-        marks = {}
-        heartbeat.start()
-        t = last[0] = time.perf_counter()
-        cpu = time.thread_time()
-        gaps.clear()
-        slider.setSliderDown(False)
-        while len(marks) < 4:
-            app.processEvents()
-            time.sleep(0.0005)
-            for name, done in (
-                ("full frame painted", painted("full")),
-                ("studies shown", lambda: settled() and w.frame.splines is not None),
-                ("cutting analysis shown", cutting_shown),
-            ):
-                if name not in marks and done():
-                    marks[name] = 1000 * (time.perf_counter() - t)
-            if len(marks) == 3:
-                marks["everything shown"] = 1000 * (time.perf_counter() - t)
-                release_gaps.append(max(gaps[1:], default=0.0))
-                release_cpu.append(1000 * (time.thread_time() - cpu))
-        heartbeat.stop()
-        wait(lambda: not w.cutting.study_busy, 120.0)
-        marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
-        for name, ms in marks.items():
-            release[name].append(ms)
-        compute_ms.append(1000 * w.frame.seconds)
+    heartbeat_state = (heartbeat, gaps, last)
+    behind = _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown)
+    w.docks["cutting"].raise_()  # its tab in front, and in it the versus study's tab
+    w.cutting.plot.tabs.setCurrentWidget(w.cutting.plot.versus)
+    wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
+    raised = _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown)
 
     result = {
         "preview_latency_median_ms": statistics.median(latencies),
         "preview_latency_max_ms": max(latencies),
         "drag_ui_block_max_ms": drag_block,
         "drag_frames_shown": drag_frames,
-        **{
-            f"release_{name.replace(' ', '_')}_median_ms": statistics.median(ms)
-            for name, ms in release.items()
-        },
-        "release_ui_block_max_ms": max(release_gaps),
-        "release_ui_thread_cpu_median_ms": statistics.median(release_cpu),
+        **behind,
+        **raised,
         "drag_ui_thread_cpu_per_frame_ms": 1000 * drag_cpu / drag_frames,
         "frames_lane_empty_round_trip_ms": _empty_round_trip(app, jobs),
-        "full_compute_worker_median_ms": statistics.median(compute_ms),
         "preview_triangles": preview_triangles,
         "full_triangles": len(w.frame.body.triangles),
     }

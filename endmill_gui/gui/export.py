@@ -8,6 +8,7 @@ the options, so tests call the writers directly.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import os
 from pathlib import Path
@@ -30,7 +31,7 @@ from PySide6.QtWidgets import (
 from ..model import solid
 from ..model.exports import RULE, column
 from ..model.files import atomic_write_bytes, atomic_write_text
-from . import files
+from . import files, studies
 from .plots.style import BACKGROUND
 
 if TYPE_CHECKING:
@@ -221,6 +222,7 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
         rows = np.column_stack([curves[n] for n in names]).tolist()  # the rule: fluted part only
         return header, [[v if np.isfinite(v) else "" for v in row] for row in rows]
     if key == "versus":
+        _study_versus(w)
         view = w.versus
         sweep = view.data
         if sweep is None:
@@ -235,6 +237,21 @@ def plot_table(w: MainWindow, key: str) -> tuple[list[str], list[list]]:
         header = [column(n) for n in (sweep["field"], "i1", "i2", RULE)]
         return [*header, "error"], rows
     raise ValueError(f"unknown plot {key!r}; one of {', '.join(PLOTS)}")
+
+
+def _study_versus(w: MainWindow) -> None:
+    """Give the versus plot its study of the frame shown if it was off screen (not computed).
+
+    The window computes the studies of the docks on screen only (`rebuild.Rebuilder.wants`);
+    an export needs the study whether its dock is on screen or not. Computed here, at once.
+    """
+    frame = w.frame
+    if frame is None or frame.sweep is not None:
+        return
+    spec = w.versus.sweep(frame.design)
+    sweep = studies.versus(frame.design, spec.field, spec.values)
+    w.frame = dataclasses.replace(frame, sweep=sweep)
+    w.versus.show_frame(w.frame)
 
 
 def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
@@ -254,6 +271,8 @@ def save_plot(w: MainWindow, key: str, path: str | os.PathLike) -> Path:
         writer.writerow(header)
         writer.writerows([[_cell(c) for c in r] for r in rows])
         return atomic_write_text(path, out.getvalue())
+    if key == "versus":
+        _study_versus(w)
     frame = getattr(w, PLOTS[key]).plot
     if suffix == ".svg":
         return atomic_write_bytes(path, svg_bytes(frame))

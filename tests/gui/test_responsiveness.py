@@ -182,6 +182,19 @@ def _parent_pid(pid: int) -> int:
         return int(stat.read().rsplit(")", 1)[1].split()[1])
 
 
+def _everything_on_screen(qtbot, w):
+    """The window at 1600 x 1000 in its default layout, the Cutting dock floated beside it and
+    its versus study's tab in front: every plot and study on screen, so all of it is computed."""
+    from endmill_gui.gui import docks, menus
+
+    w.resize(1600, 1000)
+    menus.default_layout(w)  # the versus plot and the spline table side by side
+    w.docks["cutting"].setFloating(True)
+    w.cutting.plot.tabs.setCurrentWidget(w.cutting.plot.versus)
+    views = (w.versus, w.spline, w.cutting, w.cutting.plot.versus)
+    qtbot.waitUntil(lambda: all(docks.on_screen(v) for v in views), timeout=5000)
+
+
 def _outcome(qtbot, lane, fn, *args, **kwargs):
     from endmill_gui.gui import jobs
 
@@ -197,6 +210,7 @@ def test_frames_studies_and_the_cutting_analysis_run_in_three_child_processes(
     from endmill_gui.gui import frame_parts, studies
 
     w = window
+    _everything_on_screen(qtbot, w)
     d = settle(w).design
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
     qtbot.waitUntil(lambda: "study" in w.cutting.pids and not w.cutting.study_busy, timeout=90000)
@@ -262,6 +276,7 @@ def test_the_ui_thread_keeps_running_while_the_cutting_analysis_computes(window,
     from endmill_gui.gui import jobs
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     seconds = []  # the worker's time of each step
@@ -305,6 +320,7 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     from endmill_gui.model import ToolDesign
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     old, new = ToolDesign(diameter=10.0), ToolDesign(diameter=11.0)
     w.controller.load(old)
@@ -371,6 +387,7 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
     from endmill_gui.mechanics import analyse
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     events = []
@@ -467,6 +484,7 @@ def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, 
     from endmill_gui.mechanics import study
 
     w = window
+    _everything_on_screen(qtbot, w)
     dock = w.cutting
     settle(w)
     qtbot.waitUntil(lambda: not dock.busy and not dock.study_busy, timeout=90000)

@@ -41,6 +41,11 @@ def lanes(monkeypatch):
     return submitted
 
 
+def _studies(lanes):
+    """The arguments of the studies jobs (not the panel's range refinements, in that lane too)."""
+    return [args for name, args in lanes["studies"] if name == "studies"]
+
+
 def _release(w, name, value):
     slider = w.panel.editors[name].slider
     slider.setSliderDown(True)
@@ -70,7 +75,8 @@ def test_the_cutting_tab_behind_computes_nothing_and_raising_it_shows_the_design
     d = _release(w, "helix_angle", 33.0)
     settle(w)
     qtbot.wait(300)
-    assert [name for name, _ in lanes["frames"]] == ["frame_parts"]
+    assert {name for name, _ in lanes["frames"]} == {"frame_parts"}  # a preview and the full
+    assert [args[1] for _, args in lanes["frames"]][-1] == "full"
     assert lanes["cutting"] == []
     assert w.cutting.shown is None  # nothing was ever analysed
     _raise_tab(qtbot, w, "cutting")
@@ -151,7 +157,7 @@ def test_the_studies_ask_for_what_is_on_screen_and_the_rest_when_it_comes(
     d = _release(w, "helix_angle", 33.0)
     frame = settle(w)
     spec = w.versus.sweep(d)
-    [(_, (asked, sweep, fits))] = lanes["studies"]
+    [(asked, sweep, fits)] = _studies(lanes)
     assert (asked, sweep, fits) == (d, (spec.field, spec.values), False)
     np.testing.assert_allclose(
         frame.sweep["i1"], studies.versus(d, spec.field, spec.values)["i1"], rtol=1e-12
@@ -159,7 +165,7 @@ def test_the_studies_ask_for_what_is_on_screen_and_the_rest_when_it_comes(
     assert frame.splines is None
     _raise_tab(qtbot, w, "spline")
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
-    assert lanes["studies"][1] == ("studies", (d, None, True))
+    assert _studies(lanes)[1] == (d, None, True)
     assert w.frame.splines == studies.splines(d)
     assert w.spline.rows == studies.splines(d)
     assert w.frame.sweep is frame.sweep  # kept: not computed again
@@ -171,7 +177,7 @@ def test_the_studies_ask_for_what_is_on_screen_and_the_rest_when_it_comes(
     _release(w, "helix_angle", 34.0)
     settle(w)
     qtbot.wait(300)
-    assert lanes["studies"] == []
+    assert _studies(lanes) == []
 
 
 def test_exporting_the_versus_plot_with_its_dock_closed_writes_the_current_design(
@@ -180,9 +186,9 @@ def test_exporting_the_versus_plot_with_its_dock_closed_writes_the_current_desig
     w = window
     w.docks["versus"].toggleViewAction().trigger()
     qtbot.waitUntil(lambda: not docks.on_screen(w.versus), timeout=5000)
-    w.controller.set_field("flutes", 3)
+    w.controller.set_field("helix_angle", 33.0)  # the versus plot sweeps the flute count
     d = settle(w).design
-    assert w.frame.sweep is None
+    assert w.frame.sweep is None  # not computed: its dock is closed
     header, rows = export.plot_table(w, "versus")
     spec = w.versus.sweep(d)
     expected = studies.versus(d, spec.field, spec.values)

@@ -273,3 +273,66 @@ def test_control_point_slider_follows_what_can_be_valid(window, qtbot):
     drag_past_the_right_end(qtbot, editor.slider)
     assert w.controller.design.p6_distance_ratio == pytest.approx(hi)
     assert w.controller.error is None
+
+
+def _refinements(monkeypatch):
+    """The refinement jobs submitted (field names) and the UI thread's own refinement steps."""
+    from endmill_gui.gui import jobs
+    from endmill_gui.model import ranges
+
+    asked, steps = [], []
+    submit, last_valid = jobs.submit, ranges._last_valid
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is field_range:
+            asked.append((lane, args, kwargs))
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    monkeypatch.setattr(ranges, "_last_valid", lambda *a: steps.append(a) or last_valid(*a))
+    return asked, steps
+
+
+def test_slider_ranges_are_refined_in_a_worker_process_not_on_the_ui_thread(
+    window, qtbot, monkeypatch
+):
+    from endmill_gui.model.ranges import REFINED
+
+    w = window
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
+    asked, steps = _refinements(monkeypatch)
+    w.controller.set_field("diameter", 16.0)
+    d = w.controller.design
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
+    groups = w.panel.groups
+    opened = [n for n in REFINED if groups[ToolDesign.field_info(n).group].isExpanded()]
+    assert len(opened) == 4  # the control points' group is closed
+    assert asked == [("studies", (d, name), {"refine": True}) for name in opened]
+    assert steps == []  # not one bisection on the UI thread
+    for name in opened:
+        slider = w.panel.editors[name].slider
+        lo, hi = field_range(d, name, refine=True)
+        assert (slider.minimum(), slider.maximum()) == (pytest.approx(lo), pytest.approx(hi))
+
+
+def test_a_refinement_of_an_older_design_is_never_shown(window, qtbot, monkeypatch):
+    from endmill_gui.gui.parameter_panel import field_tooltip
+
+    w = window
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
+    asked, _ = _refinements(monkeypatch)
+    core = w.panel.editors["core_ratio"]
+    w.controller.set_field("diameter", 10.0)
+    old = w.controller.design
+    qtbot.waitUntil(lambda: bool(asked), timeout=20000)  # its first field is being refined
+    shown = []  # the designs the core editor is shown with from now on
+    show_design = core.show_design
+    monkeypatch.setattr(core, "show_design", lambda d, *a: shown.append(d) or show_design(d, *a))
+    w.controller.set_field("diameter", 16.0)
+    d = w.controller.design
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
+    assert old not in shown
+    assert shown[-1] == d
+    lo, hi = field_range(d, "core_ratio", refine=True)
+    assert core.slider.maximum() == pytest.approx(hi)
+    assert core.toolTip() == field_tooltip("core_ratio", core.info, d, (lo, hi))

@@ -13,8 +13,9 @@ window). Measures, as medians over repeats:
     block from the release to everything shown (heartbeat as in (b)). In both layouts:
     ``cutting_behind``, the default, where the Cutting dock is a tab behind the versus plot
     and computes nothing, and ``cutting_raised``, its tab (and in it the versus study's tab)
-    in front. "Everything shown" is everything on screen: the frame and the studies behind,
-    those and the Cutting analysis raised (its versus study, last by design, apart).
+    in front, so the versus plot behind it. "Everything shown" is everything on screen: behind,
+    the frame, the versus plot and the spline table; raised, the frame, the spline table and
+    the Cutting analysis (its versus study, last by design, apart).
 
 Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
 drag (b) and from a release to everything shown (c), and the round trip of an empty job

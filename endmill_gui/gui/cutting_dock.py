@@ -79,8 +79,14 @@ class CuttingDock(QSplitter):
         Call once the dock is in the window (its `QDockWidget` and tabs are watched).
         """
         docks.when_shown(self, self.request)
-        study = docks.Sight(self.plot.versus)
-        study.changed.connect(lambda shown: self.study_when_shown() if shown else self.drop_study())
+        docks.Sight(self.plot.versus).changed.connect(self._study_sighted)
+
+    def _study_sighted(self, shown: bool) -> None:
+        """The versus study's tab came on screen (start it) or went off (stop it if running)."""
+        if shown:
+            self.study_when_shown()
+        elif self.study_busy:
+            self.drop_study()
 
     def request(self, d: ToolDesign | None = None) -> None:
         """Analyse ``d`` (default: the last design asked for) with the current conditions.

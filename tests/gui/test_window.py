@@ -35,6 +35,7 @@ def _slide(settle, w, name, value):
 
 def test_window_opens_with_everything_populated(window, qtbot):
     w = window
+    w.docks["spline"].setFloating(True)  # at 1400 px a tab behind the versus plot: both shown
     # the studies (versus plot, spline table) follow the first full frame
     qtbot.waitUntil(lambda: w.versus.data is not None and w.frame.splines is not None)
     f = w.frame
@@ -126,6 +127,7 @@ def test_curves_along_z_follow_on_release(window, qtbot, settle):
 
 
 def test_envelope_and_profile_and_neck_sliders(window, qtbot, settle):
+    window.docks["spline"].raise_()  # its fits are computed while it is on screen
     f = _slide(settle, window, "flute_length", 30.0)
     assert f.design.flute_length == pytest.approx(30.0)
     assert f.body.points[:, 2].max() == pytest.approx(f.design.shank_end)
@@ -308,6 +310,7 @@ def test_versus_combo_sweeps_rake_angle(window, qtbot):
 
 def test_spline_table_shows_every_column_at_1400_by_900(window, qtbot):
     table = window.spline.table
+    window.docks["spline"].raise_()  # a tab behind the versus plot: filled once in front
     qtbot.waitUntil(lambda: table.item(2, 3) is not None, timeout=20000)
     assert window.size().width() == 1400
     assert table.horizontalHeader().length() <= table.viewport().width()

@@ -186,7 +186,7 @@ def test_exporting_the_versus_plot_with_its_dock_closed_writes_the_current_desig
     w = window
     w.docks["versus"].toggleViewAction().trigger()
     qtbot.waitUntil(lambda: not docks.on_screen(w.versus), timeout=5000)
-    w.controller.set_field("helix_angle", 33.0)  # the versus plot sweeps the flute count
+    w.controller.set_field("rake_angle", 12.0)  # the versus plot sweeps the flute count
     d = settle(w).design
     assert w.frame.sweep is None  # not computed: its dock is closed
     header, rows = export.plot_table(w, "versus")
@@ -195,5 +195,7 @@ def test_exporting_the_versus_plot_with_its_dock_closed_writes_the_current_desig
     assert [row[0] for row in rows] == list(spec.values)
     i1 = [np.nan if row[1] == "" else row[1] for row in rows]  # empty where invalid
     np.testing.assert_allclose(i1, expected["i1"], rtol=1e-12)
+    before = studies.versus(ToolDesign(), spec.field, spec.values)["i1"]
+    assert not np.allclose(i1, before, equal_nan=True)  # the new design's, not the one shown
     path = export.save_plot(w, "versus", tmp_path / "versus.csv")
     assert path.read_text().count("\n") == len(spec.values) + 1

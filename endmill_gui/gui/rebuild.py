@@ -12,8 +12,8 @@ frame and, with it, its studies, shown as they arrive (the frame first).
 
 Only the studies whose docks are on screen are computed (`Rebuilder.wants`); one that comes on
 screen later asks for its part then (`Rebuilder.request_studies`). Work whose inputs did not
-change is skipped: the studies' results are kept by what they
-depend on (`studies.sweep_key`, `studies.spline_key`).
+change is skipped: the studies' results are kept by what they depend on (`studies.sweep_key`,
+`studies.spline_key`).
 """
 
 from __future__ import annotations

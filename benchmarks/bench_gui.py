@@ -147,6 +147,7 @@ def main() -> dict:
     app = QApplication.instance() or QApplication([])
     from endmill_gui.gui import jobs
     from endmill_gui.gui.main_window import MainWindow
+    from endmill_gui.gui.menus import default_layout
     from endmill_gui.gui.parameter_panel import ParameterPanel
     from endmill_gui.gui.plots.section_view import SectionView
     from endmill_gui.gui.viewport import Viewport
@@ -179,6 +180,7 @@ def main() -> dict:
     w.confirm_discard = lambda: True
     w.resize(1600, 1000)
     w.show()
+    default_layout(w)  # not the layout a last run saved: the Cutting dock a tab behind
     slider = w.panel.editors["helix_angle"].slider
     shown = []
     w.viewport.frameShown.connect(shown.append)

@@ -4,7 +4,9 @@
 the interpreter lock the UI thread needs: its frame (`frame_parts.frame_parts`: the body, the
 edges, the section, the curves along z) in the "frames" lane, the studies of a full frame
 (`studies.studies`: inertia versus a parameter and the edge-spline fits) in the "studies"
-lane, at the same time (the machine's two cores). The UI process only wraps the frame's
+lane, once the frame's compute returns (while the UI thread paints the frame; started at once,
+beside the frame, the studies' process took CPU from it on a loaded machine: `bench_gui`,
+release -> frame painted 142-219 ms against 155-299). The UI process only wraps the frame's
 arrays into the viewport's PolyData (`Frame.from_parts`). While a slider is dragged it asks for
 `preview` frames, one at a time (a step while the lane is idle starts at once; steps while it
 is busy replace one another and the latest starts when it is free); after the drag a `full`
@@ -201,9 +203,10 @@ class Rebuilder(QObject):
     """Schedules a design's frame and studies in worker processes (`jobs`); latest wins.
 
     A frame request waits while a frame is computed, replacing any request waiting. A full
-    request also starts its studies at once in their own lane, those that ``wants()`` says
-    are on screen; the full frame comes first without them if they are not in yet, then again
-    with them (unless a newer request came meanwhile); `busy` until then.
+    request also starts its studies in their own lane once its frame's compute returns, those
+    that ``wants()`` says are on screen; the full frame comes first without them if they are
+    not in yet, then again with them (unless a newer request came meanwhile); `busy` until
+    then.
 
     Attributes
     ----------
@@ -231,6 +234,7 @@ class Rebuilder(QObject):
         jobs.start()
         self._studiesIn.connect(self._attach_studies, Qt.ConnectionType.QueuedConnection)
         self._pending: tuple | None = None  # (design, quality, z) waiting for the lane
+        self._full: tuple | None = None  # (design, sweep) of a full request: its studies next
         self._computing: Any = None  # the future of the frame in the "frames" lane
         self._serial = 0  # of the last frame started; an older one's result is dropped
         self._kept = _Kept()
@@ -252,14 +256,15 @@ class Rebuilder(QObject):
     def request(self, d: ToolDesign, quality: str, z: float, sweep: SweepSpec) -> None:
         """Ask for a frame: it starts at once on an idle lane, else when the lane is free.
 
-        A newer request replaces one that is waiting. A full one starts its studies now.
+        A newer request replaces one that is waiting. A full one starts its studies when its
+        frame's compute returns.
         """
         self._pending = (d, quality, z)
         self._wanted = None  # the last full frame's studies: stale once a newer frame is asked
+        self._full = (d, sweep) if quality == "full" else None
         if self._computing is None:
             self._start_pending()
         if quality == "full":
-            self._start_studies(d, sweep)
             self.fullRequested.emit(d)
 
     def _start_pending(self) -> None:
@@ -275,6 +280,10 @@ class Rebuilder(QObject):
             self._start_pending()
         if not current:
             return
+        if latest and self._full is not None:  # the studies compute while the frame is painted
+            if outcome.error is None:
+                self._start_studies(*self._full)
+            self._full = None
         if outcome.error is not None:
             if latest:
                 self._wanted = None  # no frame to show the studies with
@@ -309,7 +318,8 @@ class Rebuilder(QObject):
     def request_studies(self, d: ToolDesign, spec: SweepSpec) -> bool:
         """A study came on screen: compute those of ``d`` on screen that are not in yet.
 
-        Only while a full frame of ``d`` is asked for or shown (a drag's release asks anew).
+        Only while a full frame of ``d`` is asked for or shown (a drag's release asks anew;
+        a frame still computing starts those on screen when it returns).
         Returns whether any is to come (`busy` until they are shown with the frame).
         """
         asked = self._wanted is not None and self._wanted[0] == d
@@ -371,7 +381,7 @@ class Rebuilder(QObject):
 
     def shutdown(self) -> None:
         """Drop every request (window closing): waiting jobs cancelled, later results ignored."""
-        self._pending = self._wanted = None
+        self._pending = self._wanted = self._full = None
         self._serial += 1
         for future in (self._computing, self._running and self._running[1]):
             if future:

@@ -380,7 +380,7 @@ def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
     assert not os.path.exists(f"/proc/{second.value}")
 
 
-def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_last(
+def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_study_last(
     window, qtbot, settle, monkeypatch
 ):
     from endmill_gui.gui import jobs, studies
@@ -400,7 +400,8 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
         return studied and analysed and w.viewport.frame.scene is frame.scene
 
     def recorded(lane, callback, fn, *args, **kwargs):
-        events.append(fn.__name__)
+        if fn.__name__ != "field_range":  # the panel's range refinements, a moment later
+            events.append(fn.__name__)
         if fn.__name__ == "versus":
             shown_before.append(all_else_shown())
         return submit(lane, callback, fn, *args, **kwargs)
@@ -414,8 +415,9 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
     d = settle(w).design
     qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
-    # all three submitted before anything is painted, the frame first
-    assert events[:3] == ["frame_parts", "studies", "analyse"]
+    # all three submitted before anything is painted: the frame and the analysis at once, the
+    # studies once the frame's compute returned (beside it they took CPU from it)
+    assert events[:4] == ["frame_parts", "analyse", "studies", "painted full"]
     assert events.index("versus") > events.index("painted full")
     assert shown_before == [True] * events.count("versus")  # the study after all else shown
     assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)

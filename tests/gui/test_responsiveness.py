@@ -138,7 +138,7 @@ def test_the_panel_follows_a_drag_in_few_refreshes_and_catches_up(window, qtbot,
     core = w.panel.editors["core_ratio"]
     assert core.label.text().endswith(f"= {d.core_ratio * d.diameter:.3f} mm")
     # the tooltip's range is the final design's (refined a moment after the drag)
-    qtbot.waitUntil(lambda: not w.panel._to_refine and not w.panel._refine_timer.isActive())
+    qtbot.waitUntil(lambda: not w.panel.refining, timeout=20000)
     valid = field_range(d, "core_ratio", refine=True)
     assert core.toolTip() == field_tooltip("core_ratio", core.info, d, valid)
     assert f"({valid[0] * 16:.3f} .. {valid[1] * 16:.3f} mm)" in core.toolTip()
@@ -182,6 +182,19 @@ def _parent_pid(pid: int) -> int:
         return int(stat.read().rsplit(")", 1)[1].split()[1])
 
 
+def _everything_on_screen(qtbot, w):
+    """The window at 1600 x 1000 in its default layout, the Cutting dock floated beside it and
+    its versus study's tab in front: every plot and study on screen, so all of it is computed."""
+    from endmill_gui.gui import docks, menus
+
+    w.resize(1600, 1000)
+    menus.default_layout(w)  # the versus plot and the spline table side by side
+    w.docks["cutting"].setFloating(True)
+    w.cutting.plot.tabs.setCurrentWidget(w.cutting.plot.versus)
+    views = (w.versus, w.spline, w.cutting, w.cutting.plot.versus)
+    qtbot.waitUntil(lambda: all(docks.on_screen(v) for v in views), timeout=5000)
+
+
 def _outcome(qtbot, lane, fn, *args, **kwargs):
     from endmill_gui.gui import jobs
 
@@ -197,6 +210,7 @@ def test_frames_studies_and_the_cutting_analysis_run_in_three_child_processes(
     from endmill_gui.gui import frame_parts, studies
 
     w = window
+    _everything_on_screen(qtbot, w)
     d = settle(w).design
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
     qtbot.waitUntil(lambda: "study" in w.cutting.pids and not w.cutting.study_busy, timeout=90000)
@@ -262,6 +276,7 @@ def test_the_ui_thread_keeps_running_while_the_cutting_analysis_computes(window,
     from endmill_gui.gui import jobs
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     seconds = []  # the worker's time of each step
@@ -305,6 +320,7 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     from endmill_gui.model import ToolDesign
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     old, new = ToolDesign(diameter=10.0), ToolDesign(diameter=11.0)
     w.controller.load(old)
@@ -364,13 +380,14 @@ def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
     assert not os.path.exists(f"/proc/{second.value}")
 
 
-def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_last(
+def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_study_last(
     window, qtbot, settle, monkeypatch
 ):
     from endmill_gui.gui import jobs, studies
     from endmill_gui.mechanics import analyse
 
     w = window
+    _everything_on_screen(qtbot, w)
     settle(w)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     events = []
@@ -383,7 +400,8 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
         return studied and analysed and w.viewport.frame.scene is frame.scene
 
     def recorded(lane, callback, fn, *args, **kwargs):
-        events.append(fn.__name__)
+        if fn.__name__ != "field_range":  # the panel's range refinements, a moment later
+            events.append(fn.__name__)
         if fn.__name__ == "versus":
             shown_before.append(all_else_shown())
         return submit(lane, callback, fn, *args, **kwargs)
@@ -397,8 +415,9 @@ def test_a_release_starts_its_frame_studies_and_analysis_at_once_and_the_study_l
     d = settle(w).design
     qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
-    # all three submitted before anything is painted, the frame first
-    assert events[:3] == ["frame_parts", "studies", "analyse"]
+    # all three submitted before anything is painted: the frame and the analysis at once, the
+    # studies once the frame's compute returned (beside it they took CPU from it)
+    assert events[:4] == ["frame_parts", "analyse", "studies", "painted full"]
     assert events.index("versus") > events.index("painted full")
     assert shown_before == [True] * events.count("versus")  # the study after all else shown
     assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)
@@ -467,6 +486,7 @@ def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, 
     from endmill_gui.mechanics import study
 
     w = window
+    _everything_on_screen(qtbot, w)
     dock = w.cutting
     settle(w)
     qtbot.waitUntil(lambda: not dock.busy and not dock.study_busy, timeout=90000)

@@ -96,14 +96,9 @@ _relay: _Relay | None = None
 
 
 def start() -> None:
-    """Start every lane's process now (each warms up on its own); later calls do nothing.
-
-    The UI process, which copies every result out of its parcel, keeps the memory it frees
-    (`worker_process.keep_freed_memory`) as the worker processes do.
-    """
+    """Start every lane's process now (each warms up on its own); later calls do nothing."""
     global _relay
     if _relay is None:
-        worker_process.keep_freed_memory()
         _relay = _Relay()
         app = QCoreApplication.instance()
         if app is not None:

@@ -42,14 +42,12 @@ def warm(niceness: int = 0) -> None:
 def keep_freed_memory() -> bool:
     """Let this process's allocator keep the memory it frees (glibc only); whether it could.
 
-    A frame, a study or an analysis allocates and frees tens of MB of temporary arrays, and
-    the UI process copies every result out of its parcel. By default glibc gives blocks
+    A frame allocates and frees tens of MB of temporary arrays. By default glibc gives blocks
     above 128 kB back to the system when they are freed (their own mappings, a trimmed heap),
-    and every page of the next job's arrays is then faulted in afresh: a third of a full
-    frame's CPU time on a virtual machine. Here they come from the heap, which is never
-    trimmed below 1 GB: the process keeps its peak (about 100 MB for the frames). Every
-    worker process calls it at its start (`warm`), the UI process when its lanes start
-    (`jobs.start`).
+    and every page of the next frame's arrays is then faulted in afresh: a third of a full
+    frame's CPU time on a virtual machine (2500 faults per full frame; kept, 8). Every worker
+    process calls it at its start (`warm`): it keeps its peak (about 100 MB for the frames).
+    Not the UI process: there it made the UI thread's work per release dearer (bench_gui).
     """
     name = ctypes.util.find_library("c")
     libc = ctypes.CDLL(name) if name else None

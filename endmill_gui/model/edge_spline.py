@@ -31,36 +31,31 @@ to the spline curve, each the smaller of |S(u_i) - H_i| and |S(u_i') - H_i| afte
 Gauss-Newton step u_i' toward the closest point (the true distance to within the step's
 convergence, never less); and from 4,001 spline points S(u_i) to the polyline of the
 analytic points (its chords sag below 1e-9 mm for these edges). A spline that meets ε on the
-edge points but strays between them or overshoots the edge's ends does not pass.
+edge points but strays between them or overshoots the edge's ends does not pass. The measure
+itself is `spline_error`'s.
 """
 
 from __future__ import annotations
 
-import collections
 import functools
 import math
 from dataclasses import dataclass
 from functools import partial
-from typing import NamedTuple
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
 from scipy.optimize import brentq
-from scipy.spatial import cKDTree
 
-from . import edges, envelope, jets
+from . import edges, envelope, jets, spline_error
 from .design import ToolDesign
 from .errors import DesignError
 
 METHODS = ("lsq", "taylor", "interpolate")
-N_REFERENCE = 10_000  # analytic points against which every fit's error is measured
-N_SPLINE_SAMPLES = 4001  # spline points measured against the edge (spline → edge)
 _LSQ_DEGREES = (3, 4, 5)
 _LSQ_DATA = 400  # data points of the least-squares fits (more for many control points)
 _LSQ_ROUNDS = 6  # parameter-correction / Lawson rounds of an improved lsq fit
 _LSQ_GAIN = 4.0  # improvement is tried where the plain fit misses ε by at most this factor
 _MAX_CONTROL_POINTS = 5000
-_FIRST_STRIDE = 16  # every 16th reference point is measured before the bounds (`_error_above`)
 
 
 @dataclass(frozen=True)
@@ -160,148 +155,13 @@ def _surfaces(d: ToolDesign) -> list[tuple[bool, float, float]]:
 
 
 # --- error ---------------------------------------------------------------------------------
-class _Reference(NamedTuple):
-    """The analytic edge every fit is measured against (`_reference`), read-only arrays."""
-
-    u: np.ndarray  # (N_REFERENCE,) parameters, evenly spaced on [0, 1]
-    points: np.ndarray  # (N_REFERENCE, 3) edge points H(u) in mm
-    tree: cKDTree  # of the points
-    around: tuple[np.ndarray, np.ndarray]  # the points just before and after each spline sample
-
-
 @functools.lru_cache(maxsize=4)
-def _reference(d: ToolDesign) -> _Reference:
+def _reference(d: ToolDesign) -> spline_error.Reference:
     """The 10,000 analytic points (u, H) every fit is measured against, and their k-d tree.
 
     Cached (the three methods of one design share it).
     """
-    u = np.linspace(0.0, 1.0, N_REFERENCE)
-    points = _edge_at(d, u)
-    t = np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)
-    near = np.minimum(np.floor(t * (len(points) - 1)).astype(int), len(points) - 2)
-    around = (points[near], points[near + 1])
-    for array in (u, points, *around):
-        array.setflags(write=False)
-    return _Reference(u, points, cKDTree(points), around)
-
-
-def _distances(spline: BSpline, points: np.ndarray, u: np.ndarray, offset=None) -> np.ndarray:
-    """Distances (mm) from ``points`` to the curve, starting at parameters ``u``.
-
-    One Gauss-Newton step toward the closest point; the smaller of the two distances to
-    actual curve points is kept, so the result is an upper bound of the true distance.
-    ``offset`` is S(u) - points (N, 3) when already evaluated.
-    """
-    offset = spline(u) - points if offset is None else offset
-    tangent = spline(u, nu=1)
-    step = np.einsum("ij,ij->i", offset, tangent) / np.maximum(
-        np.einsum("ij,ij->i", tangent, tangent), 1e-300
-    )
-    u_new = np.clip(u - step, 0.0, 1.0)
-    refined = np.linalg.norm(spline(u_new) - points, axis=1)
-    return np.minimum(np.linalg.norm(offset, axis=1), refined)
-
-
-def _max_error(spline: BSpline, reference: tuple, u_start=None) -> float:
-    """Two-sided (Hausdorff) distance (mm) between the spline and the analytic edge.
-
-    The larger of: the distance from each of the 10,000 reference points to the spline
-    (`_distances`), and the distance from `N_SPLINE_SAMPLES` spline points (evenly spaced in
-    u) to the reference polyline, whose chords lie within 1e-9 mm of the edge (module doc).
-    """
-    return _error_above(spline, reference, u_start, 0.0, math.inf)
-
-
-def _error_above(
-    spline: BSpline, reference: tuple, u_start, floor: float, stop: float, basis=None
-) -> float:
-    """max(``floor``, `_max_error`), or an error > ``stop`` as soon as one is found.
-
-    Every distance of `_max_error` has a cheap upper bound: |S(u_i) - H_i| for a reference
-    point (`_distances` keeps the smaller of it and the refined one), and for a spline sample
-    its distance to the nearer of the two reference points around its parameter
-    (`_to_polyline` measures to the chords at the nearest vertex, never farther than that
-    vertex). Every `_FIRST_STRIDE`-th reference point is measured first; then only the points
-    whose bound exceeds the largest distance found so far (or ``floor``) are. ``basis``, the
-    `_basis` of the spline's knots, evaluates it at the reference parameters and the samples
-    (``u_start`` must then be ``None``).
-    """
-    u, points, tree, _ = reference
-    start = u if u_start is None else u_start
-    every = slice(None, None, _FIRST_STRIDE)
-    found = max(floor, float(np.max(_distances(spline, points[every], start[every]))))
-    if found > stop:
-        return found
-    at_reference, at_samples = (None, None) if basis is None else basis(spline)
-    offset = (spline(start) if at_reference is None else at_reference) - points
-    chosen = np.flatnonzero(_squared(offset) > found * found)
-    if chosen.size:
-        exact = _distances(spline, points[chosen], start[chosen], offset[chosen])
-        found = max(found, float(np.max(exact)))
-    if found > stop:
-        return found
-    samples = spline(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES)) if at_samples is None else at_samples
-    before, after = reference.around
-    bound = np.sqrt(np.minimum(_squared(samples - before), _squared(samples - after)))
-    chosen = np.flatnonzero(bound > found)
-    if chosen.size:
-        found = max(found, float(np.max(_to_polyline(samples[chosen], points, tree))))
-    return found
-
-
-def _squared(v: np.ndarray) -> np.ndarray:
-    """Squared lengths (N,) of the vectors ``v`` (N, 3)."""
-    return np.einsum("ij,ij->i", v, v)
-
-
-@functools.lru_cache(maxsize=16)
-def _basis_matrices(knots: bytes, k: int) -> tuple:
-    """B-spline basis (sparse) at the reference parameters and at the spline samples."""
-    t = np.frombuffer(knots)
-    return (
-        BSpline.design_matrix(np.linspace(0.0, 1.0, N_REFERENCE), t, k),
-        BSpline.design_matrix(np.linspace(0.0, 1.0, N_SPLINE_SAMPLES), t, k),
-    )
-
-
-_SEEN_KNOTS: collections.OrderedDict[tuple[bytes, int], None] = collections.OrderedDict()
-
-
-def _basis(spline: BSpline) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """The spline at the reference parameters and the samples, from its knots' basis.
-
-    The basis costs three evaluations; it is made the second time the knots come (an
-    interpolating spline's depend on N alone, so a new design's fit meets its
-    predecessor's); the first time, and when the knots differ, ``(None, None)``. The
-    sums of products are the same as ``spline(u)``'s, so are the values.
-    """
-    key = (spline.t.tobytes(), spline.k)
-    if key not in _SEEN_KNOTS:  # seen once: the last 256 knot vectors, oldest first
-        _SEEN_KNOTS[key] = None
-        if len(_SEEN_KNOTS) > 256:
-            _SEEN_KNOTS.popitem(last=False)
-        return None, None
-    at_reference, at_samples = _basis_matrices(*key)
-    return at_reference @ spline.c, at_samples @ spline.c
-
-
-def _to_polyline(samples: np.ndarray, points: np.ndarray, tree: cKDTree) -> np.ndarray:
-    """Distances (mm) from ``samples`` (K, 3) to the polyline through ``points`` (N, 3).
-
-    The nearest polyline vertex (``tree``, a k-d tree of ``points``) and the two chords at it
-    are searched: on a curve sampled as densely as the reference, the closest chord is one of
-    those two.
-    """
-    _, nearest = tree.query(samples)
-    best = np.full(len(samples), np.inf)
-    for first in (nearest - 1, nearest):
-        i = np.clip(first, 0, len(points) - 2)
-        a, b = points[i], points[i + 1]
-        ab = b - a
-        t = np.einsum("ij,ij->i", samples - a, ab) / np.einsum("ij,ij->i", ab, ab)
-        foot = a + np.clip(t, 0.0, 1.0)[:, None] * ab
-        best = np.minimum(best, np.linalg.norm(samples - foot, axis=1))
-    return best
+    return spline_error.reference(_edge_at(d, np.linspace(0.0, 1.0, spline_error.N_REFERENCE)))
 
 
 def _pieces(knots: np.ndarray, u_t: float, has_torus: bool) -> tuple[int, int]:
@@ -432,9 +292,9 @@ def _fit_taylor(d: ToolDesign, tol: float, k: int):
 def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
     """Smallest N (doubling, then bisection) whose interpolating spline meets ε.
 
-    Each attempt measures its error only until it exceeds ε (`_error_above`); a passing
-    attempt's is the whole `_max_error`. The spline's values at the reference parameters
-    come from `_basis`: its knots depend on N alone.
+    Each attempt measures its error only until it exceeds ε (`spline_error.error_above`); a
+    passing attempt's is the whole `spline_error.max_error`. The spline's values at the
+    reference parameters come from `spline_error.basis`: its knots depend on N alone.
     """
     cache = {}
 
@@ -442,7 +302,8 @@ def _fit_interpolate(d: ToolDesign, tol: float, k: int, reference):
         if n not in cache:
             u = np.linspace(0.0, 1.0, n)
             spline = make_interp_spline(u, _edge_at(d, u), k=k)
-            cache[n] = spline, _error_above(spline, reference, None, 0.0, tol, _basis)
+            error = spline_error.error_above(spline, reference, None, 0.0, tol, spline_error.basis)
+            cache[n] = spline, error
         return cache[n]
 
     n = _smallest_passing(
@@ -484,7 +345,7 @@ class _LsqProblem:
     Parameters
     ----------
     d : ToolDesign
-    reference : _Reference
+    reference : spline_error.Reference
         The analytic reference of `_reference`.
     n_data : int
         About how many data points to fit (at least 60 per surface).
@@ -635,7 +496,7 @@ class _LsqProblem:
     def verified(self, spline: BSpline, u_data=None) -> float:
         """Error against the 10,000 reference points (module docstring)."""
         start = None if u_data is None else np.interp(self.reference.u, self.u, u_data)
-        return _max_error(spline, self.reference, start)
+        return spline_error.max_error(spline, self.reference, start)
 
 
 def _clamped(inner: np.ndarray, k: int) -> np.ndarray:
@@ -732,7 +593,7 @@ def fit(d: ToolDesign, tol: float, method: str = "lsq", degree: int | None = Non
     if method == "taylor":
         k = d.taylor_order if degree is None else degree
         spline, torus, cone = _fit_taylor(d, tol, k)
-        error = _max_error(spline, reference)
+        error = spline_error.max_error(spline, reference)
     else:
         if method == "interpolate":
             k = 3 if degree is None else degree

@@ -1,10 +1,10 @@
 """The edge fits' error measure and the interpolate search, against their plain versions.
 
-`edge_spline._max_error` and `_error_above` measure only the points whose cheap bound can
+`spline_error.max_error` and `error_above` measure only the points whose cheap bound can
 matter; the references here measure every point (the code before that change, kept only
 here), and the interpolate fit must choose exactly the N the plain doubling-then-bisection
 search over the plain error chooses. The interpolating splines' values from the cached basis
-of their knots (`_basis`) are the spline's own, bit for bit.
+of their knots (`spline_error.basis`) are the spline's own, bit for bit.
 """
 
 import math
@@ -15,15 +15,15 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import designs
 
-from endmill_gui.model import DesignError, ToolDesign, edge_spline
+from endmill_gui.model import DesignError, ToolDesign, edge_spline, spline_error
 
 
 def plain_parts(spline, reference, u_start=None):
     """(reference points -> spline, spline -> polyline) distances of every point, in mm."""
     u, points, tree = reference.u, reference.points, reference.tree
-    to_spline = edge_spline._distances(spline, points, u if u_start is None else u_start)
-    samples = spline(np.linspace(0.0, 1.0, edge_spline.N_SPLINE_SAMPLES))
-    return float(np.max(to_spline)), float(np.max(edge_spline._to_polyline(samples, points, tree)))
+    to_spline = spline_error.distances(spline, points, u if u_start is None else u_start)
+    samples = spline(np.linspace(0.0, 1.0, spline_error.N_SPLINE_SAMPLES))
+    return float(np.max(to_spline)), float(np.max(spline_error.to_polyline(samples, points, tree)))
 
 
 def plain_max_error(spline, reference, u_start=None):
@@ -70,12 +70,12 @@ def test_max_error_and_the_stopped_measure_agree_with_measuring_every_point(d, t
     error = max(parts)
     if method != "lsq":  # lsq measures from its corrected parameters (the test below)
         assert fit.max_error == pytest.approx(error, rel=1e-12)
-    assert edge_spline._max_error(fit.spline, reference) == pytest.approx(error, rel=1e-12)
+    assert spline_error.max_error(fit.spline, reference) == pytest.approx(error, rel=1e-12)
     # limits just around the error, between the two one-sided errors, and far off: above a
     # limit the measure stops with some error above it, within it gives the whole error
     limits = [error * (1 + 1e-9), error * (1 - 1e-9), 0.5 * sum(parts), 0.1 * error, 10 * error]
     for limit in limits:
-        measured = edge_spline._error_above(fit.spline, reference, None, 0.0, limit)
+        measured = spline_error.error_above(fit.spline, reference, None, 0.0, limit)
         if error > limit:
             assert measured > limit, limit
         else:
@@ -88,7 +88,7 @@ def test_lsq_measure_from_corrected_parameters_agrees():
     u_start = np.clip(reference.u + 2e-4 * np.sin(40 * reference.u), 0.0, 1.0)
     spline = edge_spline.fit(d, 0.01, "lsq").spline
     expected = plain_max_error(spline, reference, u_start)
-    assert edge_spline._max_error(spline, reference, u_start) == pytest.approx(expected, rel=1e-12)
+    assert spline_error.max_error(spline, reference, u_start) == pytest.approx(expected, rel=1e-12)
 
 
 @settings(
@@ -115,14 +115,14 @@ def test_the_basis_gives_the_interpolating_splines_own_values(n):
     d = ToolDesign.preset("thesis-table-2.1")
     u = np.linspace(0.0, 1.0, n)
     spline = edge_spline.make_interp_spline(u, edge_spline._edge_at(d, u), k=3)
-    edge_spline._basis(spline)  # the knots seen once
-    at_reference, at_samples = edge_spline._basis(spline)
+    spline_error.basis(spline)  # the knots seen once
+    at_reference, at_samples = spline_error.basis(spline)
     assert np.array_equal(at_reference, spline(edge_spline._reference(d).u))
-    assert np.array_equal(at_samples, spline(np.linspace(0.0, 1.0, edge_spline.N_SPLINE_SAMPLES)))
+    assert np.array_equal(at_samples, spline(np.linspace(0.0, 1.0, spline_error.N_SPLINE_SAMPLES)))
     reference = edge_spline._reference(d)
     for stop in (math.inf, 1e-4):
-        plain = edge_spline._error_above(spline, reference, None, 0.0, stop)
+        plain = spline_error.error_above(spline, reference, None, 0.0, stop)
         assert (
-            edge_spline._error_above(spline, reference, None, 0.0, stop, edge_spline._basis)
+            spline_error.error_above(spline, reference, None, 0.0, stop, spline_error.basis)
             == plain
         )

@@ -311,7 +311,10 @@ def test_the_ui_thread_keeps_running_while_the_cutting_analysis_computes(window,
         jobs.submit = submit
     worker_cpu = sum(seconds)  # analysis, torsion, study
     assert worker_cpu > 0.2
-    assert cpu < 0.3 * worker_cpu
+    # the window's share is drawing the results (each study chunk redraws its plot): 0.2-0.3 of
+    # the workers' alone, up to 0.37 beside a parallel test; the work done in this process
+    # would make it at least 1
+    assert cpu < 0.5 * worker_cpu
     assert max(gaps) < 0.5 * worker_cpu
 
 

@@ -419,8 +419,11 @@ def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_st
     qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
     # all three submitted before anything is painted: the frame and the analysis at once, the
-    # studies once the frame's compute returned (beside it they took CPU from it)
-    assert events[:4] == ["frame_parts", "analyse", "studies", "painted full"]
+    # studies once the frame's compute returned (beside it they took CPU from it); the torsion
+    # follows the analysis whenever that returns, before or after the frame's compute
+    assert events.index("with_torsion") > events.index("analyse")
+    order = [e for e in events if e != "with_torsion"]
+    assert order[:4] == ["frame_parts", "analyse", "studies", "painted full"]
     assert events.index("versus") > events.index("painted full")
     assert shown_before == [True] * events.count("versus")  # the study after all else shown
     assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)

@@ -303,6 +303,12 @@ def cuts(d: ToolDesign, overlap: float = OVERLAP) -> list[Cut]:
     return list(_cuts(d, overlap))
 
 
+def planes_key(d: ToolDesign) -> tuple:
+    """`cut_slices.planes_key` of `cuts`: what their slices and solids depend on, hashable."""
+    c = cuts(d)
+    return cut_slices.planes_key([cut.normals for cut in c], [cut.offsets for cut in c])
+
+
 # every field the cuts of an end with end teeth (`has_end`) read: the end's own, the sizes
 # (the edge's outer end, the corner, the core) and the tip zone's box (`zone_top`, `_box`:
 # the radius at the end of the flutes)

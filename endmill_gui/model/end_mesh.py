@@ -84,10 +84,10 @@ def cut_vertices(cut: end_geometry.Cut) -> np.ndarray:
     return cut_slices.polyhedra([cut.normals], [cut.offsets]).vertices
 
 
-def _cut_key(cuts: list[end_geometry.Cut]) -> tuple:
-    """A hashable key of the cut volumes (their kinds and planes, exactly)."""
-    planes = cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
-    return tuple((c.kind, *plane) for c, plane in zip(cuts, planes, strict=True))
+def _cut_key(d: ToolDesign) -> tuple:
+    """A hashable key of ``d``'s cut volumes (their kinds and planes, exactly)."""
+    kinds = (c.kind for c in end_geometry.cuts(d))
+    return tuple((k, *plane) for k, plane in zip(kinds, end_geometry.planes_key(d), strict=True))
 
 
 def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, str]]:
@@ -96,7 +96,7 @@ def _cut_solids(d: ToolDesign) -> tuple[manifold3d.Manifold | None, dict[int, st
     Cached by the cuts' planes, not the design: a drag of a field the end does not depend
     on (the helix, the flute's control points, the lengths) reuses the union.
     """
-    return _cut_union(_cut_key(end_geometry.cuts(d)))
+    return _cut_union(_cut_key(d))
 
 
 @functools.lru_cache(maxsize=8)

@@ -57,12 +57,6 @@ def shape_at(d: ToolDesign, z: float, tol: float = flute.PROFILE_TOLERANCE):
     return shapely.set_precision(body[0].difference(holes[0]), GRID)
 
 
-def _planes_key(d: ToolDesign) -> tuple:
-    """`cut_slices.planes_key` of `end_geometry.cuts`: what the cuts' slices depend on."""
-    cuts = end_geometry.cuts(d)
-    return cut_slices.planes_key([c.normals for c in cuts], [c.offsets for c in cuts])
-
-
 @functools.lru_cache(maxsize=4)
 def _hole_store(key: tuple) -> dict[float, object]:
     """The union of the cuts' slices by height (mm) for the cut planes ``key``, filled lazily.
@@ -75,7 +69,7 @@ def _hole_store(key: tuple) -> dict[float, object]:
 
 def _polyhedra(d: ToolDesign) -> cut_slices.Polyhedra:
     """The vertices and edges of `end_geometry.cuts`, found once per set of cut planes."""
-    return cut_slices.polyhedra_of(_planes_key(d))
+    return cut_slices.polyhedra_of(end_geometry.planes_key(d))
 
 
 def _holes(d: ToolDesign, z: np.ndarray) -> np.ndarray:
@@ -83,12 +77,13 @@ def _holes(d: ToolDesign, z: np.ndarray) -> np.ndarray:
 
     Levels not yet in `_hole_store` are sliced and united in one pass (shapely arrays).
     """
-    store = _hole_store(_planes_key(d))
+    key = end_geometry.planes_key(d)
+    store = _hole_store(key)
     missing = np.array(sorted({float(v) for v in z} - store.keys()))
     if missing.size:
         if len(store) + missing.size > STORE_LEVELS:
             store.clear()
-        polyhedra = _polyhedra(d)
+        polyhedra = cut_slices.polyhedra_of(key)
         s = cut_slices.slices(polyhedra, missing)
         pieces = np.full((missing.size, polyhedra.count), None, dtype=object)
         points = np.round(s.points, SNAP_DIGITS)

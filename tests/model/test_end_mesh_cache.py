@@ -93,6 +93,4 @@ def test_a_helix_drag_reuses_the_cuts_and_a_ball_end_follows_the_helix():
     assert not first[0].normals.flags.writeable
     ball = BASES["ball"]
     turned = ball.with_changes(helix_angle=ball.helix_angle + 2.0)
-    assert not same(
-        end_mesh._cut_key(end_geometry.cuts(turned)), end_mesh._cut_key(end_geometry.cuts(ball))
-    )
+    assert not same(end_mesh._cut_key(turned), end_mesh._cut_key(ball))

@@ -140,7 +140,7 @@ def test_a_store_that_is_full_starts_over(monkeypatch):
     z = _levels(d)[:8]
     end_section.properties_along(d, z)
     rec = end_section.properties_along(d, z + 1e-3)  # 8 more do not fit: the store restarts
-    assert len(end_section._hole_store(end_section._planes_key(d))) == 8
+    assert len(end_section._hole_store(end_geometry.planes_key(d))) == 8
     _check(d, z + 1e-3, rec)
 
 

@@ -3,8 +3,8 @@
 `DOCKS` lists every dock once; `MainWindow` creates them from it and `apply_default_layout`
 (View ▸ Reset layout, and the first start) places and sizes them from it. Adding a dock is one
 row: say which window attribute holds its widget, its area, and beside which dock it goes
-(split or tabbed). `on_screen` and `watch` tell what of a dock can be seen, so that work is done
-only for what is (a closed dock, or a tab behind another, computes nothing).
+(split or tabbed). `on_screen`, `Sight` and `when_shown` tell what of a dock can be seen, so
+that work is done only for what is (a closed dock, or a tab behind another, computes nothing).
 """
 
 from __future__ import annotations

@@ -26,9 +26,11 @@ ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surfac
 # meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
 # tool is about 0.1 mm. Full: polygon tolerance 0.006 mm, chord sag between rings
 # rho·dpsi²/8 <= 0.005 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
-# (while dragging; a software renderer draws it in half the time): 0.02 mm and 0.03 mm.
+# (while dragging, drawn at half the pixels per side: a pixel is about 0.2 mm): 0.03 mm and
+# 0.07 mm, a third of the triangles fewer than at 0.02 and 0.03 mm (the neck held half of
+# them), which a software renderer draws, and the frames process builds, in proportion.
 DISPLAY = {
-    "preview": solid.Quality(tolerance=0.02, lag_step=0.2, meridian_step=0.15, depth_step=0.06),
+    "preview": solid.Quality(tolerance=0.03, lag_step=0.3, meridian_step=0.2, depth_step=0.1),
     "full": solid.QUALITIES["coarse"],
 }
 # the fields the envelope (`envelope`: its radius and meridian) reads

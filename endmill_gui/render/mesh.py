@@ -29,6 +29,12 @@ __all__ = [
     "split_polydata",
 ]
 
+# the regions' colours (`solid.REGION_COLORS`) as 8-bit RGB, one row per `solid.REGION_NAMES`
+REGION_RGB = np.array(
+    [[int(solid.REGION_COLORS[n][i : i + 2], 16) for i in (1, 3, 5)] for n in solid.REGION_NAMES],
+    dtype=np.uint8,
+)
+
 
 def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:
     """The closed body mesh with its end ground (`end_mesh.tool_mesh`) as PolyData.
@@ -47,10 +53,20 @@ def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:
 def split_polydata(
     mesh: solid.BodyMesh, vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray
 ) -> pv.PolyData:
-    """The display body from `arrays.split_by_region`'s ``vertices``, ``triangles`` and normals."""
+    """The display body from `arrays.split_by_region`'s ``vertices``, ``triangles`` and normals.
+
+    Besides ``Normals`` and the cell data ``region``, point data ``colors``: each vertex's
+    region colour (`REGION_RGB`; a split vertex has one region). The viewport draws those
+    (direct colours per vertex: a software renderer draws the body in two thirds of the time
+    it takes to look a cell's colour up per pixel, `scene.ToolScene`).
+    """
     poly = pv.PolyData.from_regular_faces(mesh.points[vertices], triangles)
     poly.point_data["Normals"] = normals
     poly.point_data.active_normals_name = "Normals"
+    region = np.empty(len(vertices), dtype=mesh.regions.dtype)
+    for corner in triangles.T:  # three flat scatters: a fifth of one over (T, 3) rows of RGB
+        region[corner] = mesh.regions
+    poly.point_data["colors"] = REGION_RGB[region]
     poly.cell_data["region"] = mesh.regions.astype(np.int32)
     return poly
 

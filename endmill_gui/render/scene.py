@@ -29,7 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pyvista as pv
-from matplotlib.colors import ListedColormap
 
 from ..model import solid
 from ..model.design import ToolDesign
@@ -290,12 +289,10 @@ class ToolScene:
 
     def _add(self) -> None:
         """Add the actors once, the first time there is data."""
-        cmap = ListedColormap([REGION_COLORS[n] for n in solid.REGION_NAMES])
         p = self.plotter
         self._actors["body"] = p.add_mesh(
-            self.body, scalars="region", cmap=cmap, clim=(-0.5, len(cmap.colors) - 0.5),
-            show_scalar_bar=False, smooth_shading=True, ambient=0.15, diffuse=0.8,
-            specular=0.35, specular_power=40, culling="back", name="body",
+            self.body, scalars="colors", rgb=True, smooth_shading=True, ambient=0.15,
+            diffuse=0.8, specular=0.35, specular_power=40, culling="back", name="body",
         )  # fmt: skip
         self._actors["edges"] = p.add_mesh(
             self.edges, color=EDGE_COLOR, line_width=EDGE_WIDTH, render_lines_as_tubes=True,

@@ -87,6 +87,12 @@ def test_display_polydata_keeps_triangles_regions_and_sharp_tooth_tips():
     assert np.array_equal(poly.cell_data["region"], body.regions)
     # the split triangles are the body's triangles, vertex for vertex
     assert np.array_equal(np.asarray(poly.points)[poly.regular_faces], body.points[body.triangles])
+    # every vertex drawn in its region's colour, the same for the triangles it belongs to
+    colours = np.asarray(poly.point_data["colors"])
+    hexes = [solid.REGION_COLORS[solid.REGION_NAMES[r]] for r in body.regions]
+    expected = np.array([[int(h[i : i + 2], 16) for i in (1, 3, 5)] for h in hexes])
+    for corner in poly.regular_faces.T:
+        assert np.array_equal(colours[corner], expected)
     normals = np.asarray(poly.point_data["Normals"])
     assert np.allclose(np.linalg.norm(normals, axis=1), 1.0)
     # a tooth tip halfway up has one copy per face (rake face, land), their normals far apart

@@ -8,10 +8,11 @@ pieces of the window's preview frame (`render.scene.scene_data` at preview, whic
 `gui.frame_parts.frame_parts` builds in the frames process: display mesh, its arrays, the edges'
 polylines, the section outline).
 
-Last, the frames process's own figures: `frame_parts` at preview and full (the full frame
-without `along_z`, which bench_end_sections times) and the bytes a frame's arrays carry to
-the UI (`worker_process.Parcel`'s shared memory). They first make this process keep the
-memory it frees (`worker_process.keep_freed_memory`), as every worker process does: those
+Last, the worker processes' own figures: `frame_parts` and its two halves (`body_part`,
+`outline_part`, which the window computes in two processes at once) at preview and full (the
+full frame without `along_z`, which bench_end_sections times) and the bytes a frame's arrays
+carry to the UI (`worker_process.Parcel`'s shared memory). They first make this process keep
+the memory it frees (`worker_process.keep_freed_memory`), as every worker process does: those
 lines come last so that the others keep glibc's defaults.
 
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag
@@ -109,25 +110,38 @@ def _frame_bytes(parts: frame_parts.FrameParts) -> int:
 
 
 def _frame_lines(d, designs: dict) -> None:
-    """`frame_parts` at preview and full (without `along_z`), CPU min and median, and bytes."""
+    """`frame_parts` and its halves at preview and full (without `along_z`), CPU, and bytes.
+
+    The window computes the halves (`body_part` in the frames process, `outline_part` in the
+    outlines process) beside each other: its wait is the longer of the two.
+    """
     z = d.flute_end / 2
     worker_process.keep_freed_memory()
     for quality in ("preview", "full"):
-        cpu = {}
-        # the full frame's along_z left out (bench_end_sections times it)
-        with mock.patch.object(frame_parts, "along_z", return_value=None):
-            for kind, ds in designs.items():
-                frame_parts.frame_parts(ds[0], quality, z)  # warm
-                times = []
-                for x in ds:
-                    start = time.process_time()
-                    frame_parts.frame_parts(x, quality, z)
-                    times.append(time.process_time() - start)
-                cpu[kind] = (min(times) * 1e3, statistics.median(times) * 1e3)
+        jobs = {
+            "frame_parts": lambda x, q=quality: frame_parts.frame_parts(x, q, z),
+            "  body_part": lambda x, q=quality: frame_parts.body_part(x, q),
+            "  outline_part": lambda x, q=quality: frame_parts.outline_part(x, q, z),
+        }
+        for name, job in jobs.items():
+            cpu = {}
+            # the full frame's along_z left out (bench_end_sections times it)
+            with mock.patch.object(frame_parts, "along_z", return_value=None):
+                for kind, ds in designs.items():
+                    job(ds[0])  # warm
+                    times = []
+                    for x in ds:
+                        start = time.process_time()
+                        job(x)
+                        times.append(time.process_time() - start)
+                    cpu[kind] = (min(times) * 1e3, statistics.median(times) * 1e3)
+            label = f"{name} " + ("preview" if quality == "preview" else "full - along_z")
+            parts = "  ".join(
+                f"{k} cpu min {a:6.2f} median {b:6.2f} ms" for k, (a, b) in cpu.items()
+            )
+            print(f"{label:28s} {parts}")
         size = _frame_bytes(frame_parts.frame_parts(d, quality, z))
-        label = "frame_parts " + ("preview" if quality == "preview" else "full - along_z")
-        parts = "  ".join(f"{k} cpu min {a:6.2f} median {b:6.2f} ms" for k, (a, b) in cpu.items())
-        print(f"{label:28s} {parts}  {size / 1e6:.2f} MB of arrays per frame")
+        print(f"{'':28s} {size / 1e6:.2f} MB of arrays per {quality} frame")
 
 
 if __name__ == "__main__":

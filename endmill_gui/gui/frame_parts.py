@@ -1,10 +1,14 @@
-"""What a frame of the window is made of, computed in the "frames" worker process.
+"""What a frame of the window is made of, computed in two worker processes at once.
 
 `frame_parts` is a pure function of an immutable `ToolDesign` snapshot (plus the quality and
-the section height) that returns plain arrays and small records (`FrameParts`), which pickle:
-it runs in a worker process (`jobs`), away from the UI thread's interpreter lock. The UI
-process only wraps its arrays into PolyData (`rebuild.Frame.from_parts`, ~1 ms). Nothing here
-imports Qt or PyVista (an import-linter contract).
+the section height) that returns plain arrays and small records (`FrameParts`), which pickle.
+The window computes it in two halves, each in a worker process of its own (`jobs`), away from
+the UI thread's interpreter lock and beside each other: `body_part` (the display body: the
+sweep, the end's boolean, the split and the normals) in the "frames" lane and `outline_part`
+(the edges, the envelope, the section and its properties, the curves along z) in the
+"outlines" lane; `assemble` joins them. The UI process only wraps the arrays into PolyData
+(`rebuild.Frame.from_parts`, ~1 ms). Nothing here imports Qt or PyVista (an import-linter
+contract).
 """
 
 from __future__ import annotations
@@ -17,7 +21,8 @@ from typing import Any
 import numpy as np
 
 from ..model import ToolDesign, edges, inertia, section
-from ..render.arrays import SceneArrays, scene_arrays
+from ..render import arrays
+from ..render.arrays import SceneArrays
 
 ALONG_Z_SAMPLES = 400
 EDGE_SAMPLES = {"preview": 120, "full": 400}
@@ -28,7 +33,7 @@ class FrameParts:
     """`rebuild.Frame` but its PolyData: see there for the fields (tool frame, mm).
 
     ``scene`` holds the viewport's arrays (`render.arrays.SceneArrays`); ``seconds`` is the
-    time the worker spent.
+    time the worker processes spent: the longer of the two halves (`assemble`).
     """
 
     design: ToolDesign
@@ -62,22 +67,72 @@ def along_z(d: ToolDesign) -> dict[str, np.ndarray]:
     return out
 
 
-def frame_parts(d: ToolDesign, quality: str, z: float) -> FrameParts:
-    """Everything of ``d``'s frame at ``quality`` with the section at ``z`` (mm, clipped).
+@dataclass(frozen=True)
+class BodyPart:
+    """`body_part`: the display body's arrays and the seconds they took."""
 
-    A preview leaves ``along_z`` out (the curves along z follow on the full frame).
+    body: arrays.BodyArrays
+    seconds: float
+
+
+@dataclass(frozen=True)
+class OutlinePart:
+    """`outline_part`: `FrameParts` but the body (see there), and the seconds it took."""
+
+    z: float
+    lines: arrays.LineArrays
+    section: np.ndarray
+    properties: Any
+    placement: tuple[float, float] | None
+    along_z: dict[str, np.ndarray] | None
+    seconds: float
+
+
+def body_part(d: ToolDesign, quality: str) -> BodyPart:
+    """The display body of ``d``'s frame at ``quality`` (`render.arrays.body_arrays`)."""
+    start = time.perf_counter()
+    body = arrays.body_arrays(d, quality)
+    return BodyPart(body, time.perf_counter() - start)
+
+
+def outline_part(d: ToolDesign, quality: str, z: float) -> OutlinePart:
+    """Everything of ``d``'s frame at ``quality`` but the body, with the section at ``z`` (mm).
+
+    ``z`` is clipped to the tool. A preview leaves ``along_z`` out (the curves along z follow
+    on the full frame).
     """
     start = time.perf_counter()
     z = min(max(z, d.tip_z), d.shank_end)
     polygon = section.polygon_at(d, z if z > d.tip_z else d.tip_z + 1e-6)
-    return FrameParts(
-        design=d,
-        quality=quality,
+    return OutlinePart(
         z=z,
-        scene=scene_arrays(d, quality, z, EDGE_SAMPLES[quality]),
+        lines=arrays.line_arrays(d, z, EDGE_SAMPLES[quality]),
         section=polygon,
         properties=section.properties(polygon),
         placement=placement_at(d, z),
         along_z=along_z(d) if quality == "full" else None,
         seconds=time.perf_counter() - start,
     )
+
+
+def assemble(body: BodyPart, outline: OutlinePart) -> FrameParts:
+    """The `FrameParts` of one design's `body_part` and `outline_part`."""
+    return FrameParts(
+        design=body.body.design,
+        quality=body.body.quality,
+        z=outline.z,
+        scene=arrays.joined(body.body, outline.lines),
+        section=outline.section,
+        properties=outline.properties,
+        placement=outline.placement,
+        along_z=outline.along_z,
+        seconds=max(body.seconds, outline.seconds),
+    )
+
+
+def frame_parts(d: ToolDesign, quality: str, z: float) -> FrameParts:
+    """Everything of ``d``'s frame at ``quality`` with the section at ``z`` (mm, clipped).
+
+    `assemble` of `body_part` and `outline_part`, computed one after the other.
+    """
+    return assemble(body_part(d, quality), outline_part(d, quality, z))

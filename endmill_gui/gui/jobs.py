@@ -23,6 +23,7 @@ running ones and joins the processes.
 from __future__ import annotations
 
 import atexit
+import functools
 import multiprocessing
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -39,8 +40,9 @@ from . import worker_process
 # cores; a frame computed beside it at the same priority slowed it down (UI-thread CPU per drag
 # frame 53-60 ms against 45-48 at niceness 3, bench_gui at load 6-8). After a release the frame
 # the user waits for first goes ahead of the studies and the analysis (Linux weighs nice 3 and
-# 7 at about 1/2 and 1/5 of nice 0).
-LANES = {"frames": 3, "studies": 7, "cutting": 7}
+# 7 at about 1/2 and 1/5 of nice 0). A frame's two halves ("frames": the body, "outlines":
+# the rest, `frame_parts`) compute beside each other (`submit_all`).
+LANES = {"frames": 3, "outlines": 3, "studies": 7, "cutting": 7}
 START_METHOD = "spawn"
 
 
@@ -147,6 +149,36 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
 
     future.add_done_callback(finished)
     return future
+
+
+def submit_all(callback: Callable[[Outcome], None], *calls: tuple) -> list[Future]:
+    """Run every ``(lane, fn, args)`` of ``calls`` at once, each in its lane (`submit`).
+
+    ``callback`` gets one `Outcome` on the UI thread once all are in: ``value`` the tuple of
+    their values, or the first failure's ``error``; ``pid`` the first call's process,
+    ``seconds`` the longest call's, ``cpu_seconds`` their sum. Returns their futures.
+    """
+    outcomes: list[Outcome | None] = [None] * len(calls)
+
+    def arrived(k: int, outcome: Outcome) -> None:
+        outcomes[k] = outcome
+        if any(o is None for o in outcomes) or not _alive(callback):
+            return
+        errors = [o.error for o in outcomes if o.error is not None]
+        callback(
+            Outcome(
+                value=None if errors else tuple(o.value for o in outcomes),
+                error=errors[0] if errors else None,
+                pid=outcomes[0].pid,
+                seconds=max(o.seconds for o in outcomes),
+                cpu_seconds=sum(o.cpu_seconds for o in outcomes),
+            )
+        )
+
+    return [
+        submit(lane, functools.partial(arrived, k), fn, *args)
+        for k, (lane, fn, args) in enumerate(calls)
+    ]
 
 
 class Slot:

@@ -1,12 +1,14 @@
 """Regeneration off the UI process: a `Frame` of everything the views draw, for one design.
 
 `Rebuilder` schedules the work of a design in worker processes (`jobs`), so none of it holds
-the interpreter lock the UI thread needs: its frame (`frame_parts.frame_parts`: the body, the
-edges, the section, the curves along z) in the "frames" lane, the studies of a full frame
-(`studies.studies`: inertia versus a parameter and the edge-spline fits) in the "studies"
-lane, once the frame's compute returns (while the UI thread paints the frame; started at once,
-beside the frame, the studies' process took CPU from it on a loaded machine: `bench_gui`,
-release -> frame painted 142-219 ms against 155-299). The UI process only wraps the frame's
+the interpreter lock the UI thread needs: its frame (`frame_parts`: the body in the "frames"
+lane and, beside it, the edges, the section, the curves along z in the "outlines" lane;
+`bench_gui`, a preview's wait 17-24 -> 12-17 ms, a full frame's 31-42 -> 25-33), the studies
+of a full frame (`studies.studies`: inertia versus a parameter and the edge-spline fits) in the
+"studies" lane, once the frame's compute returns (while the UI thread paints the frame; started
+at once, beside the frame, the studies' process took CPU from it on a loaded machine:
+`bench_gui`, release -> frame painted 142-219 ms against 155-299; with the frame in two halves
+still no better, 137-232 against 148-198). The UI process only wraps the frame's
 arrays into the viewport's PolyData (`Frame.from_parts`). While a slider is dragged it asks for
 `preview` frames, one at a time (a step while the lane is idle starts at once; steps while it
 is busy replace one another and the latest starts when it is free); after the drag a `full`
@@ -235,7 +237,7 @@ class Rebuilder(QObject):
         self._studiesIn.connect(self._attach_studies, Qt.ConnectionType.QueuedConnection)
         self._pending: tuple | None = None  # (design, quality, z) waiting for the lane
         self._full: tuple | None = None  # (design, sweep) of a full request: its studies next
-        self._computing: Any = None  # the future of the frame in the "frames" lane
+        self._computing: Any = None  # the futures of the frame's halves (`frame_parts`)
         self._serial = 0  # of the last frame started; an older one's result is dropped
         self._kept = _Kept()
         self._running: tuple | None = None  # (job keys, future) of the studies job running
@@ -268,10 +270,13 @@ class Rebuilder(QObject):
             self.fullRequested.emit(d)
 
     def _start_pending(self) -> None:
-        job, self._pending = self._pending, None
+        (d, quality, z), self._pending = self._pending, None
         self._serial += 1
-        done = functools.partial(self._frame_done, self._serial)
-        self._computing = jobs.submit("frames", done, frame_parts.frame_parts, *job)
+        self._computing = jobs.submit_all(
+            functools.partial(self._frame_done, self._serial),
+            ("frames", frame_parts.body_part, (d, quality)),
+            ("outlines", frame_parts.outline_part, (d, quality, z)),
+        )
 
     def _frame_done(self, serial: int, outcome: jobs.Outcome) -> None:
         self._computing = None
@@ -289,7 +294,7 @@ class Rebuilder(QObject):
                 self._wanted = None  # no frame to show the studies with
             self.rebuildFailed.emit(outcome.error)
             return
-        frame = Frame.from_parts(outcome.value, outcome.pid)
+        frame = Frame.from_parts(frame_parts.assemble(*outcome.value), outcome.pid)
         if frame.quality == "preview" and self.last is not None:
             frame = dataclasses.replace(frame, sweep=self.last.sweep, splines=self.last.splines)
         if frame.quality == "full" and latest and self._studied(frame):
@@ -383,6 +388,6 @@ class Rebuilder(QObject):
         """Drop every request (window closing): waiting jobs cancelled, later results ignored."""
         self._pending = self._wanted = self._full = None
         self._serial += 1
-        for future in (self._computing, self._running and self._running[1]):
+        for future in (*(self._computing or ()), self._running and self._running[1]):
             if future:
                 future.cancel()

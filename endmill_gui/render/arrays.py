@@ -239,6 +239,9 @@ def scene_arrays(
 ) -> SceneArrays:
     """Build the `SceneArrays` of design ``d`` (pure numpy: runs in a worker process).
 
+    The same as `body_arrays` and `line_arrays` joined (`joined`), which the window's frames
+    compute in two processes at once.
+
     Parameters
     ----------
     quality : {"preview", "full"}
@@ -248,23 +251,80 @@ def scene_arrays(
     edge_points : int
         Points per cutting-edge polyline.
     """
+    return joined(body_arrays(d, quality), line_arrays(d, section_z, edge_points))
+
+
+@dataclass(frozen=True)
+class BodyArrays:
+    """The body's part of `SceneArrays`: ``quality`` and the fields ``mesh`` to ``body_normals``."""
+
+    design: ToolDesign
+    quality: str
+    mesh: solid.BodyMesh
+    body_vertices: np.ndarray
+    body_triangles: np.ndarray
+    body_normals: np.ndarray
+
+
+@dataclass(frozen=True)
+class LineArrays:
+    """The rest of `SceneArrays`: ``cutting_edges``, ``edges``, ``envelope``, the section's."""
+
+    design: ToolDesign
+    cutting_edges: list
+    edges: Lines
+    envelope: tuple[np.ndarray, np.ndarray]
+    section: Lines | None
+    section_z: float
+
+
+def body_arrays(d: ToolDesign, quality: str = "full") -> BodyArrays:
+    """The display body of ``d`` at ``quality`` (`DISPLAY`), split by region, with normals."""
     body = display_mesh(d, quality)
     vertices, triangles = split_by_region(body)
-    z = d.flute_end / 2 if section_z is None else section_z
-    z = float(np.clip(z, d.tip_z, d.shank_end))
-    cutting, lines = edge_lines(d, edge_points)
     # the split body's vertices are the mesh's: the same faces, summed per (vertex, region)
     normals = vertex_normals(mesh_face_normals(body), triangles, len(vertices))
-    return SceneArrays(
+    return BodyArrays(
         design=d,
         quality=quality,
         mesh=replace(body, triangles=body.triangles.astype(INDEX)),
         body_vertices=vertices.astype(INDEX),
         body_triangles=triangles.astype(INDEX),
         body_normals=normals.astype(DRAWN),
+    )
+
+
+def line_arrays(
+    d: ToolDesign, section_z: float | None = None, edge_points: int = EDGE_POINTS
+) -> LineArrays:
+    """The edges, the envelope and the section outline of ``d`` (`scene_arrays`' parameters)."""
+    z = d.flute_end / 2 if section_z is None else section_z
+    z = float(np.clip(z, d.tip_z, d.shank_end))
+    cutting, lines = edge_lines(d, edge_points)
+    return LineArrays(
+        design=d,
         cutting_edges=cutting,
         edges=lines,
         envelope=envelope_surface(d),
         section=section_outline(d, z),
         section_z=z,
+    )
+
+
+def joined(body: BodyArrays, lines: LineArrays) -> SceneArrays:
+    """The `SceneArrays` of one design's `BodyArrays` and `LineArrays`."""
+    if body.design != lines.design:
+        raise ValueError("the body's and the lines' arrays are of different designs")
+    return SceneArrays(
+        design=body.design,
+        quality=body.quality,
+        mesh=body.mesh,
+        body_vertices=body.body_vertices,
+        body_triangles=body.body_triangles,
+        body_normals=body.body_normals,
+        cutting_edges=lines.cutting_edges,
+        edges=lines.edges,
+        envelope=lines.envelope,
+        section=lines.section,
+        section_z=lines.section_z,
     )

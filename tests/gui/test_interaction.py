@@ -269,17 +269,17 @@ def test_camera_reframes_a_much_longer_tool_unless_switched_off(window, settle, 
         assert _on_screen(w) < 0.9  # the evidence: the long tool runs off the viewport
 
 
-def _slow_frame_parts(*args):
-    """The frame, 0.6 s late (runs in the "frames" process: module level, it pickles)."""
+def _slow_body_part(*args):
+    """The frame's body, 0.6 s late (runs in the "frames" process: module level, it pickles)."""
     import time
 
-    from endmill_gui.gui.frame_parts import frame_parts
+    from endmill_gui.gui.frame_parts import body_part
 
     time.sleep(0.6)
-    return frame_parts(*args)
+    return body_part(*args)
 
 
-def _broken_frame_parts(*_args):
+def _broken_outline_part(*_args):
     raise RuntimeError("the worker broke")
 
 
@@ -290,7 +290,7 @@ def test_busy_indicator_for_a_slow_rebuild_only(window, qtbot, settle, monkeypat
     w.controller.set_field("helix_angle", 36.0)
     settle(w)
     assert not w.busy.isVisible()
-    monkeypatch.setattr(frame_parts, "frame_parts", _slow_frame_parts)
+    monkeypatch.setattr(frame_parts, "body_part", _slow_body_part)
     w.controller.set_field("helix_angle", 37.0)
     qtbot.waitUntil(w.busy.isVisible, timeout=2000)
     assert "Rebuild" in w.busy.label.text()
@@ -365,13 +365,13 @@ def test_a_failed_rebuild_is_reported_with_its_traceback(
 
     w = window
     shown = w.frame
-    monkeypatch.setattr(frame_parts, "frame_parts", _broken_frame_parts)
+    monkeypatch.setattr(frame_parts, "outline_part", _broken_outline_part)  # the other half
     w.controller.set_field("helix_angle", 36.0)
     qtbot.waitUntil(lambda: "the worker broke" in w.statusBar().currentMessage(), timeout=5000)
     assert "RuntimeError" in w.statusBar().currentMessage()
     record = next(r for r in caplog.records if r.message == "rebuild failed")
     # where it was raised in the worker process, not only the message
-    assert "_broken_frame_parts" in str(record.exc_info[1].__cause__)
+    assert "_broken_outline_part" in str(record.exc_info[1].__cause__)
     assert w.frame is shown  # the views keep the last frame
     assert not w.busy.isVisible()
 

@@ -75,7 +75,8 @@ def test_the_cutting_tab_behind_computes_nothing_and_raising_it_shows_the_design
     d = _release(w, "helix_angle", 33.0)
     settle(w)
     qtbot.wait(300)
-    assert {name for name, _ in lanes["frames"]} == {"frame_parts"}  # a preview and the full
+    assert {name for name, _ in lanes["frames"]} == {"body_part"}  # a preview and the full
+    assert {name for name, _ in lanes["outlines"]} == {"outline_part"}
     assert [args[1] for _, args in lanes["frames"]][-1] == "full"
     assert lanes["cutting"] == []
     assert w.cutting.shown is None  # nothing was ever analysed

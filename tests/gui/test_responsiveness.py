@@ -83,6 +83,8 @@ def test_a_drag_renders_at_half_resolution_and_release_restores_it(window, qtbot
     full = _widget_size(w)
     assert _render_size(w) == full
     edges = w.viewport.scene._actors["edges"].GetProperty()
+    # the first frame on the X server (its composition may follow the frame's arrival)
+    qtbot.waitUntil(lambda: _body_fraction(_screen_pixels(w.viewport)) > 0.02, timeout=20000)
     body_full = _body_fraction(_screen_pixels(w.viewport))
 
     slider = _preview(w, qtbot, 38.0)
@@ -256,6 +258,41 @@ def test_a_large_result_comes_through_shared_memory_which_is_then_freed():
     np.testing.assert_array_equal(pickle.loads(pickle.dumps(small)).open()["a"], np.arange(5))
 
 
+def _slept(seconds: float, fail: bool = False) -> tuple:
+    """(pid, start, end) of a pause in a worker process (module level: it pickles)."""
+    start = time.perf_counter()  # CLOCK_MONOTONIC: comparable across the processes
+    time.sleep(seconds)
+    if fail:
+        raise ValueError("this half failed")
+    return os.getpid(), start, time.perf_counter()
+
+
+def test_the_halves_of_a_frame_run_beside_each_other_and_arrive_as_one(qtbot):
+    from endmill_gui.gui import jobs
+
+    for lane in ("frames", "outlines"):
+        _outcome(qtbot, lane, int)  # both processes up
+    outcomes = []
+    jobs.submit_all(outcomes.append, ("frames", _slept, (0.4,)), ("outlines", _slept, (0.2,)))
+    qtbot.waitUntil(lambda: bool(outcomes), timeout=20000)
+    qtbot.wait(100)
+    (outcome,) = outcomes  # one outcome, once both are in
+    (pid_a, start_a, end_a), (pid_b, start_b, end_b) = outcome.value
+    assert len({pid_a, pid_b, os.getpid()}) == 3  # two processes of their own
+    assert start_b < end_a
+    assert start_a < end_b
+    assert outcome.pid == pid_a
+    assert outcome.seconds == pytest.approx(max(end_a - start_a, end_b - start_b), abs=0.05)
+    failed = []
+    jobs.submit_all(failed.append, ("frames", _slept, (0.1,)), ("outlines", _slept, (0.0, True)))
+    qtbot.waitUntil(lambda: bool(failed), timeout=20000)
+    qtbot.wait(300)
+    (outcome,) = failed
+    assert outcome.value is None
+    assert isinstance(outcome.error, ValueError)
+    assert "this half failed" in str(outcome.error)
+
+
 def test_a_refused_design_keeps_its_fields_across_the_process(qtbot):
     from endmill_gui.mechanics import Operation
     from endmill_gui.mechanics.errors import OperationError
@@ -418,12 +455,12 @@ def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_st
     d = settle(w).design
     qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
-    # all three submitted before anything is painted: the frame and the analysis at once, the
+    # all submitted before anything is painted: the frame's halves and the analysis at once, the
     # studies once the frame's compute returned (beside it they took CPU from it); the torsion
     # follows the analysis whenever that returns, before or after the frame's compute
     assert events.index("with_torsion") > events.index("analyse")
     order = [e for e in events if e != "with_torsion"]
-    assert order[:4] == ["frame_parts", "analyse", "studies", "painted full"]
+    assert order[:5] == ["body_part", "outline_part", "analyse", "studies", "painted full"]
     assert events.index("versus") > events.index("painted full")
     assert shown_before == [True] * events.count("versus")  # the study after all else shown
     assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)

@@ -67,3 +67,14 @@ def test_the_envelope_comes_read_only_from_its_cache():
     fresh = arrays.envelope_surface.__wrapped__(d, arrays.ENVELOPE_RESOLUTION)
     np.testing.assert_array_equal(fresh[0], points)
     np.testing.assert_array_equal(fresh[1], faces)
+
+
+def test_a_body_and_lines_of_different_designs_are_not_joined():
+    d = ToolDesign()
+    e = d.with_changes(helix_angle=31.0)
+    lines = arrays.line_arrays(e, None, 40)
+    joined = arrays.joined(arrays.body_arrays(e, "preview"), lines)
+    assert joined.design == e
+    assert joined.edges is lines.edges
+    with pytest.raises(ValueError, match="different designs"):
+        arrays.joined(arrays.body_arrays(d, "preview"), lines)

@@ -48,8 +48,8 @@ class Lines:
 
 
 @dataclass(frozen=True)
-class SceneArrays:
-    """What `scene.SceneData` is made of, for one design (tool frame, mm).
+class BodyArrays:
+    """The display body of one design (`body_arrays`; tool frame, mm).
 
     Attributes
     ----------
@@ -65,6 +65,23 @@ class SceneArrays:
         Triangles over ``body_vertices``, in the order of ``mesh.triangles``.
     body_normals : (P, 3) float32 ndarray
         Unit outward normals of the display body, per region.
+    """
+
+    design: ToolDesign
+    quality: str
+    mesh: solid.BodyMesh
+    body_vertices: np.ndarray
+    body_triangles: np.ndarray
+    body_normals: np.ndarray
+
+
+@dataclass(frozen=True)
+class LineArrays:
+    """The lines and the envelope of one design (`line_arrays`; tool frame, mm).
+
+    Attributes
+    ----------
+    design : ToolDesign
     cutting_edges : list of (N, 3) ndarray
         The cutting edges, one per tooth (eq. 2.4), float64.
     edges : Lines
@@ -78,16 +95,19 @@ class SceneArrays:
     """
 
     design: ToolDesign
-    quality: str
-    mesh: solid.BodyMesh
-    body_vertices: np.ndarray
-    body_triangles: np.ndarray
-    body_normals: np.ndarray
     cutting_edges: list
     edges: Lines
     envelope: tuple[np.ndarray, np.ndarray]
     section: Lines | None
     section_z: float
+
+
+@dataclass(frozen=True)
+class SceneArrays(LineArrays, BodyArrays):
+    """What `scene.SceneData` is made of, for one design (`joined`).
+
+    The fields of `BodyArrays`, then those of `LineArrays`.
+    """
 
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -254,30 +274,6 @@ def scene_arrays(
     return joined(body_arrays(d, quality), line_arrays(d, section_z, edge_points))
 
 
-@dataclass(frozen=True)
-class BodyArrays:
-    """The body's part of `SceneArrays`: ``quality`` and the fields ``mesh`` to ``body_normals``."""
-
-    design: ToolDesign
-    quality: str
-    mesh: solid.BodyMesh
-    body_vertices: np.ndarray
-    body_triangles: np.ndarray
-    body_normals: np.ndarray
-
-
-@dataclass(frozen=True)
-class LineArrays:
-    """The rest of `SceneArrays`: ``cutting_edges``, ``edges``, ``envelope``, the section's."""
-
-    design: ToolDesign
-    cutting_edges: list
-    edges: Lines
-    envelope: tuple[np.ndarray, np.ndarray]
-    section: Lines | None
-    section_z: float
-
-
 def body_arrays(d: ToolDesign, quality: str = "full") -> BodyArrays:
     """The display body of ``d`` at ``quality`` (`DISPLAY`), split by region, with normals."""
     body = display_mesh(d, quality)
@@ -315,16 +311,5 @@ def joined(body: BodyArrays, lines: LineArrays) -> SceneArrays:
     """The `SceneArrays` of one design's `BodyArrays` and `LineArrays`."""
     if body.design != lines.design:
         raise ValueError("the body's and the lines' arrays are of different designs")
-    return SceneArrays(
-        design=body.design,
-        quality=body.quality,
-        mesh=body.mesh,
-        body_vertices=body.body_vertices,
-        body_triangles=body.body_triangles,
-        body_normals=body.body_normals,
-        cutting_edges=lines.cutting_edges,
-        edges=lines.edges,
-        envelope=lines.envelope,
-        section=lines.section,
-        section_z=lines.section_z,
-    )
+    halves = (body, lines)
+    return SceneArrays(**{k: getattr(h, k) for h in halves for k in h.__dataclass_fields__})

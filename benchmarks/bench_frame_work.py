@@ -34,7 +34,6 @@ def _ms(since: float) -> float:
 
 
 def main() -> dict:
-    from PySide6.QtCore import Qt
     from PySide6.QtWidgets import QApplication
 
     app = QApplication.instance() or QApplication([])
@@ -99,9 +98,7 @@ def main() -> dict:
         return run
 
     w.viewport.show_frame = measured(viewport, "viewport frame")
-    w._apply_plots = measured(plots, "plots update")
-    w._framePainted.disconnect()
-    w._framePainted.connect(w._apply_plots, Qt.ConnectionType.QueuedConnection)  # now timed
+    w._apply_plots = measured(plots, "plots update")  # what the plots' timer calls
     for quality in ("preview", "full"):
         for k in range(WARM + REPEATS):
             for part in painting.values():

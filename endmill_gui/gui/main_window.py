@@ -6,7 +6,7 @@ import logging
 import os
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt, Signal
+from PySide6.QtCore import QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import (
     QDockWidget,
@@ -39,11 +39,13 @@ _BANNER_STYLE = (
 )
 
 
+PLOTS_AFTER_MS = 1  # the plots follow the viewport's frame a turn of the event loop later
+
+
 class MainWindow(QMainWindow):
     """Main window; ``frameApplied(Frame)`` after every frame reached the views."""
 
     frameApplied = Signal(object)
-    _framePainted = Signal(object)  # the viewport shows a frame; the plots follow (queued)
 
     def __init__(self, design: ToolDesign | None = None, parent: QWidget | None = None):
         super().__init__(parent)
@@ -98,7 +100,9 @@ class MainWindow(QMainWindow):
         c.draftCleared.connect(self.banner.hide)
         c.undo_stack.cleanChanged.connect(lambda _clean: self._update_title())
         self.rebuilder.frameReady.connect(self._apply_frame)
-        self._framePainted.connect(self._apply_plots, Qt.ConnectionType.QueuedConnection)
+        self._plots_frame: Frame | None = None  # drawn in the viewport, the plots to follow
+        self._plots_timer = QTimer(self, singleShot=True, interval=PLOTS_AFTER_MS)
+        self._plots_timer.timeout.connect(self._plots_due)
         self.rebuilder.rebuildFailed.connect(self._rebuild_failed)
         self.along_z.zMoved.connect(lambda z: self.set_section_z(z, "preview"))
         self.along_z.zReleased.connect(lambda z: self.set_section_z(z, "full"))
@@ -169,18 +173,30 @@ class MainWindow(QMainWindow):
         self.request(quality)
 
     def _apply_frame(self, frame: Frame) -> None:
-        """Draw ``frame`` in the viewport now, in the plots at the next event-loop turn.
+        """Draw ``frame`` in the viewport now, in the plots `PLOTS_AFTER_MS` later.
 
-        Two turns instead of one keep each UI-thread block short during a drag. A full
-        frame's second delivery only adds its studies (versus plot, spline fits): they are
-        shown at once, so the window is up to date when the rebuilder is no longer busy.
+        Two turns of the event loop instead of one keep each UI-thread block short during a
+        drag: in between, the loop delivers input and timers (a queued signal or a zero timer
+        ran in the same pass: the drag's longest block stayed 45-54 ms; with the timer, 30-38).
+        Of frames arriving meanwhile the plots draw the latest. A full frame's second delivery
+        only adds its studies (versus plot, spline fits): they are shown at once, after any
+        plots still to come, so the window is up to date when the rebuilder is no longer busy.
         """
         shown = self.viewport.frame
         if shown is not None and frame.scene is shown.scene:
+            self._plots_due()
             self._apply_plots(frame)
             return
         self.viewport.show_frame(frame)
-        self._framePainted.emit(frame)
+        self._plots_frame = frame
+        if not self._plots_timer.isActive():
+            self._plots_timer.start()
+
+    def _plots_due(self) -> None:
+        """The plots of the last frame the viewport drew, if they are still to come."""
+        frame, self._plots_frame = self._plots_frame, None
+        if frame is not None:
+            self._apply_plots(frame)
 
     def _apply_plots(self, frame: Frame) -> None:
         if self._closed:
@@ -319,6 +335,7 @@ class MainWindow(QMainWindow):
             return
         self.save_layout()
         self.rebuilder.frameReady.disconnect(self._apply_frame)
+        self._plots_timer.stop()
         self.controller.undo_stack.cleanChanged.disconnect()
         self.actions.edit.detach()
         self.rebuilder.shutdown()

@@ -565,3 +565,35 @@ def test_the_cutting_study_stops_when_the_design_changes(window, qtbot, settle, 
     expected = study.versus(d, dock.controller.operation, dock.plot.versus.field, values)
     _, force = dock.plot.versus.curves["force"].getData()
     np.testing.assert_allclose(force, [p.peak_force for p in expected], rtol=1e-12)
+
+
+def test_the_plots_follow_the_viewport_a_turn_later_and_studies_after_them(window, qtbot, settle):
+    import dataclasses
+
+    from endmill_gui.gui import frame_parts
+    from endmill_gui.gui.rebuild import Frame
+
+    w = window
+    _everything_on_screen(qtbot, w)
+    w.controller.set_field("helix_angle", 33.0)  # a full frame with its studies on screen
+    settle(w)
+    qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
+    studied_before = w.frame
+
+    def frame_of(helix):
+        d = w.controller.design.with_changes(helix_angle=helix)
+        return Frame.from_parts(frame_parts.frame_parts(d, "full", w.frame.z))
+
+    frame = frame_of(34.0)
+    w._apply_frame(frame)
+    assert w.viewport.frame is frame
+    assert w.frame is studied_before  # the plots wait for a later turn of the event loop
+    qtbot.waitUntil(lambda: w.frame is frame, timeout=5000)
+    # a frame's studies delivered while its plots still wait: drawn after them, not under them
+    bare = frame_of(35.0)
+    studied = dataclasses.replace(bare, sweep=studied_before.sweep, splines=studied_before.splines)
+    w._apply_frame(bare)
+    w._apply_frame(studied)
+    qtbot.wait(100)
+    assert w.frame is studied
+    assert w.viewport.frame is bare  # the same scene: drawn once

@@ -208,6 +208,8 @@ class SectionView(QWidget):
         if not self._anchors:
             return
         view = self.plot.getPlotItem().getViewBox()
+        if view is None:  # the plot closed (its window closing) before the labels' turn came
+            return
         px, py = view.viewPixelSize()
         if not (px > 0 and py > 0):
             return

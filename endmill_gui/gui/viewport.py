@@ -144,8 +144,8 @@ class Viewport(QWidget):
         A preset lays the tool along the longer side of the viewport (`scene.view`); the
         viewport may still have been portrait when the first frame was framed at start-up.
         """
-        if self.frame is None or not self.auto_frame:
-            return
+        if self.frame is None or not self.auto_frame or self.plotter.render_window is None:
+            return  # nothing framed yet, framing switched off, or the plotter closed since
         if self._camera_state() != self._framed_camera:
             return  # the user turned, zoomed or panned: keep their view
         self.scene.view(self._framed_view)

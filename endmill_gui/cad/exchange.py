@@ -35,7 +35,7 @@ from OCP.XCAFDoc import XCAFDoc_ColorType, XCAFDoc_DocumentTool
 
 from ..model.errors import DesignError
 from ..model.files import atomic_write
-from ..model.solid import REGION_COLORS, REGION_NAMES
+from ..model.solid import REGION_NAMES, region_rgb
 from .body import ToolSolid, shapes
 
 _STATICS = {
@@ -68,8 +68,8 @@ def _initialise() -> None:
     _initialised = True
 
 
-def _colour(hex_rgb: str) -> Quantity_Color:
-    r, g, b = (int(hex_rgb[i : i + 2], 16) / 255 for i in (1, 3, 5))
+def _colour(region: str) -> Quantity_Color:
+    r, g, b = (c / 255 for c in region_rgb(region))
     return Quantity_Color(r, g, b, Quantity_TOC_sRGB)
 
 
@@ -84,7 +84,7 @@ def document(solid: ToolSolid, name: str = "end mill") -> TDocStd_Document:
     for face, region, face_name in zip(solid.faces, solid.regions, solid.names, strict=True):
         sub = shapes_tool.AddSubShape(label, face)
         TDataStd_Name.Set_s(sub, TCollection_ExtendedString(face_name))
-        colour = _colour(REGION_COLORS[REGION_NAMES[region]])
+        colour = _colour(REGION_NAMES[region])
         colours.SetColor(sub, colour, XCAFDoc_ColorType.XCAFDoc_ColorSurf)
     return doc
 

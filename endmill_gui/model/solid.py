@@ -58,6 +58,12 @@ REGION_COLORS = {
 }
 
 
+def region_rgb(name: str) -> tuple[int, int, int]:
+    """`REGION_COLORS` of region ``name`` as 8-bit (red, green, blue)."""
+    hex_rgb = REGION_COLORS[name]
+    return tuple(int(hex_rgb[i : i + 2], 16) for i in (1, 3, 5))
+
+
 @dataclass(frozen=True)
 class Quality:
     """Resolution of one mesh quality.

@@ -16,13 +16,12 @@ from ..model.design import ToolDesign
 from ..model.errors import DesignError
 from ..model.files import atomic_write, atomic_write_bytes
 from .mesh import body_polydata
-from .scene import REGION_COLORS
 
 MESH_FORMATS = (".stl", ".ply", ".obj", ".vtp", ".gltf", ".glb")
 
 
-def _rgba(hex_color: str) -> list[float]:
-    return [int(hex_color[i : i + 2], 16) / 255 for i in (1, 3, 5)] + [1.0]
+def _rgba(region: str) -> list[float]:
+    return [c / 255 for c in solid.region_rgb(region)] + [1.0]
 
 
 def gltf_document(body: pv.PolyData) -> tuple[dict, bytes]:
@@ -55,7 +54,7 @@ def gltf_document(body: pv.PolyData) -> tuple[dict, bytes]:
         name = solid.REGION_NAMES[region]
         materials.append(
             {"name": name, "pbrMetallicRoughness": {
-                "baseColorFactor": _rgba(REGION_COLORS[name]),
+                "baseColorFactor": _rgba(name),
                 "metallicFactor": 0.6, "roughnessFactor": 0.4}}
         )  # fmt: skip
         primitives.append(

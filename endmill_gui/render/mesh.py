@@ -29,11 +29,8 @@ __all__ = [
     "split_polydata",
 ]
 
-# the regions' colours (`solid.REGION_COLORS`) as 8-bit RGB, one row per `solid.REGION_NAMES`
-REGION_RGB = np.array(
-    [[int(solid.REGION_COLORS[n][i : i + 2], 16) for i in (1, 3, 5)] for n in solid.REGION_NAMES],
-    dtype=np.uint8,
-)
+# the regions' colours (`solid.region_rgb`), one row per `solid.REGION_NAMES`
+REGION_RGB = np.array([solid.region_rgb(n) for n in solid.REGION_NAMES], dtype=np.uint8)
 
 
 def body_polydata(d: ToolDesign, quality: str = "full") -> pv.PolyData:

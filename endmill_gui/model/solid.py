@@ -91,11 +91,11 @@ class Quality:
     tip_tolerance: float = 0.005
 
 
-# "coarse" is also what the viewport draws (`render.mesh.DISPLAY`): polygon tolerance 0.006 mm,
-# for viewing, rendering and printing, about a third of a "full" mesh's size; "preview" and
+# "coarse" is also what the viewport draws (`render.mesh.DISPLAY`): polygon tolerance 0.01 mm,
+# for viewing, rendering and printing, about a fifth of a "full" mesh's size; "preview" and
 # "full" carry the model's accuracy (volume, slices)
 QUALITIES = {
-    "coarse": Quality(tolerance=0.006, lag_step=0.08, meridian_step=0.08, depth_step=0.025),
+    "coarse": Quality(tolerance=0.01, lag_step=0.12, meridian_step=0.08, depth_step=0.04),
     "preview": Quality(
         tolerance=flute.PROFILE_TOLERANCE,
         lag_step=0.05,

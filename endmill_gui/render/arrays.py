@@ -24,8 +24,9 @@ EDGE_POINTS = 300  # points per cutting-edge polyline
 ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surface
 # Display resolutions of the body (`solid.Quality`), coarser than `solid.QUALITIES`, whose
 # meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
-# tool is about 0.1 mm. Full: polygon tolerance 0.006 mm, chord sag between rings
-# rho·dpsi²/8 <= 0.005 mm (rho = 6 mm), below a pixel at any zoom a designer uses. Preview
+# tool is about 0.1 mm. Full: polygon tolerance 0.01 mm, chord sag between rings
+# rho·dpsi²/8 <= 0.011 mm (rho = 6 mm), a tenth of a pixel (at 0.006 and 0.005 mm, 56 % more
+# triangles: the same picture within FXAA's noise, 14 ms more to build, 7 to draw). Preview
 # (while dragging, drawn at half the pixels per side: a pixel is about 0.2 mm): 0.03 mm and
 # 0.07 mm, a third of the triangles fewer than at 0.02 and 0.03 mm (the neck held half of
 # them), which a software renderer draws, and the frames process builds, in proportion.

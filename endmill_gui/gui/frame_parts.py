@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ..model import ToolDesign, edges, inertia, section
+from ..model import ToolDesign, edges, flute, inertia, section
 from ..render import arrays
 from ..render.arrays import SceneArrays
 
@@ -53,6 +53,25 @@ def placement_at(d: ToolDesign, z: float) -> tuple[float, float] | None:
         return None
     x, y, _ = edges.edge_points(d, [max(z, d.tip_z + 1e-9)])[0]
     return math.hypot(x, y) / d.reference_radius, math.atan2(y, x)
+
+
+def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
+    """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
+    scale, turn = placement
+    c, s = math.cos(turn), math.sin(turn)
+    return scale * np.array([[c, -s], [s, c]])
+
+
+def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
+    """Points A-F and P1-P6 of tooth 0's gap carried to a section: name -> (2,) ndarray."""
+    rot = placement_matrix(placement)
+    prof = flute.profile(d)
+    return {k: rot @ v for k, v in {**prof.points, **prof.control}.items()}
+
+
+def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
+    """Inverse of `reference_profile_at` for one point: section coordinates -> reference."""
+    return np.linalg.solve(placement_matrix(placement), np.asarray(xy, dtype=float))
 
 
 def along_z(d: ToolDesign) -> dict[str, np.ndarray]:

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from PySide6.QtCore import QObject, Qt, Signal
 
-from ..model import ToolDesign, flute
+from ..model import ToolDesign
 from ..render.scene import SceneData, scene_from
 from . import frame_parts, jobs, studies
 from .frame_parts import EDGE_SAMPLES  # noqa: F401 -- bench_mesh
@@ -170,25 +170,6 @@ def sweep(d: ToolDesign, name: str, start: float, stop: float, steps: int) -> Sw
         values = np.linspace(lo, hi, max(2, int(steps)))
     values = np.union1d(values, [value]) if info.minimum <= value <= info.maximum else values
     return SweepSpec(name, tuple(float(v) for v in values))
-
-
-def placement_matrix(placement: tuple[float, float]) -> np.ndarray:
-    """(2, 2) matrix S·R(ψ) that carries reference-profile points to the section (eq. 4.37)."""
-    scale, turn = placement
-    c, s = math.cos(turn), math.sin(turn)
-    return scale * np.array([[c, -s], [s, c]])
-
-
-def reference_profile_at(d: ToolDesign, placement: tuple[float, float]) -> dict:
-    """Points A-F and P1-P6 of tooth 0's gap carried to a section: name -> (2,) ndarray."""
-    rot = placement_matrix(placement)
-    prof = flute.profile(d)
-    return {k: rot @ v for k, v in {**prof.points, **prof.control}.items()}
-
-
-def to_reference(placement: tuple[float, float], xy) -> np.ndarray:
-    """Inverse of `reference_profile_at` for one point: section coordinates -> reference."""
-    return np.linalg.solve(placement_matrix(placement), np.asarray(xy, dtype=float))
 
 
 class _Kept(OrderedDict):

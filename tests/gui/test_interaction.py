@@ -152,7 +152,7 @@ def _drag(qtbot, widget, start, end, steps=8):
 
 
 def test_section_draws_core_circle_and_constraint_lines(window):
-    from endmill_gui.gui.rebuild import placement_matrix
+    from endmill_gui.gui.frame_parts import placement_matrix
     from endmill_gui.model import flute
 
     w = window
@@ -172,7 +172,7 @@ def test_section_draws_core_circle_and_constraint_lines(window):
 
 
 def test_invalid_drag_snaps_the_handle_back_and_marks_only_the_dragged_point(window, qtbot, settle):
-    from endmill_gui.gui.rebuild import reference_profile_at
+    from endmill_gui.gui.frame_parts import reference_profile_at
 
     w = window
     view, c = w.section_view, w.controller
@@ -206,7 +206,7 @@ def test_invalid_drag_snaps_the_handle_back_and_marks_only_the_dragged_point(win
 def test_error_outline_marks_the_edited_fields_it_names(window, qtbot):
     w = window
     c = w.controller
-    from endmill_gui.gui.rebuild import to_reference
+    from endmill_gui.gui.frame_parts import to_reference
     from endmill_gui.model import flute
 
     fields = flute.control_point_fields(

@@ -140,9 +140,10 @@ def test_section_handles_follow_each_frame_and_lose_the_invalid_red(qtbot):
     frame, and every handle sits on its control point of that frame's design."""
     from endmill_gui.gui import frame_parts
     from endmill_gui.gui.controller import DesignController
+    from endmill_gui.gui.frame_parts import reference_profile_at
     from endmill_gui.gui.plots import SectionView
     from endmill_gui.gui.plots import style as plot_style
-    from endmill_gui.gui.rebuild import Frame, reference_profile_at
+    from endmill_gui.gui.rebuild import Frame
 
     view = SectionView(DesignController())
     qtbot.addWidget(view)

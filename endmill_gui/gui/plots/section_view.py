@@ -23,7 +23,8 @@ from PySide6.QtWidgets import QGraphicsPathItem, QVBoxLayout, QWidget
 
 from ...model import end_section, flute, section
 from ..controller import DesignController
-from ..rebuild import Frame, placement_matrix, reference_profile_at, to_reference
+from ..frame_parts import placement_matrix, reference_profile_at, to_reference
+from ..rebuild import Frame
 from . import labels, style
 
 POINT_NAMES = ("A", "B", "C", "D", "E", "F")

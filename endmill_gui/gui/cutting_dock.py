@@ -30,7 +30,7 @@ from PySide6.QtWidgets import QScrollArea, QSplitter, QWidget
 from ..mechanics import analyse, study
 from ..mechanics.analysis import with_torsion
 from ..model import DesignError, ToolDesign
-from . import docks, jobs, rebuild
+from . import docks, jobs, sweeps
 from .operation_controller import OperationController
 from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
@@ -155,13 +155,13 @@ class CuttingDock(QSplitter):
     def request_study(self) -> None:
         """Sweep the versus tab's field around the last design, with the current conditions.
 
-        The values are those of the inertia versus plot (`rebuild.default_range`, the current
+        The values are those of the inertia versus plot (`sweeps.default_range`, the current
         value among them), `STUDY_CHUNK` per job; a newer request drops an older one.
         """
         if self._design is None:
             return
         d, field = self._design, self.plot.versus.field
-        values = rebuild.sweep(d, field, *rebuild.default_range(d, field)).values
+        values = sweeps.sweep(d, field, *sweeps.default_range(d, field)).values
         job = (d, self.controller.operation, field, values)
         if job == self._study_asked:
             return

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -38,16 +37,9 @@ from ..render.scene import SceneData, scene_from
 from . import frame_parts, jobs, studies
 from .frame_parts import EDGE_SAMPLES  # noqa: F401 -- bench_mesh
 from .frame_parts import along_z as _along_z  # noqa: F401 -- bench_end_sections
+from .sweeps import SweepSpec
 
 STUDIES_KEPT = 32  # results of studies kept for designs seen again
-
-
-@dataclass(frozen=True)
-class SweepSpec:
-    """Which field the "inertia versus a parameter" plot sweeps, and over which values."""
-
-    field: str
-    values: tuple[float, ...]
 
 
 @dataclass
@@ -124,52 +116,6 @@ class Frame:
             seconds=parts.seconds,
             pid=pid,
         )
-
-
-def current_value(d: ToolDesign, name: str) -> float:
-    """The value of field ``name`` in ``d``; an automatic field's resolved value."""
-    value = getattr(d, name)
-    if value is None:
-        from .parameter_panel import automatic_value
-
-        value = automatic_value(d, name)
-    return float(value)
-
-
-def default_range(d: ToolDesign, name: str) -> tuple[float, float, int]:
-    """(from, to, steps) a sweep of ``name`` starts with: a useful range around its value.
-
-    Flute count 2..8 (thesis Table 4.1); another whole-number field its whole valid range; an
-    angle ±10° around its value; a length or a weight half to one and a half times its value;
-    always within the field's valid range.
-    """
-    info = ToolDesign.field_info(name)
-    value = current_value(d, name)
-    if info.integer:
-        lo, hi = (2, 8) if name == "flutes" else (info.minimum, info.maximum)
-        return float(lo), float(hi), int(hi - lo) + 1
-    half = 10.0 if info.unit == "deg" else max(0.5 * abs(value), 10 * info.step)
-    return max(info.minimum, value - half), min(info.maximum, value + half), 11
-
-
-def sweep(d: ToolDesign, name: str, start: float, stop: float, steps: int) -> SweepSpec:
-    """The values of a sweep of ``name`` from ``start`` to ``stop``; the current value among them.
-
-    ``steps`` values evenly spaced (an integer field: every whole number, the range grown to
-    take in the current value), plus the current value, so the plot can always mark it.
-    Clipped to the field's valid range.
-    """
-    info = ToolDesign.field_info(name)
-    value = current_value(d, name)
-    lo = max(info.minimum, min(start, stop))
-    hi = min(info.maximum, max(start, stop))
-    if info.integer:
-        lo, hi = min(lo, value), max(hi, value)
-        values = np.arange(math.ceil(lo), math.floor(hi) + 1, dtype=float)
-    else:
-        values = np.linspace(lo, hi, max(2, int(steps)))
-    values = np.union1d(values, [value]) if info.minimum <= value <= info.maximum else values
-    return SweepSpec(name, tuple(float(v) for v in values))
 
 
 class _Kept(OrderedDict):

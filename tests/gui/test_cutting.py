@@ -163,7 +163,7 @@ def test_a_design_the_cut_no_longer_fits_is_reported_in_the_dock(window, qtbot, 
 
 
 def test_versus_tab_sweeps_a_design_field_against_peak_force_and_tip_deflection(window, qtbot):
-    from endmill_gui.gui import rebuild
+    from endmill_gui.gui import sweeps
     from endmill_gui.mechanics import study
 
     w = window
@@ -181,7 +181,7 @@ def test_versus_tab_sweeps_a_design_field_against_peak_force_and_tip_deflection(
         qtbot.keyClick(versus.combo, key)
     assert versus.field == "helix_angle"
     qtbot.waitUntil(lambda: versus.points is not None and not w.cutting.study_busy, timeout=60000)
-    values = rebuild.sweep(d, "helix_angle", *rebuild.default_range(d, "helix_angle")).values
+    values = sweeps.sweep(d, "helix_angle", *sweeps.default_range(d, "helix_angle")).values
     expected = study.versus(d, op, "helix_angle", values)
     x, force = versus.curves["force"].getData()
     np.testing.assert_allclose(x, values)

@@ -1,7 +1,7 @@
 """Peak force and tip deflection versus a design field (thesis ch. 5, Fig. 5.3 and 5.4).
 
 The Cutting dock's counterpart of the inertia versus plot: the same sweep values
-(`rebuild.default_range`, `rebuild.sweep`: the current value always among them), the cut of
+(`sweeps.default_range`, `sweeps.sweep`: the current value always among them), the cut of
 the dock's conditions, every number from `mechanics.study.versus`. Two plots share the x axis:
 the largest cutting force over a revolution and the largest tip deflection; a ring marks the
 current value in both (no legend: the titles say it all and the dock is short), values where

@@ -26,7 +26,8 @@ from PySide6.QtWidgets import (
 )
 
 from ...model import DesignError, ToolDesign, flute
-from ..rebuild import Frame, SweepSpec, default_range, sweep
+from ..rebuild import Frame
+from ..sweeps import SweepSpec, default_range, sweep
 from . import style
 
 _BAR_WIDTH = 0.38

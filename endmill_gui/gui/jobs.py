@@ -25,6 +25,7 @@ from __future__ import annotations
 import atexit
 import functools
 import multiprocessing
+import sys
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -44,6 +45,10 @@ from . import worker_process
 # the rest, `frame_parts`) compute beside each other (`submit_all`).
 LANES = {"frames": 3, "outlines": 3, "studies": 7, "cutting": 7}
 START_METHOD = "spawn"
+# The pool's threads in the UI process (its queue feeder and result reader) wait for the UI
+# thread's interpreter lock to send a job and to take its result: at most this long (s; Python's
+# default 5 ms). A preview's submission to outcome, but the job's own time, 4.6-5.2 -> 3.4-3.9 ms.
+SWITCH_INTERVAL = 0.001
 
 
 @dataclass(frozen=True)
@@ -101,6 +106,7 @@ def start() -> None:
     """Start every lane's process now (each warms up on its own); later calls do nothing."""
     global _relay
     if _relay is None:
+        sys.setswitchinterval(SWITCH_INTERVAL)
         _relay = _Relay()
         app = QCoreApplication.instance()
         if app is not None:

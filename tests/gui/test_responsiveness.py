@@ -90,8 +90,13 @@ def test_a_drag_renders_at_half_resolution_and_release_restores_it(window, qtbot
     slider = _preview(w, qtbot, 38.0)
     assert _render_size(w) == tuple(round(n * PREVIEW_SCALE) for n in full)
     assert edges.GetLineWidth() == pytest.approx(EDGE_WIDTH * PREVIEW_SCALE)
-    # stretched to the whole viewport: the tool covers as much of the screen as before
-    assert _body_fraction(_screen_pixels(w.viewport)) == pytest.approx(body_full, rel=0.25)
+    # stretched to the whole viewport: the tool covers as much of the screen as before (once on
+    # the X server: its composition may take longer than `_preview`'s pause on a busy machine)
+    qtbot.waitUntil(
+        lambda: _body_fraction(_screen_pixels(w.viewport)) == pytest.approx(body_full, rel=0.25),
+        timeout=5000,
+    )
+    assert _render_size(w) == tuple(round(n * PREVIEW_SCALE) for n in full)  # still the preview
 
     slider.setSliderDown(False)
     settle(w)

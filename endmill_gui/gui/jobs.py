@@ -14,8 +14,9 @@ died is replaced by the lane's next job.
 `submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
 the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
 whose callback is a method of a QObject deleted meanwhile (a window gone). A running job
-cannot be stopped, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
-requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten).
+is not interrupted, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
+requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten); a job
+written to give up between its parts takes a `stop_token`, and `stop` ends it at its next part.
 `shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs, stops the
 running ones and joins the processes.
 """
@@ -30,6 +31,7 @@ from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
+from multiprocessing.shared_memory import SharedMemory
 from typing import Any
 
 import shiboken6
@@ -41,8 +43,10 @@ from . import worker_process
 # cores; a frame computed beside it at the same priority slowed it down (UI-thread CPU per drag
 # frame 53-60 ms against 45-48 at niceness 3, bench_gui at load 6-8). After a release the frame
 # the user waits for first goes ahead of the studies and the analysis (Linux weighs nice 3 and
-# 7 at about 1/2 and 1/5 of nice 0). A frame's two halves ("frames": the body, "outlines":
-# the rest, `frame_parts`) compute beside each other (`submit_all`).
+# 7 at about 1/2 and 1/5 of nice 0; at 19, 1/70, the studies of a release without a rest
+# waited for the frame's paint: release -> everything 136 -> 204 ms after a drag of 30 ms
+# steps). A frame's two halves ("frames": the body, "outlines": the rest, `frame_parts`)
+# compute beside each other (`submit_all`).
 LANES = {"frames": 3, "outlines": 3, "studies": 7, "cutting": 7}
 START_METHOD = "spawn"
 # The pool's threads in the UI process (its queue feeder and result reader) wait for the UI
@@ -100,13 +104,17 @@ def _alive(callback) -> bool:
 
 _executors: dict[str, ProcessPoolExecutor] = {}
 _relay: _Relay | None = None
+_counters: SharedMemory | None = None  # one int64 per lane: `stop` moves it on (`Stop`)
 
 
 def start() -> None:
     """Start every lane's process now (each warms up on its own); later calls do nothing."""
-    global _relay
+    global _relay, _counters
     if _relay is None:
         sys.setswitchinterval(SWITCH_INTERVAL)
+        _counters = SharedMemory(create=True, size=8 * len(LANES))
+        atexit.register(_counters.unlink)
+        worker_process.open_counters(_counters.name)
         _relay = _Relay()
         app = QCoreApplication.instance()
         if app is not None:
@@ -123,7 +131,7 @@ def _executor(lane: str) -> ProcessPoolExecutor:
             1,
             multiprocessing.get_context(START_METHOD),
             initializer=worker_process.warm,
-            initargs=(LANES[lane],),
+            initargs=(LANES[lane], _counters.name),
         )
         executor.submit(int)  # starts the process, which warms up before its first job
         _executors[lane] = executor
@@ -155,6 +163,18 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
 
     future.add_done_callback(finished)
     return future
+
+
+def stop_token(lane: str) -> worker_process.Stop:
+    """A `Stop` for a job about to be submitted to ``lane``: true once `stop` is called."""
+    start()
+    return worker_process.stop_token(list(LANES).index(lane))
+
+
+def stop(lane: str) -> None:
+    """Stop the jobs submitted to ``lane`` with a `stop_token` so far, at their next part."""
+    start()
+    worker_process.stop(list(LANES).index(lane))
 
 
 def submit_all(callback: Callable[[Outcome], None], *calls: tuple) -> list[Future]:

@@ -5,14 +5,16 @@ the interpreter lock the UI thread needs: its frame (`frame_parts`: the body in 
 lane and, beside it, the edges, the section, the curves along z in the "outlines" lane;
 `bench_gui`, a preview's wait 17-24 -> 12-17 ms, a full frame's 31-42 -> 25-33), the studies
 of a full frame (`studies.studies`: inertia versus a parameter and the edge-spline fits) in the
-"studies" lane, once the frame's compute returns (while the UI thread paints the frame; started
-at once, beside the frame, the studies' process took CPU from it on a loaded machine:
-`bench_gui`, release -> frame painted 142-219 ms against 155-299; with the frame in two halves
-still no better, 137-232 against 148-198). The UI process only wraps the frame's
-arrays into the viewport's PolyData (`Frame.from_parts`). While a slider is dragged it asks for
-`preview` frames, one at a time (a step while the lane is idle starts at once; steps while it
-is busy replace one another and the latest starts when it is free); after the drag a `full`
-frame and, with it, its studies, shown as they arrive (the frame first).
+"studies" lane, once the frame's compute returns (while the UI thread paints the frame; beside
+the frame they took CPU from it: `bench_gui`, release -> frame painted 142-219 ms against
+155-299). The UI process only wraps the frame's arrays into PolyData (`Frame.from_parts`).
+While a slider is dragged it asks for `preview` frames, one at a time (a step while the lane
+is idle starts at once; steps while it is busy replace one another and the latest starts when
+it is free); after the drag a `full` frame and, with it, its studies, shown as they arrive (the
+frame first). A held slider at rest (its preview frame in, no newer step for `AHEAD_MS`)
+starts its design's studies: the release asks for the same design and finds them in or
+running (`bench_gui`, release -> everything shown 117-143 -> 75-107 ms). Studies that a newer
+request makes stale give up at their next part (`jobs.stop`) rather than hold the lane.
 
 Only the studies whose docks are on screen are computed (`Rebuilder.wants`); one that comes on
 screen later asks for its part then (`Rebuilder.request_studies`). Work whose inputs did not
@@ -30,7 +32,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
 
 from ..model import ToolDesign
 from ..render.scene import SceneData, scene_from
@@ -40,6 +42,7 @@ from .frame_parts import along_z as _along_z  # noqa: F401 -- bench_end_sections
 from .sweeps import SweepSpec
 
 STUDIES_KEPT = 32  # results of studies kept for designs seen again
+AHEAD_MS = 20  # a held slider's rest after its preview frame before its studies start (ms)
 
 
 @dataclass
@@ -118,6 +121,11 @@ class Frame:
         )
 
 
+def _study_keys(d: ToolDesign, spec: SweepSpec) -> tuple:
+    """What ``d``'s studies depend on: (the versus study's `sweep_key`, the fits' `spline_key`)."""
+    return studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d)
+
+
 class _Kept(OrderedDict):
     """The last `STUDIES_KEPT` results of studies, by what they depend on."""
 
@@ -135,7 +143,10 @@ class Rebuilder(QObject):
     request also starts its studies in their own lane once its frame's compute returns, those
     that ``wants()`` says are on screen; the full frame comes first without them if they are
     not in yet, then again with them (unless a newer request came meanwhile); `busy` until
-    then.
+    then. A preview frame that is the latest starts its design's studies `AHEAD_MS` after it
+    is emitted, unless a newer request came: a held slider at rest, whose release asks for the
+    same design; they are kept, not shown (nor `busy`), and the release's full frame finds them
+    in or running.
 
     Attributes
     ----------
@@ -172,6 +183,9 @@ class Rebuilder(QObject):
         self.wants: Callable[[], tuple[bool, bool]] = lambda: (True, True)
         self._studies_pid: int | None = None  # where they ran (``None``: kept from before)
         self.last: Frame | None = None
+        self._sweep: SweepSpec | None = None  # of the latest request
+        self._ahead = QTimer(self, singleShot=True, interval=AHEAD_MS)
+        self._ahead.timeout.connect(self._studies_ahead)
 
     @property
     def busy(self) -> bool:
@@ -188,7 +202,9 @@ class Rebuilder(QObject):
         A newer request replaces one that is waiting. A full one starts its studies when its
         frame's compute returns.
         """
-        self._pending = (d, quality, z)
+        self._ahead.stop()
+        self._stop_stale_studies(d, sweep)
+        self._pending, self._sweep = (d, quality, z), sweep
         self._wanted = None  # the last full frame's studies: stale once a newer frame is asked
         self._full = (d, sweep) if quality == "full" else None
         if self._computing is None:
@@ -228,6 +244,8 @@ class Rebuilder(QObject):
             return
         self.last = frame
         self.frameReady.emit(frame)
+        if frame.quality == "preview" and latest:
+            self._ahead.start()
 
     def _studied(self, frame: Frame) -> bool:
         """Show ``frame`` with its studies on screen if they are in (``False``: not yet).
@@ -267,19 +285,45 @@ class Rebuilder(QObject):
         self._studiesIn.emit()  # those kept are shown at once
         return True
 
+    def _stop_stale_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
+        """Give up the studies job running if none of its parts is one of ``d``'s (`jobs.stop`)."""
+        if self._running is None:
+            return
+        pairs = zip(self._running[0], _study_keys(d, spec), strict=True)
+        if not any(k is not None and k == key for k, key in pairs):
+            self._give_up_running()
+
+    def _give_up_running(self) -> None:
+        """The studies job: cancelled if waiting, else it gives up at its next part (`jobs.stop`).
+
+        What it finished before is kept on arrival.
+        """
+        self._running[1].cancel()
+        jobs.stop("studies")
+        self._running = None
+
+    def _studies_ahead(self) -> None:
+        """The latest preview's design at rest: its studies on screen start, to be kept."""
+        frame = self.last
+        if not self._frame_busy and frame is not None and frame.quality == "preview":
+            self._submit_studies(frame.design, self._sweep, tuple(self.wants()))
+
     def _start_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
         """Ask for ``d``'s studies on screen: kept ones at once, others from the studies process."""
-        keys = (studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d))
         on = tuple(self.wants())
-        self._wanted, self._studies_pid = (d, keys, on), None
+        self._wanted, self._studies_pid = (d, self._submit_studies(d, spec, on), on), None
+
+    def _submit_studies(self, d: ToolDesign, spec: SweepSpec, on: tuple) -> tuple:
+        """Start ``d``'s studies ``on`` asks for that are neither kept nor running; their keys."""
+        keys = _study_keys(d, spec)
         missing = [w and self._kept.get(k) is None for k, w in zip(keys, on, strict=True)]
         if not any(missing):
-            return
+            return keys
         job = tuple(k if m else None for k, m in zip(keys, missing, strict=True))
         if self._running is not None and self._running[0] == job:
-            return  # the same studies are already running (e.g. only the section moved)
-        if self._running is not None:
-            self._running[1].cancel()  # stale; a running job's result is kept on arrival
+            return keys  # the same studies are already running (e.g. only the section moved)
+        if self._running is not None:  # stale
+            self._give_up_running()
         future = jobs.submit(
             "studies",
             functools.partial(self._studies_done, keys, job),
@@ -287,8 +331,10 @@ class Rebuilder(QObject):
             d,
             (spec.field, spec.values) if missing[0] else None,
             missing[1],
+            jobs.stop_token("studies"),
         )
         self._running = (job, future)
+        return keys
 
     def _studies_done(self, keys: tuple, job: tuple, outcome: jobs.Outcome) -> None:
         if self._running is not None and self._running[0] == job:
@@ -314,6 +360,7 @@ class Rebuilder(QObject):
     def shutdown(self) -> None:
         """Drop every request (window closing): waiting jobs cancelled, later results ignored."""
         self._pending = self._wanted = self._full = None
+        self._ahead.stop()
         self._serial += 1
         for future in (*(self._computing or ()), self._running and self._running[1]):
             if future:

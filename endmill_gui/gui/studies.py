@@ -9,6 +9,7 @@ the worker process never loads them.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -51,13 +52,20 @@ def versus(d: ToolDesign, field: str, values: tuple[float, ...]) -> dict:
     }
 
 
-def splines(d: ToolDesign) -> dict:
+def _never() -> bool:
+    return False
+
+
+def splines(d: ToolDesign, stop: Callable[[], bool] = _never) -> dict | None:
     """Per fit method (`SPLINE_METHODS`): control points, max error (mm) and pieces, or error.
 
     `edge_spline.fit` at the design's ``spline_tolerance``; a refused fit gives ``"error"``.
+    ``None`` if ``stop()`` turned true before a method (the job is given up, `jobs.stop`).
     """
     out = {}
     for method in SPLINE_METHODS:
+        if stop():
+            return None
         try:
             fit = edge_spline.fit(d, d.spline_tolerance, method)
         except DesignError as exc:
@@ -71,6 +79,15 @@ def splines(d: ToolDesign) -> dict:
     return out
 
 
-def studies(d: ToolDesign, sweep: tuple[str, tuple[float, ...]] | None, fits: bool) -> tuple:
-    """(`versus` over ``sweep`` = (field, values) or ``None``, `splines` or ``None``)."""
-    return (versus(d, *sweep) if sweep is not None else None, splines(d) if fits else None)
+def studies(
+    d: ToolDesign,
+    sweep: tuple[str, tuple[float, ...]] | None,
+    fits: bool,
+    stop: Callable[[], bool] = _never,
+) -> tuple:
+    """(`versus` over ``sweep`` = (field, values) or ``None``, `splines` or ``None``).
+
+    Each is ``None`` too if ``stop()`` turned true before it (a `jobs.stop_token`).
+    """
+    sweep_values = versus(d, *sweep) if sweep is not None and not stop() else None
+    return sweep_values, splines(d, stop) if fits else None

@@ -2,7 +2,9 @@
 
 A call's result comes back as a `Parcel`: its large arrays in shared memory, so the pool's
 pipe carries only a small pickle (through the pipe, 64 kB at a time and each read waiting for
-the UI process's interpreter lock, a full frame's 3 MB took tens of ms under load). Nothing
+the UI process's interpreter lock, a full frame's 3 MB took tens of ms under load). A job that
+may be given up takes a `Stop`: it asks it between its parts, and the UI process stops it by
+moving its lane's counter on (`jobs.stop`; the counters are one block of shared memory). Nothing
 here imports Qt or PyVista (an import-linter contract): a worker process loads only the model,
 the mechanics, the display arrays and what they use.
 """
@@ -15,6 +17,7 @@ import functools
 import os
 import pickle
 import time
+from dataclasses import dataclass
 from multiprocessing.shared_memory import SharedMemory
 
 SHARED_BYTES = 256 * 1024  # results whose arrays hold less go through the pipe whole
@@ -23,14 +26,17 @@ _M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3
 _HEAP = {_M_TRIM_THRESHOLD: 1 << 30, _M_TOP_PAD: 64 << 20, _M_MMAP_THRESHOLD: 64 << 20}
 
 
-def warm(niceness: int = 0) -> None:
+def warm(niceness: int = 0, counters: str | None = None) -> None:
     """Import what the jobs use, once at the process's start (the first job pays no import).
 
     ``niceness`` is added to the process's (lower priority: its work may wait for another's).
-    The process keeps the memory it frees (`keep_freed_memory`).
+    The process keeps the memory it frees (`keep_freed_memory`) and opens the lanes' stop
+    counters, the shared memory block named ``counters`` (`open_counters`).
     """
     os.nice(niceness)
     keep_freed_memory()
+    if counters is not None:
+        open_counters(counters)
     import sectionproperties.analysis.section  # noqa: F401 -- torsion's finite elements
 
     from .. import mechanics, model  # noqa: F401
@@ -54,6 +60,43 @@ def keep_freed_memory() -> bool:
     if libc is None or not hasattr(libc, "mallopt"):
         return False
     return all(libc.mallopt(option, value) == 1 for option, value in _HEAP.items())
+
+
+_counters: memoryview | None = None  # the lanes' stop counters (int64), once opened
+_block: SharedMemory | None = None  # their shared memory, kept open with the view
+
+
+def open_counters(name: str) -> None:
+    """View the lanes' stop counters in the shared memory block ``name`` (`jobs` made it)."""
+    global _block, _counters
+    _block = SharedMemory(name)
+    _counters = _block.buf.cast("q")
+
+
+@dataclass(frozen=True)
+class Stop:
+    """Whether the job that holds it is no longer wanted: call it (picklable, `jobs.stop_token`).
+
+    True once the counter of lane number ``lane`` has moved on from ``count``, the value it had
+    when the job was submitted (`jobs.stop`); never in a process without the counters.
+    """
+
+    lane: int
+    count: int
+
+    def __call__(self) -> bool:
+        """Whether to give up now."""
+        return _counters is not None and _counters[self.lane] != self.count
+
+
+def stop_token(lane: int) -> Stop:
+    """A `Stop` for lane number ``lane`` as its counter stands (the counters open)."""
+    return Stop(lane, _counters[lane])
+
+
+def stop(lane: int) -> None:
+    """Move lane number ``lane``'s counter on: every `Stop` of it made so far turns true."""
+    _counters[lane] += 1
 
 
 def call(fn, args: tuple, kwargs: dict) -> tuple:

@@ -42,8 +42,9 @@ def lanes(monkeypatch):
 
 
 def _studies(lanes):
-    """The arguments of the studies jobs (not the panel's range refinements, in that lane too)."""
-    return [args for name, args in lanes["studies"] if name == "studies"]
+    """(design, sweep, fits) of each studies job (not the panel's range refinements, in that lane
+    too; nor the jobs' stop tokens)."""
+    return [args[:3] for name, args in lanes["studies"] if name == "studies"]
 
 
 def _release(w, name, value):

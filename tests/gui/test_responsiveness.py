@@ -425,17 +425,19 @@ def test_a_dead_worker_process_is_reported_and_replaced(qtbot):
     assert not os.path.exists(f"/proc/{second.value}")
 
 
-def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_study_last(
-    window, qtbot, settle, monkeypatch
-):
-    from endmill_gui.gui import jobs, studies
-    from endmill_gui.mechanics import analyse
+def _release_events(w, qtbot, settle, monkeypatch, rest: bool):
+    """Hold the helix slider at a new value and release it, at once or once its studies are in.
 
-    w = window
+    Returns (the design released, the jobs submitted and frames painted before the release,
+    those after it, for each chunk of the Cutting study whether all else was shown by then).
+    """
+    from endmill_gui.gui import jobs, studies
+
     _everything_on_screen(qtbot, w)
     settle(w)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
-    events = []
+    before, after = [], []
+    events = before
     submit = jobs.submit
 
     def all_else_shown():
@@ -451,25 +453,37 @@ def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_st
             shown_before.append(all_else_shown())
         return submit(lane, callback, fn, *args, **kwargs)
 
+    def painted(frame):
+        studied = frame.splines is not None and frame.sweep is not None
+        events.append(f"painted {frame.quality}{' studied' if studied else ''}")
+
     shown_before = []  # at each chunk of the Cutting study: was all else of the design shown?
     monkeypatch.setattr(jobs, "submit", recorded)
-    w.viewport.frameShown.connect(lambda f: events.append(f"painted {f.quality}"))
-    slider = _preview(w, qtbot, 37.0)
-    events.clear()
+    w.viewport.frameShown.connect(painted)
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(37.0)
+    d = w.controller.design
+    if rest:  # the preview painted, then the studies of the design held computed and kept
+        kept = w.rebuilder._kept  # noqa: SLF001 -- what the rest computed, before the release
+        qtbot.waitUntil(lambda: studies.spline_key(d) in kept, timeout=20000)
+        assert not w.rebuilder.busy  # a rest's studies are not waited for
+    events = after
     slider.setSliderDown(False)
-    d = settle(w).design
+    assert settle(w).design == d
     qtbot.waitUntil(lambda: not w.rebuilder.busy, timeout=90000)
     qtbot.waitUntil(lambda: not w.cutting.busy and not w.cutting.study_busy, timeout=90000)
-    # all submitted before anything is painted: the frame's halves and the analysis at once, the
-    # studies once the frame's compute returned (beside it they took CPU from it); the torsion
-    # follows the analysis whenever that returns, before or after the frame's compute
-    assert events.index("with_torsion") > events.index("analyse")
-    order = [e for e in events if e != "with_torsion"]
-    assert order[:5] == ["body_part", "outline_part", "analyse", "studies", "painted full"]
-    assert events.index("versus") > events.index("painted full")
-    assert shown_before == [True] * events.count("versus")  # the study after all else shown
-    assert events.count("versus") == -(-len(w.cutting.plot.versus.points) // 2)
-    # what is shown is the released design's, every part of it
+    return d, before, after, shown_before
+
+
+def _check_everything_shown(w, d, shown_before):
+    """What is shown is the released design's, every part of it (the model's numbers)."""
+    from endmill_gui.gui import studies
+    from endmill_gui.mechanics import analyse
+
+    assert shown_before  # the study ran, each chunk after all else was shown
+    assert shown_before == [True] * len(shown_before)
+    assert len(shown_before) == -(-len(w.cutting.plot.versus.points) // 2)
     assert w.frame.design == d == w.controller.design
     assert w.frame.quality == "full"
     assert w.frame.splines == studies.splines(d)
@@ -480,6 +494,41 @@ def test_a_release_starts_its_frame_and_analysis_at_once_the_studies_next_the_st
     assert w.cutting.shown == (d, w.cutting.controller.operation)
     expected = analyse(d, w.cutting.controller.operation, torsion=False).peak_force
     assert w.cutting.plot.analysis.peak_force == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_release_at_once_starts_its_frame_and_analysis_the_studies_next_the_study_last(
+    window, qtbot, settle, monkeypatch
+):
+    d, before, after, shown_before = _release_events(window, qtbot, settle, monkeypatch, False)
+    # the step's preview was still computing: it is painted (with the last studies) as the
+    # release's full frame starts; the analysis starts at the release, the studies once the full
+    # frame's compute returned (beside it they took CPU from it); the torsion follows the
+    # analysis whenever that returns, before or after the frame's compute
+    assert before == ["body_part", "outline_part"]
+    assert after.index("with_torsion") > after.index("analyse")
+    order = [e for e in after if e != "with_torsion"]
+    assert order[:6] == [
+        "analyse", "body_part", "outline_part", "painted preview studied", "studies", "painted full"
+    ]  # fmt: skip
+    assert after.index("versus") > after.index("painted full")
+    _check_everything_shown(window, d, shown_before)
+
+
+def test_a_release_after_a_rest_finds_its_studies_computed_and_shows_them_with_the_frame(
+    window, qtbot, settle, monkeypatch
+):
+    d, before, after, shown_before = _release_events(window, qtbot, settle, monkeypatch, True)
+    # held still, the design's studies started once its preview was painted (with the last
+    # full frame's studies)
+    assert before == ["body_part", "outline_part", "painted preview studied", "studies"]
+    # the release computes its frame and the analysis, not the studies again: the full frame
+    # is painted once, with them
+    assert "studies" not in after
+    order = [e for e in after if e != "with_torsion"]
+    assert order[:4] == ["body_part", "outline_part", "analyse", "painted full studied"]
+    assert after.count("painted full studied") + after.count("painted full") == 1
+    assert after.index("versus") > after.index("painted full studied")
+    _check_everything_shown(window, d, shown_before)
 
 
 def test_a_drag_computes_the_latest_step_only_when_the_lane_is_busy(

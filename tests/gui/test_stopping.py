@@ -1,0 +1,105 @@
+"""A job that is no longer wanted gives up at its next part (`jobs.stop`, `worker_process.Stop`):
+across the process boundary, in the studies, and in the window when a newer design's studies
+are wanted while a held slider's are still computing."""
+
+import time
+
+import numpy as np
+import pytest
+
+from endmill_gui.gui import jobs, studies
+from endmill_gui.model import ToolDesign
+
+pytestmark = pytest.mark.gui
+
+
+def _until_stopped(stop, seconds: float) -> tuple:
+    """(whether ``stop()`` turned true, after how many seconds), waiting at most ``seconds``."""
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        if stop():
+            return True, time.perf_counter() - start
+        time.sleep(0.001)
+    return False, seconds
+
+
+def _slow_studies(d, sweep, fits, stop):
+    """`studies.studies` after a pause of up to 10 s that ends early if ``stop()`` turns true."""
+    _until_stopped(stop, 10.0)
+    return studies.studies(d, sweep, fits, stop)
+
+
+def _outcome(qtbot, outcomes):
+    qtbot.waitUntil(lambda: bool(outcomes), timeout=60000)
+    assert outcomes[0].error is None
+    return outcomes[0].value
+
+
+def test_a_job_stops_when_its_lane_is_stopped_and_a_later_job_does_not(qtbot):
+    first, second = [], []
+    jobs.submit("studies", first.append, _until_stopped, jobs.stop_token("studies"), 30.0)
+    qtbot.wait(300)  # it is running in the studies process
+    jobs.stop("studies")
+    jobs.submit("studies", second.append, _until_stopped, jobs.stop_token("studies"), 0.5)
+    stopped, seconds = _outcome(qtbot, first)
+    assert stopped
+    assert seconds < 20.0
+    assert _outcome(qtbot, second) == (False, 0.5)  # its token was made after the stop
+
+
+def test_stopped_studies_give_up_before_their_next_part():
+    d = ToolDesign()
+    sweep = ("flutes", (3.0, 4.0))
+    assert studies.studies(d, sweep, True, stop=lambda: True) == (None, None)
+    asked = []
+
+    def after_the_sweep():  # false for the sweep, true at the first fit method
+        asked.append(True)
+        return len(asked) > 1
+
+    versus, fits = studies.studies(d, sweep, True, stop=after_the_sweep)
+    assert fits is None
+    assert list(versus["i1"]) == list(studies.versus(d, *sweep)["i1"])
+    assert studies.studies(d, None, True)[1] == studies.splines(d)  # never stopped: whole
+
+
+def test_a_held_designs_studies_give_up_when_another_designs_are_wanted(
+    window, qtbot, settle, monkeypatch
+):
+    w = window
+    settle(w)
+    submitted, stops = [], []
+    submit, stop = jobs.submit, jobs.stop
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is studies.studies:
+
+            def arrived(outcome):
+                outcomes[args[0].helix_angle] = outcome
+                callback(outcome)
+
+            submitted.append(args[0].helix_angle)
+            slow = len(submitted) == 1  # the held design's, still running when 39's are wanted
+            return submit(lane, arrived, _slow_studies if slow else fn, *args, **kwargs)
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    outcomes = {}
+    monkeypatch.setattr(jobs, "submit", recorded)
+    monkeypatch.setattr(jobs, "stop", lambda lane: (stops.append(lane), stop(lane)))
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(37.0)
+    qtbot.waitUntil(lambda: submitted == [37.0], timeout=20000)  # held still: its studies
+    slider.setValue(39.0)  # moved on and released at once: the frame first, then its studies
+    slider.setSliderDown(False)
+    frame = settle(w)
+    assert frame.design.helix_angle == 39.0
+    assert submitted == [37.0, 39.0]
+    assert stops == ["studies"]
+    qtbot.waitUntil(lambda: 37.0 in outcomes, timeout=20000)
+    assert outcomes[37.0].value == (None, None)  # given up before its parts
+    assert outcomes[37.0].seconds < 5.0  # not after its pause of 10 s
+    spec = w.versus.sweep(frame.design)  # the study on screen, the released design's
+    np.testing.assert_allclose(
+        frame.sweep["i1"], studies.versus(frame.design, spec.field, spec.values)["i1"], rtol=1e-12
+    )

@@ -15,7 +15,10 @@ window). Measures, as medians over repeats:
     and computes nothing, and ``cutting_raised``, its tab (and in it the versus study's tab)
     in front, so the versus plot behind it. "Everything shown" is everything on screen: behind,
     the frame, the versus plot and the spline table; raised, the frame, the spline table and
-    the Cutting analysis (its versus study, last by design, apart).
+    the Cutting analysis (its versus study, last by design, apart). Each release comes after a
+    rest of the held slider (its preview painted, then 50 ms), in which its studies start;
+(d) in the default layout, a release at once after a drag of `MOVING_STEPS` steps
+    `MOVING_INTERVAL_MS` apart (no rest) -> everything shown.
 
 Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
 drag (b) and from a release to everything shown (c), and the round trip of an empty job
@@ -40,6 +43,8 @@ PREVIEW_STEPS = 20
 DRAG_STEPS = 100
 DRAG_INTERVAL_MS = 8
 RELEASES = 3
+MOVING_STEPS = 12
+MOVING_INTERVAL_MS = 30
 
 
 def _timed(stages: dict, cls: type, name: str, key=None) -> None:
@@ -138,6 +143,22 @@ def _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, sho
         f"{layout}_release_ui_thread_cpu_median_ms": statistics.median(release_cpu),
         f"{layout}_full_compute_worker_median_ms": statistics.median(compute_ms),
     }
+
+
+def _releases_moving(w, slider, wait, idle, painted) -> float:
+    """(d): median ms from a release at once after a drag to everything shown (default layout)."""
+    times = []
+    for k in range(RELEASES):
+        idle()
+        slider.setSliderDown(True)
+        for step in range(MOVING_STEPS):
+            slider.setValue(31.0 + 5 * (k % 2) + 0.1 * k + 0.5 * step)
+            wait(lambda: False, MOVING_INTERVAL_MS / 1000)
+        t = time.perf_counter()
+        slider.setSliderDown(False)
+        wait(lambda: painted("full")() and not w.rebuilder.busy and w.frame.splines is not None)
+        times.append(1000 * (time.perf_counter() - t))
+    return statistics.median(times)
 
 
 def main() -> dict:
@@ -261,6 +282,7 @@ def main() -> dict:
     # (c) release -> full frame painted, -> studies, -> Cutting analysis (helix: no cache hit)
     heartbeat_state = (heartbeat, gaps, last)
     behind = _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown)
+    moving = _releases_moving(w, slider, wait, idle, painted)
     w.docks["cutting"].raise_()  # its tab in front, and in it the versus study's tab
     w.cutting.plot.tabs.setCurrentWidget(w.cutting.plot.versus)
     wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
@@ -272,6 +294,7 @@ def main() -> dict:
         "drag_ui_block_max_ms": drag_block,
         "drag_frames_shown": drag_frames,
         **behind,
+        "cutting_behind_release_after_moving_everything_shown_median_ms": moving,
         **raised,
         "drag_ui_thread_cpu_per_frame_ms": 1000 * drag_cpu / drag_frames,
         "frames_lane_empty_round_trip_ms": _empty_round_trip(app, jobs),

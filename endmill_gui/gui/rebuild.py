@@ -303,10 +303,12 @@ class Rebuilder(QObject):
         self._running = None
 
     def _studies_ahead(self) -> None:
-        """The latest preview's design at rest: its studies on screen start, to be kept."""
-        frame = self.last
-        if not self._frame_busy and frame is not None and frame.quality == "preview":
-            self._submit_studies(frame.design, self._sweep, tuple(self.wants()))
+        """The latest preview's design at rest: its studies on screen start, to be kept.
+
+        Every request stops the timer, so when it fires the frame shown last is that preview
+        and no frame is computing or waiting.
+        """
+        self._submit_studies(self.last.design, self._sweep, tuple(self.wants()))
 
     def _start_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
         """Ask for ``d``'s studies on screen: kept ones at once, others from the studies process."""

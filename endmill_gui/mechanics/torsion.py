@@ -62,7 +62,8 @@ def _unit_torsion(key: bytes, count: int) -> Torsion:
 def reference_torsion(d: ToolDesign) -> Torsion:
     """`torsion` of the reference section at R_K; computed once per section shape."""
     rk = d.reference_radius
-    unit = flute.reference_polygon(d, POLYGON_TOLERANCE * rk) / rk
+    # the finite elements' seeds on the straight faces as at the model's own tolerance
+    unit = flute.reference_polygon(d, POLYGON_TOLERANCE * rk, rk / flute.FACE_EDGES) / rk
     t = _unit_torsion(np.ascontiguousarray(unit).tobytes(), len(unit))
     return Torsion(t.j * rk**4, t.shear_per_torque / rk**3)
 

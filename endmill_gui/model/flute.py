@@ -43,6 +43,7 @@ from .edges import turned
 from .keyed import cached_on
 
 PROFILE_TOLERANCE = 1e-3  # mm: reference polygon within 1 µm of the exact curves
+FACE_EDGES = 100  # straight-face edges per R_K of length at `PROFILE_TOLERANCE` (`face_edge`)
 # every field the gap in the thesis frame reads, and the section in the tool frame (the hand
 # mirrors it): the caches below are keyed on them alone
 GAP_FIELDS = (
@@ -257,6 +258,19 @@ RAKE_FACE, FLUTE, CLEARANCE, LAND = 0, 1, 2, 3
 EDGE_LABELS = ("rake face", "flute", "clearance", "land")
 
 
+def face_edge(d: ToolDesign, tol: float) -> float:
+    """Longest edge (mm) on the section's straight faces at polygon tolerance ``tol`` (mm).
+
+    A straight face needs no vertices for its own shape; it has them for the neck and the
+    shank, where the section's vertices move onto circles, spread by arc length (`neck`). There
+    a chord's sag grows with the square of its length, so the edge grows with √tol: R_K /
+    `FACE_EDGES` at `PROFILE_TOLERANCE` and finer, R_K / 32 at the viewport's 0.01 mm, R_K / 18
+    at its preview's 0.03 mm (the display meshes' triangles 35k → 21k and 15k → 8k for the
+    default design). The circles' largest gaps stay the flute's own longest edges.
+    """
+    return d.reference_radius / FACE_EDGES * math.sqrt(max(1.0, tol / PROFILE_TOLERANCE))
+
+
 def _line(p: np.ndarray, q: np.ndarray, max_edge: float) -> np.ndarray:
     """Points from ``p`` up to (not including) ``q`` on a straight segment, edges <= max_edge."""
     count = max(1, math.ceil(np.linalg.norm(q - p) / max_edge))
@@ -275,7 +289,7 @@ def gap_polyline(
     tol : float
         Largest distance (mm) of the polyline from the flute NURBS.
     max_edge : float, optional
-        Longest edge (mm) on the straight faces; default R_K / 100, so that the section's
+        Longest edge (mm) on the straight faces; default `face_edge`, so that the section's
         vertices are spread evenly enough to also describe the neck and shank circles.
 
     Returns
@@ -287,7 +301,7 @@ def gap_polyline(
 
     Both arrays are read-only (the result is cached).
     """
-    max_edge = d.reference_radius / 100 if max_edge is None else max_edge
+    max_edge = face_edge(d, tol) if max_edge is None else max_edge
     prof = profile(d)
     flip = np.array([1.0, prof.mirror])
     p = {k: v * flip for k, v in prof.points.items()}

@@ -45,8 +45,8 @@ def faults(mode: str) -> int:
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")
 def test_kept_memory_spares_the_page_faults_of_later_frames():
     kept, default = faults("worker"), faults("default")
-    # a full frame's temporaries are tens of MB: thousands of 4 kB pages faulted in a frame
-    # (about 3000, 9000 in three frames); kept, a few hundred (Python's own small-object
-    # arenas are mapped apart from glibc's heap)
-    assert default > 4000
+    # a full frame's temporaries are MBs: a thousand 4 kB pages faulted in a frame (about
+    # 3000-3500 in three frames); kept, about 300 (Python's own small-object arenas are
+    # mapped apart from glibc's heap)
+    assert default > 2000
     assert kept < default / 4

@@ -80,16 +80,20 @@ def test_a_held_designs_studies_give_up_when_another_designs_are_wanted(
 
             submitted.append(args[0].helix_angle)
             slow = len(submitted) == 1  # the held design's, still running when 39's are wanted
-            return submit(lane, arrived, _slow_studies if slow else fn, *args, **kwargs)
+            future = submit(lane, arrived, _slow_studies if slow else fn, *args, **kwargs)
+            futures.append(future)
+            return future
         return submit(lane, callback, fn, *args, **kwargs)
 
-    outcomes = {}
+    outcomes, futures = {}, []
     monkeypatch.setattr(jobs, "submit", recorded)
     monkeypatch.setattr(jobs, "stop", lambda lane: (stops.append(lane), stop(lane)))
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
     slider.setValue(37.0)
     qtbot.waitUntil(lambda: submitted == [37.0], timeout=20000)  # held still: its studies
+    # handed to the studies process (a job still waiting in the pool would be cancelled)
+    qtbot.waitUntil(lambda: futures[0].running(), timeout=20000)
     slider.setValue(39.0)  # moved on and released at once: the frame first, then its studies
     slider.setSliderDown(False)
     frame = settle(w)

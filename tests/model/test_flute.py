@@ -266,3 +266,20 @@ def test_validation_and_reference_polygon_share_one_gap_polyline():
     before = flute.gap_polyline.cache_info().misses
     flute.reference_polygon(d)
     assert flute.gap_polyline.cache_info().misses == before
+
+
+@pytest.mark.parametrize("name", ToolDesign.preset_names())
+@pytest.mark.parametrize("tol", [flute.PROFILE_TOLERANCE, 0.005, 0.01, 0.03])
+def test_straight_faces_never_hold_the_sections_longest_edge(name, tol):
+    # the faces' vertices are there for the neck's and shank's circles, where the section's
+    # vertices are spread by arc length: edges no longer than the flute's own longest keep
+    # the circles' largest gap the flute's at every tolerance (coarser ones spare vertices)
+    d = ToolDesign.preset(name)
+    gap, labels = flute.gap_polyline(d, tol)
+    tip = flute.profile(d).points["F"] * np.array([1.0, flute.profile(d).mirror])
+    edges = np.linalg.norm(np.diff(np.vstack([gap, tip]), axis=0), axis=1)
+    on_faces = labels != flute.FLUTE
+    assert edges[on_faces].max() <= edges[~on_faces].max()
+    assert edges[on_faces].max() <= flute.face_edge(d, tol) * (1 + 1e-12)
+    # at the model's own tolerance the straight faces keep R_K / 100, to the bit
+    assert flute.face_edge(d, min(tol, flute.PROFILE_TOLERANCE)) == d.reference_radius / 100

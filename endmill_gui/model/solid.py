@@ -92,7 +92,7 @@ class Quality:
 
 
 # "coarse" is also what the viewport draws (`render.mesh.DISPLAY`): polygon tolerance 0.01 mm,
-# for viewing, rendering and printing, about a fifth of a "full" mesh's size; "preview" and
+# for viewing, rendering and printing, about an eighth of a "full" mesh's size; "preview" and
 # "full" carry the model's accuracy (volume, slices)
 QUALITIES = {
     "coarse": Quality(tolerance=0.01, lag_step=0.12, meridian_step=0.08, depth_step=0.04),

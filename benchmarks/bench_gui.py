@@ -16,9 +16,11 @@ window). Measures, as medians over repeats:
     in front, so the versus plot behind it. "Everything shown" is everything on screen: behind,
     the frame, the versus plot and the spline table; raised, the frame, the spline table and
     the Cutting analysis (its versus study, last by design, apart). Each release comes after a
-    rest of the held slider (its preview painted, then 50 ms), in which its studies start;
+    rest of the held slider (its preview painted, then `REST_S`), in which its studies start;
 (d) in the default layout, a release at once after a drag of `MOVING_STEPS` steps
-    `MOVING_INTERVAL_MS` apart (no rest) -> everything shown.
+    `MOVING_INTERVAL_MS` apart (no rest) -> everything shown;
+(e) (c) with the Cutting tab raised after a longer rest, `LONG_REST_S`, in which the studies
+    and then the Cutting analysis of the held design are computed.
 
 Also, less sensitive to the machine's load: the UI thread's CPU time per frame shown in the
 drag (b) and from a release to everything shown (c), and the round trip of an empty job
@@ -43,6 +45,8 @@ PREVIEW_STEPS = 20
 DRAG_STEPS = 100
 DRAG_INTERVAL_MS = 8
 RELEASES = 3
+REST_S = 0.05  # a held slider's rest before a release in (c)
+LONG_REST_S = 0.2  # and in (e)
 MOVING_STEPS = 12
 MOVING_INTERVAL_MS = 30
 
@@ -83,33 +87,39 @@ def _cutting_shown(w) -> bool:
     return dock.shown == (w.controller.design, dock.controller.operation) and not dock.busy
 
 
-def _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown) -> dict:
+def _releases(
+    app, w, slider, wait, idle, settled, painted, heartbeat_state, shown, rest=REST_S
+) -> dict:
     """(c) for the layout as it is: `RELEASES` releases of the helix slider, medians (ms).
 
     Marks the full frame painted, the studies shown, and, when the Cutting dock is on screen,
     its analysis (torsion included); "everything shown" once every mark on screen is, then
     (on screen) the Cutting dock's versus study. Keys say ``cutting_behind`` or
-    ``cutting_raised``.
+    ``cutting_raised``, then the rest (s) before each release unless it is `REST_S`.
     """
     from endmill_gui.gui.docks import on_screen
 
     heartbeat, gaps, last = heartbeat_state
-    layout = "cutting_raised" if on_screen(w.cutting) else "cutting_behind"
+    raised = on_screen(w.cutting)
+    layout = "cutting_raised" if raised else "cutting_behind"
+    if rest != REST_S:
+        layout += f"_after_{1000 * rest:.0f}_ms_rest"
     release = collections.defaultdict(list)
     compute_ms, release_gaps, release_cpu = [], [], []
     checks = {
         "full frame painted": painted("full"),
         "studies shown": lambda: settled() and w.frame.splines is not None,
     }
-    if layout == "cutting_raised":
+    if raised:
         checks["cutting analysis shown"] = functools.partial(_cutting_shown, w)
     for k in range(RELEASES):
         idle()
         wait(lambda: not w.cutting.study_busy, 120.0)
         slider.setSliderDown(True)
-        slider.setValue(36.0 + k + (4 if layout == "cutting_raised" else 0))
+        slider.setValue(36.0 + k + (4 + 4 * (rest != REST_S) if raised else 0))
         wait(painted("preview"))
-        idle()
+        wait(settled)
+        wait(lambda: False, rest)
         shown.clear()
         marks = {}
         heartbeat.start()
@@ -128,7 +138,7 @@ def _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, sho
                 release_gaps.append(max(gaps[1:], default=0.0))
                 release_cpu.append(1000 * (time.thread_time() - cpu))
         heartbeat.stop()
-        if layout == "cutting_raised":
+        if raised:
             wait(lambda: not w.cutting.study_busy, 120.0)
             marks["cutting study shown"] = 1000 * (time.perf_counter() - t)
         for name, ms in marks.items():
@@ -287,6 +297,9 @@ def main() -> dict:
     w.cutting.plot.tabs.setCurrentWidget(w.cutting.plot.versus)
     wait(lambda: cutting_shown() and not w.cutting.study_busy, 120.0)
     raised = _releases(app, w, slider, wait, idle, settled, painted, heartbeat_state, shown)
+    long_rest = _releases(
+        app, w, slider, wait, idle, settled, painted, heartbeat_state, shown, LONG_REST_S
+    )
 
     result = {
         "preview_latency_median_ms": statistics.median(latencies),
@@ -296,6 +309,7 @@ def main() -> dict:
         **behind,
         "cutting_behind_release_after_moving_everything_shown_median_ms": moving,
         **raised,
+        **long_rest,
         "drag_ui_thread_cpu_per_frame_ms": 1000 * drag_cpu / drag_frames,
         "frames_lane_empty_round_trip_ms": _empty_round_trip(app, jobs),
         "preview_triangles": preview_triangles,

@@ -10,8 +10,13 @@ shape in that process). The versus study (`mechanics.study.versus`, the slowest)
 once everything else of the design is shown, and runs `STUDY_CHUNK` values per job: when the
 design or the conditions change, the chunks not yet run are dropped, so the next design's work
 waits for one chunk at most. Each is one `jobs.Slot`: a newer request waits for the step
-running (it cannot be stopped), replacing any older one that waits; results of stale
-requests are dropped.
+running, replacing any older one that waits; results of stale requests are dropped.
+
+A held slider at rest (`rebuild.Rebuilder.resting`, once its studies are in) has its design
+analysed too, and kept (`ahead`): its release finds the analysis in, or computing. During a
+drag the dock keeps showing the design released last. An analysis that a newer one supersedes,
+or one from a rest that the slider has moved on from, gives up at its next part (`jobs.stop`);
+the torsion step and a study chunk run to their end.
 
 Work is done for what can be seen (`docks.on_screen`): while the dock is closed or a tab behind
 another, a request only remembers its design and conditions, and the analysis starts when the
@@ -36,6 +41,7 @@ from .operation_panel import OperationPanel
 from .plots.cutting import CuttingPlot
 
 STUDY_CHUNK = 2  # values of the versus study per job (~0.1 s of work)
+ANALYSES_KEPT = 8  # analyses kept by (design, operation), for a release after a rest
 
 
 class CuttingDock(QSplitter):
@@ -57,8 +63,10 @@ class CuttingDock(QSplitter):
         self.setStretchFactor(1, 1)
         self.setSizes([160, 10_000])  # the plots take what the panel leaves
         self._design: ToolDesign | None = None
-        self._asked: tuple | None = None
-        self._serial = 0
+        self._asked: tuple | None = None  # (design, operation) the window shows
+        self._computing: tuple | None = None  # the job whose steps run, of run number `_run`
+        self._run = 0
+        self._kept = jobs.Kept(ANALYSES_KEPT)  # job -> its analysis with torsion
         self._steps = jobs.Slot("cutting")  # the analysis, then its torsion
         self.busy = False
         self.shown: tuple | None = None  # (design, operation) of the analysis on screen
@@ -91,7 +99,8 @@ class CuttingDock(QSplitter):
     def request(self, d: ToolDesign | None = None) -> None:
         """Analyse ``d`` (default: the last design asked for) with the current conditions.
 
-        Off screen, only remembered: the dock analyses it when it comes on screen.
+        Off screen, only remembered: the dock analyses it when it comes on screen. Kept from a
+        rest (`ahead`), shown at once; still computing since then, shown as it comes in.
         """
         if d is not None:
             self._design = d
@@ -103,29 +112,72 @@ class CuttingDock(QSplitter):
             return
         self._asked = job
         self.drop_study()
-        self._serial += 1
+        if self._computing not in (None, job):
+            self._give_up()
+        kept = self._kept.get(job)
+        if kept is not None:
+            self._show(job, kept, final=True)
+            return
         self.busy = True
-        self._submit(job, self._serial, "analysis", analyse, *job, torsion=False)
+        if self._computing is None:
+            self._start(job)
 
-    def _submit(self, job: tuple, serial: int, step: str, fn, *args, **kwargs) -> None:
-        done = functools.partial(self._step_done, job, serial, step)
+    def ahead(self, d: ToolDesign) -> None:
+        """Analyse ``d``, a held slider's design at rest, and keep it: shown once asked for.
+
+        Only on screen, and never in place of the analysis the window shows.
+        """
+        job = (d, self.controller.operation)
+        if not docks.on_screen(self) or job in self._kept or job == self._asked:
+            return
+        if self._computing in (job, self._asked):  # computing it, or the window's own first
+            return
+        if self._computing is not None:
+            self._give_up()
+        self._start(job)
+
+    def _give_up(self) -> None:
+        """The analysis computing gives up at its next part (`jobs.stop`), its outcome dropped."""
+        jobs.stop("cutting")
+        self._computing = None
+        self._run += 1
+
+    def _start(self, job: tuple) -> None:
+        """Submit ``job``'s analysis (nothing else computing)."""
+        self._run += 1
+        self._computing = job
+        token = jobs.stop_token("cutting")
+        self._submit(job, self._run, "analysis", analyse, *job, torsion=False, stop=token)
+
+    def _submit(self, job: tuple, run: int, step: str, fn, *args, **kwargs) -> None:
+        done = functools.partial(self._step_done, job, run, step)
         self._steps.submit(done, fn, *args, **kwargs)
 
-    def _step_done(self, job: tuple, serial: int, step: str, outcome: jobs.Outcome) -> None:
-        if serial != self._serial:
-            return
-        if outcome.error is not None:
-            self._failed(outcome.error)
+    def _step_done(self, job: tuple, run: int, step: str, outcome: jobs.Outcome) -> None:
+        if run != self._run:
+            return  # given up for another job
+        if outcome.error is not None or outcome.value is None:  # failed, or given up
+            self._computing = None
+            if outcome.error is not None and job == self._asked:
+                self._failed(outcome.error)
             return
         self.pids[step] = outcome.pid
         final = step == "torsion"
-        if not final:  # the torsion step starts before the UI thread draws the first numbers
-            self._submit(job, serial, "torsion", with_torsion, *job, outcome.value)
+        if final:
+            self._computing = None
+            self._kept.keep(job, outcome.value)
+        else:  # the torsion step starts before the UI thread draws the first numbers
+            self._submit(job, run, "torsion", with_torsion, *job, outcome.value)
+        if job == self._asked:
+            self._show(job, outcome.value, final)
+
+    def _show(self, job: tuple, analysis, final: bool) -> None:
+        """Show ``job``'s analysis; ``final``: with its torsion, so the versus study may start."""
         self.shown = job
-        self.plot.show_analysis(outcome.value)
+        self.plot.show_analysis(analysis)
         self.plot.set_busy(not final)
         self.busy = not final
-        self.analysed.emit(outcome.value)
+        self.analysed.emit(analysis)
         if final:
             self.study_when_shown()
 
@@ -140,9 +192,15 @@ class CuttingDock(QSplitter):
                 self.request_study()
 
     def design_changed(self, d: ToolDesign) -> None:
-        """The window's design is now ``d``: a running versus study of another one stops."""
+        """The window's design is now ``d``: work on another one stops.
+
+        A running versus study is dropped; an analysis started at a rest (`ahead`) gives up at
+        its next part. The analysis of the design released last goes on: the dock shows it.
+        """
         if self.study_busy and self._study_asked[0] != d:
             self.drop_study()
+        if self._computing not in (None, self._asked) and self._computing[0] != d:
+            self._give_up()
 
     def drop_study(self) -> None:
         """Stop the versus study: its chunks not yet run are dropped, a running one's result."""
@@ -200,8 +258,8 @@ class CuttingDock(QSplitter):
 
     def shutdown(self) -> None:
         """Drop the analysis (window closing): waiting steps cancelled, later results ignored."""
-        self._serial += 1
-        self._asked = None
+        self._run += 1
+        self._asked = self._computing = None
         self._steps.cancel()
         self.drop_study()
         self.plot.close()
@@ -235,6 +293,7 @@ def install(window) -> CuttingDock:
 
     dock.others_shown = shown
     window.rebuilder.fullRequested.connect(full_requested)
+    window.rebuilder.resting.connect(dock.ahead)  # what the release will ask for
     design.designChanged.connect(dock.design_changed)
     window.frameApplied.connect(lambda _frame: dock.study_when_shown())
     return dock

@@ -27,6 +27,7 @@ import atexit
 import functools
 import multiprocessing
 import sys
+from collections import OrderedDict
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -205,6 +206,21 @@ def submit_all(callback: Callable[[Outcome], None], *calls: tuple) -> list[Futur
         submit(lane, functools.partial(arrived, k), fn, *args)
         for k, (lane, fn, args) in enumerate(calls)
     ]
+
+
+class Kept(OrderedDict):
+    """The last ``size`` results of jobs, by what they depend on (a key of their inputs)."""
+
+    def __init__(self, size: int):
+        super().__init__()
+        self.size = size
+
+    def keep(self, key, value) -> None:
+        """Keep ``value`` under ``key``, dropping the oldest beyond ``size``."""
+        self[key] = value
+        self.move_to_end(key)
+        while len(self) > self.size:
+            self.popitem(last=False)
 
 
 class Slot:

@@ -13,8 +13,9 @@ is idle starts at once; steps while it is busy replace one another and the lates
 it is free); after the drag a `full` frame and, with it, its studies, shown as they arrive (the
 frame first). A held slider at rest (its preview frame in, no newer step for `AHEAD_MS`)
 starts its design's studies: the release asks for the same design and finds them in or
-running (`bench_gui`, release -> everything shown 117-143 -> 75-107 ms). Studies that a newer
-request makes stale give up at their next part (`jobs.stop`) rather than hold the lane.
+running (`bench_gui`, release -> everything shown 117-143 -> 75-107 ms); once they are in,
+`resting` tells the window's other slow work (the Cutting dock's analysis). Studies that a
+newer request makes stale give up at their next part (`jobs.stop`) rather than hold the lane.
 
 Only the studies whose docks are on screen are computed (`Rebuilder.wants`); one that comes on
 screen later asks for its part then (`Rebuilder.request_studies`). Work whose inputs did not
@@ -26,7 +27,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -126,16 +126,6 @@ def _study_keys(d: ToolDesign, spec: SweepSpec) -> tuple:
     return studies.sweep_key(d, spec.field, spec.values), studies.spline_key(d)
 
 
-class _Kept(OrderedDict):
-    """The last `STUDIES_KEPT` results of studies, by what they depend on."""
-
-    def keep(self, key: tuple, value) -> None:
-        self[key] = value
-        self.move_to_end(key)
-        while len(self) > STUDIES_KEPT:
-            self.popitem(last=False)
-
-
 class Rebuilder(QObject):
     """Schedules a design's frame and studies in worker processes (`jobs`); latest wins.
 
@@ -159,6 +149,9 @@ class Rebuilder(QObject):
         A frame for the latest design (or an intermediate one during a drag) is ready.
     fullRequested(ToolDesign)
         A full frame of this design was asked for (its other slow work may start now).
+    resting(ToolDesign)
+        A held slider's design at rest, its studies in: what its release will ask for (the
+        window's other slow work for it may start; after the studies, not beside them).
     rebuildFailed(Exception)
         The computation raised (the exception, its remote traceback as ``__cause__``); the
         views keep the last frame. A dead worker process is replaced for the next request.
@@ -166,6 +159,7 @@ class Rebuilder(QObject):
 
     frameReady = Signal(object)
     fullRequested = Signal(object)
+    resting = Signal(object)
     rebuildFailed = Signal(object)
     _studiesIn = Signal()  # queued: after what the views do with the frame just emitted
 
@@ -177,7 +171,7 @@ class Rebuilder(QObject):
         self._full: tuple | None = None  # (design, sweep) of a full request: its studies next
         self._computing: Any = None  # the futures of the frame's halves (`frame_parts`)
         self._serial = 0  # of the last frame started; an older one's result is dropped
-        self._kept = _Kept()
+        self._kept = jobs.Kept(STUDIES_KEPT)
         self._running: tuple | None = None  # (job keys, future) of the studies job running
         self._wanted: tuple | None = None  # (design, keys, on screen) of the latest full's studies
         self.wants: Callable[[], tuple[bool, bool]] = lambda: (True, True)
@@ -186,6 +180,7 @@ class Rebuilder(QObject):
         self._sweep: SweepSpec | None = None  # of the latest request
         self._ahead = QTimer(self, singleShot=True, interval=AHEAD_MS)
         self._ahead.timeout.connect(self._studies_ahead)
+        self._resting: ToolDesign | None = None  # at rest, its studies computing
 
     @property
     def busy(self) -> bool:
@@ -203,6 +198,7 @@ class Rebuilder(QObject):
         frame's compute returns.
         """
         self._ahead.stop()
+        self._resting = None
         self._stop_stale_studies(d, sweep)
         self._pending, self._sweep = (d, quality, z), sweep
         self._wanted = None  # the last full frame's studies: stale once a newer frame is asked
@@ -308,7 +304,14 @@ class Rebuilder(QObject):
         Every request stops the timer, so when it fires the frame shown last is that preview
         and no frame is computing or waiting.
         """
-        self._submit_studies(self.last.design, self._sweep, tuple(self.wants()))
+        self._resting = self.last.design
+        self._submit_studies(self._resting, self._sweep, tuple(self.wants()))
+        if self._running is None:  # all kept: rested already
+            self._rested()
+
+    def _rested(self) -> None:
+        d, self._resting = self._resting, None
+        self.resting.emit(d)
 
     def _start_studies(self, d: ToolDesign, spec: SweepSpec) -> None:
         """Ask for ``d``'s studies on screen: kept ones at once, others from the studies process."""
@@ -345,6 +348,8 @@ class Rebuilder(QObject):
             for key, value in zip(job, outcome.value, strict=True):
                 if key is not None and value is not None:
                     self._kept.keep(key, value)
+        if self._resting is not None and self._running is None:
+            self._rested()
         if self._wanted is None or self._wanted[1] != keys:
             return  # a newer request came since: dropped (the results are kept)
         if outcome.error is not None:

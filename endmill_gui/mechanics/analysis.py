@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -164,17 +165,30 @@ def _equivalent_diameter(d, op, beam_nodes_z, slice_z, loads, target) -> float:
     return brentq(excess, 1e-3 * d0, 1e3 * d0, xtol=1e-12 * d0)
 
 
+def _never() -> bool:
+    return False
+
+
 def analyse(
-    d: ToolDesign, op: Operation, n_angles: int = 360, n_z: int = N_Z, torsion: bool = True
-) -> CutAnalysis:
+    d: ToolDesign,
+    op: Operation,
+    n_angles: int = 360,
+    n_z: int = N_Z,
+    torsion: bool = True,
+    stop: Callable[[], bool] = _never,
+) -> CutAnalysis | None:
     """`CutAnalysis` of the cut ``op`` with the tool ``d`` (module docstring).
 
     ``torsion=False`` skips the finite-element torsion analysis (seconds for a new section
-    shape; the GUI runs it on a worker).
+    shape; the GUI runs it on a worker). ``None`` if ``stop()`` turned true before one of its
+    parts (the forces; the deflections; the stress, at most about 30 ms apart): the analysis
+    is no longer wanted (the GUI's `jobs.stop`).
     """
     check_fits(d, op)
     d_right, sign = right_handed(d)
     flip = np.array([1.0, sign])
+    if stop():
+        return None
     f = cutting_forces(d_right, op, revolution(n_angles))
     peak = f.peak_index
     z_clamp = d.tip_z + op.stickout
@@ -183,6 +197,8 @@ def analyse(
     # 1. tip and wall deflection from the compliance of the slices, any angle at once
     probe = np.concatenate([[d.tip_z], f.slice_z])
     c = beam.compliance(probe, f.slice_z)  # tool frame
+    if stop():
+        return None
     body = bending.slice_loads(f)  # (A, K, 2) tool frame
     # Σ_k C[k]·F_k as one matrix product over (k, d) (einsum took 60 times as long)
     tip = body.reshape(len(body), -1) @ c[0].transpose(0, 2, 1).reshape(-1, 2)
@@ -200,6 +216,8 @@ def analyse(
     f_peak = cutting_forces(d_right, op, f.angles[[peak]])
     u = bending.tool_deflection(d_right, op, f_peak, z)[0]
     u_cyl = bending.cylinder_deflection(d_right, op, f_peak, z, EFFECTIVE_DIAMETER * d.diameter)[0]
+    if stop():
+        return None
     stress = _bending_stress(d_right, op, z, f.slice_z, body[peak])
     nodes_z = bending.node_z(d_right, z_clamp, f.slice_z)
     d_eq = _equivalent_diameter(

@@ -194,3 +194,39 @@ def test_versus_tab_sweeps_a_design_field_against_peak_force_and_tip_deflection(
     mx, my = versus.markers["force"].getData()
     assert list(mx) == [d.helix_angle]
     assert my[0] == pytest.approx(analyse(d, op, n_z=20, torsion=False).peak_force, rel=1e-12)
+
+
+def test_a_held_slider_at_rest_is_analysed_and_kept_and_its_release_shows_it_at_once(
+    window, qtbot, settle, monkeypatch
+):
+    from endmill_gui.gui import jobs
+
+    w = window
+    _analysed(qtbot, w, ToolDesign(), Operation(), final=True)
+    analysed, submit = [], jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is analyse:
+            analysed.append(args[0])
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    shown = []  # the helix angle of each analysis the dock shows
+    w.cutting.analysed.connect(lambda _a: shown.append(w.cutting.shown[0].helix_angle))
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(37.0)
+    d = w.controller.design
+    # held still: analysed, with its torsion, and kept; the dock still shows the released design
+    qtbot.waitUntil(lambda: (d, Operation()) in w.cutting._kept, timeout=30000)  # noqa: SLF001
+    assert w.viewport.frame.quality == "preview"
+    assert analysed == [d]
+    assert shown == []
+    assert w.cutting.shown == (ToolDesign(), Operation())
+    slider.setSliderDown(False)
+    assert w.cutting.shown == (d, Operation())  # at the release, at once
+    assert not w.cutting.busy
+    assert settle(w).design == d
+    _analysed(qtbot, w, d, Operation(), final=True)
+    assert analysed == [d]  # the release found it
+    assert shown == [37.0]

@@ -132,6 +132,8 @@ def test_switching_tabs_quickly_and_during_a_drag_ends_with_the_released_design(
 ):
     w = window
     settle(w)
+    shown = []  # the helix angle of each analysis the dock shows
+    w.cutting.analysed.connect(lambda _a: shown.append(w.cutting.shown[0].helix_angle))
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
     for value, key in ((31.0, "cutting"), (32.0, "versus"), (33.0, "cutting"), (34.0, "spline")):
@@ -145,8 +147,8 @@ def test_switching_tabs_quickly_and_during_a_drag_ends_with_the_released_design(
     for key in ("versus", "cutting", "spline", "cutting"):
         _raise_tab(qtbot, w, key)
     _analysed(qtbot, w, d)
-    analysed = {args[0].helix_angle for _, args in lanes["cutting"]}
-    assert analysed <= {ToolDesign().helix_angle, 35.0}  # never a design of the drag's steps
+    # never a design of the drag's steps (a step's analysis at a rest is only kept)
+    assert set(shown) == {ToolDesign().helix_angle, 35.0}
 
 
 def test_the_studies_ask_for_what_is_on_screen_and_the_rest_when_it_comes(

@@ -386,7 +386,8 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     w.cutting.request(old)  # then at once the new one again: the old analysis is dropped
     w.cutting.request(new)
     qtbot.waitUntil(lambda: not w.cutting.busy, timeout=90000)
-    assert shown == [11.0, 11.0]  # its two steps: without torsion, then with it
+    assert shown == [11.0]  # kept from before: shown at once, with its torsion
+    assert w.cutting.plot.analysis.twist is not None
 
 
 def test_closing_the_window_while_jobs_run_returns_at_once(qtbot, monkeypatch):
@@ -519,13 +520,15 @@ def test_a_release_after_a_rest_finds_its_studies_computed_and_shows_them_with_t
 ):
     d, before, after, shown_before = _release_events(window, qtbot, settle, monkeypatch, True)
     # held still, the design's studies started once its preview was painted (with the last
-    # full frame's studies)
-    assert before == ["body_part", "outline_part", "painted preview studied", "studies"]
-    # the release computes its frame and the analysis, not the studies again: the full frame
-    # is painted once, with them
+    # full frame's studies), its analysis once they were in
+    order = [e for e in before if e != "with_torsion"]
+    assert order == ["body_part", "outline_part", "painted preview studied", "studies", "analyse"]
+    # the release computes its frame, neither the studies nor the analysis again: the full
+    # frame is painted once, with the studies
     assert "studies" not in after
+    assert "analyse" not in after
     order = [e for e in after if e != "with_torsion"]
-    assert order[:4] == ["body_part", "outline_part", "analyse", "painted full studied"]
+    assert order[:3] == ["body_part", "outline_part", "painted full studied"]
     assert after.count("painted full studied") + after.count("painted full") == 1
     assert after.index("versus") > after.index("painted full studied")
     _check_everything_shown(window, d, shown_before)

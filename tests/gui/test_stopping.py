@@ -1,6 +1,7 @@
 """A job that is no longer wanted gives up at its next part (`jobs.stop`, `worker_process.Stop`):
-across the process boundary, in the studies, and in the window when a newer design's studies
-are wanted while a held slider's are still computing."""
+across the process boundary, in the studies and the analysis, and in the window when a newer
+design's studies are wanted while a held slider's are still computing, or the slider moves on
+while the Cutting dock analyses its rest."""
 
 import time
 
@@ -8,6 +9,8 @@ import numpy as np
 import pytest
 
 from endmill_gui.gui import jobs, studies
+from endmill_gui.gui.docks import on_screen
+from endmill_gui.mechanics import analyse
 from endmill_gui.model import ToolDesign
 
 pytestmark = pytest.mark.gui
@@ -106,4 +109,62 @@ def test_a_held_designs_studies_give_up_when_another_designs_are_wanted(
     spec = w.versus.sweep(frame.design)  # the study on screen, the released design's
     np.testing.assert_allclose(
         frame.sweep["i1"], studies.versus(frame.design, spec.field, spec.values)["i1"], rtol=1e-12
+    )
+
+
+def _slow_analyse(d, op, torsion, stop):
+    """`mechanics.analyse` after a pause of up to 10 s that ends early if ``stop()`` turns true."""
+    _until_stopped(stop, 10.0)
+    return analyse(d, op, torsion=torsion, stop=stop)
+
+
+def test_an_analysis_started_at_a_rest_gives_up_when_the_slider_moves_on(
+    window, qtbot, settle, monkeypatch
+):
+    w = window
+    w.docks["cutting"].raise_()
+    qtbot.waitUntil(lambda: on_screen(w.cutting) and w.cutting.shown is not None, timeout=30000)
+    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=30000)
+    submitted, outcomes, futures, submit = [], {}, [], jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is analyse:
+            angle = args[0].helix_angle
+
+            def arrived(outcome):
+                outcomes[angle] = outcome
+                callback(outcome)
+
+            submitted.append(angle)
+            slow = len(submitted) == 1  # the held design's, still running when the slider moves
+            future = submit(lane, arrived, _slow_analyse if slow else fn, *args, **kwargs)
+            futures.append(future)
+            return future
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    def stopped(lane):  # with the design the viewport shows at the time
+        stops.append((lane, w.rebuilder.last.design.helix_angle))
+        stop(lane)
+
+    stops, stop = [], jobs.stop
+    monkeypatch.setattr(jobs, "submit", recorded)
+    monkeypatch.setattr(jobs, "stop", stopped)
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(37.0)
+    qtbot.waitUntil(lambda: submitted == [37.0], timeout=20000)  # held still: analysed
+    qtbot.waitUntil(lambda: futures[0].running(), timeout=20000)  # in the cutting process
+    slider.setValue(39.0)  # moved on: the held design's analysis is stale
+    qtbot.waitUntil(lambda: 37.0 in outcomes, timeout=20000)
+    assert outcomes[37.0].error is None
+    assert outcomes[37.0].value is None  # given up before its parts
+    assert outcomes[37.0].seconds < 5.0  # not after its pause of 10 s
+    assert stops[0] == ("cutting", 37.0)  # at the step, before 39's frame (or rest) came
+    slider.setSliderDown(False)
+    d = settle(w).design
+    assert d.helix_angle == 39.0
+    qtbot.waitUntil(lambda: w.cutting.shown == (d, w.cutting.controller.operation), timeout=30000)
+    assert submitted == [37.0, 39.0]  # 39's once: at its rest or at the release
+    assert w.cutting.plot.analysis.peak_force == pytest.approx(
+        analyse(d, w.cutting.controller.operation, torsion=False).peak_force, rel=1e-12
     )

@@ -169,3 +169,22 @@ def test_twist_is_the_integral_of_the_carried_torque_over_gj(name):
     assert np.isfinite(a.shear_stress).all()
     assert a.shear_stress[0] == 0.0  # nothing below the tip
     assert a.twist > 0
+
+
+def test_a_stopped_analysis_gives_up_before_its_next_part():
+    d, op = ToolDesign(), Operation()
+    asked = []
+
+    def stop_at(k):
+        def stop():
+            asked.append(k)
+            return asked.count(k) >= k  # false k - 1 times, then true
+
+        return stop
+
+    for k in (1, 2, 3):
+        assert analyse(d, op, torsion=False, stop=stop_at(k)) is None
+    assert asked.count(3) == 3  # three parts, each asked before
+    whole = analyse(d, op, torsion=False, stop=stop_at(4))  # never true before the end
+    assert whole.peak_force == analyse(d, op, torsion=False).peak_force
+    assert np.array_equal(whole.stress, analyse(d, op, torsion=False).stress)

@@ -3,7 +3,7 @@
 Since version 2 the ``endmill-studio/design`` schema has an optional top-level ``"operation"``
 object beside the ``"design"``; files without one (version 1, or written by
 `ToolDesign.to_json`, which must not know about cuts) open with the default `Operation`.
-Versions are brought forward by `model.migrations` (`model.design.read_document`).
+Versions are brought forward by `model.migrations` (`model.design_file.read_document`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..model.design import SCHEMA, ToolDesign, read_document, read_text
+from ..model.design import ToolDesign
+from ..model.design_file import SCHEMA, read_document, read_text
 from ..model.files import atomic_write_text
 from ..model.migrations import SCHEMA_VERSION
 from .operation import Operation

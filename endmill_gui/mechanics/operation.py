@@ -11,7 +11,8 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from ..model.design import FieldInfo, ToolDesign, check_field
+from ..model.design import FieldInfo, ToolDesign
+from ..model.design_rules import check_field
 from ..model.errors import DesignError
 from ..model.fields import FieldTable, choice, num
 from . import materials

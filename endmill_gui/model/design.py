@@ -12,13 +12,14 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import numbers
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import DesignError, format_number, format_range
+from .design_file import SCHEMA, read_document, read_text
+from .design_rules import check_combination, check_field
+from .errors import DesignError
 from .fields import (
     DERIVED_FROM,
     END_TYPES,
@@ -33,9 +34,7 @@ from .fields import (
     weight,
 )
 from .files import atomic_write_text
-from .migrations import SCHEMA_VERSION, fields_from_sizes, upgrade
-
-SCHEMA = "endmill-studio/design"
+from .migrations import SCHEMA_VERSION, fields_from_sizes
 
 _ENV, _HELIX, _PROFILE, _CTRL, _NECK, _END, _SPLINE = GROUPS
 
@@ -288,7 +287,7 @@ class ToolDesign(FieldTable):
                 object.__setattr__(self, name, float(value))  # e.g. numpy scalars
         if ball:
             object.__setattr__(self, "corner_radius", self.ball_radius)
-        _check_combination(self)
+        check_combination(self)
         # The flute profile is the last, geometric check; imported here because the flute
         # module itself works on designs.
         from .flute_check import check_profile
@@ -477,114 +476,3 @@ _FIELD_TYPES = tuple(
     (f.name, f.metadata["info"], _plain_type(f.metadata["info"]))
     for f in dataclasses.fields(ToolDesign)
 )
-
-
-# --- design files ----------------------------------------------------------------------------
-def read_text(path: str | os.PathLike) -> str:
-    """The text of a design file; a missing or unreadable file raises `DesignError`."""
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DesignError(f"cannot read design file {os.fspath(path)!r}: {exc}") from None
-
-
-def read_document(text: str) -> dict[str, Any]:
-    """A design file's JSON document, brought to the current version (`migrations.upgrade`).
-
-    A leading UTF-8 byte-order mark is accepted; a document nested too deeply for the parser
-    (e.g. ``[`` × 100000) or an integer too long to read is refused like any other damaged
-    file, with a `DesignError`.
-    """
-    try:
-        doc = json.loads(text.removeprefix("\ufeff"))
-    except RecursionError:
-        raise DesignError(
-            "the file is not a readable design file: it is nested too deeply"
-        ) from None
-    except json.JSONDecodeError as exc:
-        raise DesignError(
-            f"the file is not a readable design file: its text breaks off or is mistyped "
-            f"at line {exc.lineno}, column {exc.colno} ({exc.msg})"
-        ) from None
-    except ValueError as exc:  # an integer of over 4300 digits
-        raise DesignError(f"the file is not a readable design file: {exc}") from None
-    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
-        raise DesignError(f"not an EndMill Studio design file (schema {SCHEMA!r} expected)")
-    return upgrade(doc)
-
-
-# --- validation ----------------------------------------------------------------------------
-def _describe(name: str, info: FieldInfo) -> str:
-    return f"{name} ({info.symbol})" if info.symbol else name
-
-
-def check_field(name: str, value: Any, info: FieldInfo) -> None:
-    """Type and range of one field; raises `DesignError` naming it."""
-    what = _describe(name, info)
-    if info.choices:
-        if value not in info.choices:
-            raise DesignError(
-                f"{what} must be one of {', '.join(map(repr, info.choices))}, got {value!r}",
-                (name,),
-            )
-        return
-    if value is None and info.auto:
-        return
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise DesignError(f"{what} must be a number, got {value!r}", (name,))
-    if not isinstance(value, numbers.Integral) and not math.isfinite(value):
-        raise DesignError(f"{what} must be a finite number, got {value!r}", (name,))
-    if info.integer and value != int(value):
-        raise DesignError(f"{what} must be a whole number, got {value!r}", (name,))
-    if not info.minimum <= value <= info.maximum:  # exact for any int, too large for a float
-        unit = f" {info.unit}" if info.unit else ""
-        raise DesignError(
-            f"{what} = {format_number(value)}{unit} is outside its range "
-            f"{format_range(info.minimum, info.maximum, info.unit)}",
-            (name,),
-        )
-
-
-def _check_combination(d: ToolDesign) -> None:
-    """Cross-field rules of the end type, the envelope and the edge law (thesis ch. 2.2)."""
-    r, limit = d.corner_radius, d.ball_radius
-    if d.end_type == "flat" and r != 0.0:
-        raise DesignError(
-            f"corner_radius (R) = {r:g} mm: a flat end has no corner radius; set it to 0 or "
-            "choose end_type 'corner-radius'",
-            ("corner_radius", "end_type"),
-        )
-    if d.end_type == "corner-radius" and r == 0.0:
-        raise DesignError(
-            "corner_radius (R) is 0: a corner-radius end needs a corner radius above 0; "
-            "choose end_type 'flat' for a sharp corner",
-            ("corner_radius", "end_type"),
-        )
-    if d.end_type == "corner-radius" and r >= limit:
-        raise DesignError(
-            f"corner_radius (R) = {r:g} mm reaches the tool axis: with diameter D = "
-            f"{d.diameter:g} mm it must stay below D / (2·cos α) = {limit:.4g} mm; make it "
-            "smaller or the diameter larger, or choose end_type 'ball'",
-            ("corner_radius", "diameter", "end_type"),
-        )
-    if r > d.flute_length:
-        size = "diameter" if d.is_ball else "corner_radius"
-        raise DesignError(
-            f"corner_radius (R) = {r:g} mm is larger than flute_length (L) = "
-            f"{d.flute_length:g} mm; make the corner radius at most the flute length",
-            (size, "flute_length"),
-        )
-    if d.is_ball and d.edge_law == "constant-helix" and d.helix_angle > 0.0:
-        raise DesignError(
-            "edge_law: with a ball end the constant-helix lag angle is infinite at the tip; "
-            "choose edge_law 'constant-lead' or another end_type",
-            ("edge_law", "end_type"),
-        )
-    if d.neck_runout_length < d.flute_depth:
-        raise DesignError(
-            f"neck_runout_length = {d.neck_runout_length:g} mm is shorter than the flute depth "
-            f"at the end of the flutes ({d.flute_depth:.3f} mm): a grinding wheel cannot lift "
-            "out of the flute along its arc that quickly; make the run-out at least that long "
-            "or the core larger",
-            ("neck_runout_length", "core_ratio", "diameter", "flute_length"),
-        )

@@ -16,7 +16,7 @@ import pytest
 from strategies import AUTOMATIC
 
 from endmill_gui.model import DesignError, ToolDesign, flute_check
-from endmill_gui.model.design import check_field
+from endmill_gui.model.design_rules import check_field
 
 DEFAULTS = {f.name: f.default for f in dataclasses.fields(ToolDesign)}
 NAMES = ToolDesign.field_names()
@@ -37,7 +37,7 @@ def unchecked(changes: dict, cls: type = ToolDesign) -> ToolDesign:
 
 
 def fields_pass(changes: dict) -> bool:
-    """Whether every field alone is valid (`design.check_field`): the profile check's input."""
+    """Whether every field alone is valid (`design_rules.check_field`): the profile check's input."""
     try:
         for name in NAMES:
             check_field(name, {**DEFAULTS, **changes}[name], ToolDesign.field_info(name))

@@ -37,7 +37,7 @@ def unchecked(changes: dict, cls: type = ToolDesign) -> ToolDesign:
 
 
 def fields_pass(changes: dict) -> bool:
-    """Whether every field alone is valid (`design_rules.check_field`): the profile check's input."""
+    """Whether each field alone is valid (`design_rules.check_field`): the profile check's input."""
     try:
         for name in NAMES:
             check_field(name, {**DEFAULTS, **changes}[name], ToolDesign.field_info(name))

@@ -130,9 +130,9 @@ class CuttingDock(QSplitter):
         job = (d, self.controller.operation)
         if not docks.on_screen(self) or job in self._kept or job == self._asked:
             return
-        if self._computing in (job, self._asked):  # computing it, or the window's own first
-            return
         if self._computing is not None:
+            if self._computing in (job, self._asked):  # computing it, or the window's own first
+                return
             self._give_up()
         self._start(job)
 

@@ -160,6 +160,8 @@ class CuttingDock(QSplitter):
             self._computing = None
             if outcome.error is not None and job == self._asked:
                 self._failed(outcome.error)
+            elif job == self._asked:  # stopped by another window's work (the lane is shared)
+                self._start(job)
             return
         self.pids[step] = outcome.pid
         final = step == "torsion"

@@ -172,7 +172,8 @@ class Rebuilder(QObject):
         self._computing: Any = None  # the futures of the frame's halves (`frame_parts`)
         self._serial = 0  # of the last frame started; an older one's result is dropped
         self._kept = jobs.Kept(STUDIES_KEPT)
-        self._running: tuple | None = None  # (job keys, future) of the studies job running
+        self._running: tuple | None = None  # (job keys, future, run) of the studies job running
+        self._runs = 0  # studies jobs submitted: each one's run number
         self._wanted: tuple | None = None  # (design, keys, on screen) of the latest full's studies
         self.wants: Callable[[], tuple[bool, bool]] = lambda: (True, True)
         self._studies_pid: int | None = None  # where they ran (``None``: kept from before)
@@ -329,20 +330,21 @@ class Rebuilder(QObject):
             return keys  # the same studies are already running (e.g. only the section moved)
         if self._running is not None:  # stale
             self._give_up_running()
+        self._runs += 1
         future = jobs.submit(
             "studies",
-            functools.partial(self._studies_done, keys, job),
+            functools.partial(self._studies_done, keys, job, self._runs),
             studies.studies,
             d,
             (spec.field, spec.values) if missing[0] else None,
             missing[1],
             jobs.stop_token("studies"),
         )
-        self._running = (job, future)
+        self._running = (job, future, self._runs)
         return keys
 
-    def _studies_done(self, keys: tuple, job: tuple, outcome: jobs.Outcome) -> None:
-        if self._running is not None and self._running[0] == job:
+    def _studies_done(self, keys: tuple, job: tuple, run: int, outcome: jobs.Outcome) -> None:
+        if self._running is not None and self._running[2] == run:  # not a job given up since
             self._running = None
         if outcome.error is None:
             for key, value in zip(job, outcome.value, strict=True):
@@ -366,7 +368,7 @@ class Rebuilder(QObject):
 
     def shutdown(self) -> None:
         """Drop every request (window closing): waiting jobs cancelled, later results ignored."""
-        self._pending = self._wanted = self._full = None
+        self._pending = self._wanted = self._full = self._resting = None
         self._ahead.stop()
         self._serial += 1
         for future in (*(self._computing or ()), self._running and self._running[1]):

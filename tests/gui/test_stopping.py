@@ -168,3 +168,80 @@ def test_an_analysis_started_at_a_rest_gives_up_when_the_slider_moves_on(
     assert w.cutting.plot.analysis.peak_force == pytest.approx(
         analyse(d, w.cutting.controller.operation, torsion=False).peak_force, rel=1e-12
     )
+
+
+def _stubborn_studies(d, sweep, fits, stop):
+    """`studies.studies` after a pause of 1 s that does not end early (a part that runs on)."""
+    time.sleep(1.0)
+    return studies.studies(d, sweep, fits, stop)
+
+
+def test_a_rest_on_a_design_whose_given_up_studies_still_run_waits_for_its_own(
+    window, qtbot, settle, monkeypatch
+):
+    w = window
+    settle(w)
+    events, submitted, futures, submit = [], [], [], jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is studies.studies:
+            k = len(submitted)
+            submitted.append(args[0].helix_angle)
+
+            def arrived(outcome):
+                events.append(f"studies {k} in")
+                callback(outcome)
+
+            future = submit(lane, arrived, _stubborn_studies if k == 0 else fn, *args, **kwargs)
+            futures.append(future)
+            return future
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    w.rebuilder.resting.connect(lambda d: events.append(f"resting {d.helix_angle}"))
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(37.0)
+    qtbot.waitUntil(lambda: len(futures) == 1 and futures[0].running(), timeout=20000)
+    slider.setValue(39.0)  # gives up the rest's studies, still in their pause
+    slider.setValue(37.0)  # and back: at its next rest 37's studies again, behind the first
+    qtbot.waitUntil(lambda: "resting 37.0" in events, timeout=20000)
+    assert submitted == [37.0, 37.0]
+    # the first job's outcome is not the second's: the rest is over once its own are in
+    assert events == ["studies 0 in", "studies 1 in", "resting 37.0"]
+    slider.setSliderDown(False)
+    assert settle(w).design.helix_angle == 37.0
+    assert submitted == [37.0, 37.0]  # the release found them kept
+
+
+def test_an_analysis_stopped_by_other_work_in_its_lane_starts_again(
+    window, qtbot, settle, monkeypatch
+):
+    w = window
+    w.docks["cutting"].raise_()
+    qtbot.waitUntil(lambda: on_screen(w.cutting) and w.cutting.shown is not None, timeout=30000)
+    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=30000)
+    submitted, futures, submit = [], [], jobs.submit
+
+    def recorded(lane, callback, fn, *args, **kwargs):
+        if fn is analyse:
+            submitted.append(args[0].helix_angle)
+            slow = len(submitted) == 1
+            future = submit(lane, callback, _slow_analyse if slow else fn, *args, **kwargs)
+            futures.append(future)
+            return future
+        return submit(lane, callback, fn, *args, **kwargs)
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    slider = w.panel.editors["helix_angle"].slider
+    slider.setSliderDown(True)
+    slider.setValue(39.0)
+    slider.setSliderDown(False)  # released at once: the analysis the window shows next
+    qtbot.waitUntil(lambda: len(futures) == 1 and futures[0].running(), timeout=20000)
+    jobs.stop("cutting")  # as another window's dock would, giving up its own (the lane is shared)
+    d, op = settle(w).design, w.cutting.controller.operation
+    qtbot.waitUntil(lambda: w.cutting.shown == (d, op) and not w.cutting.busy, timeout=30000)
+    assert submitted == [39.0, 39.0]  # started again
+    assert w.cutting.plot.analysis.peak_force == pytest.approx(
+        analyse(d, op, torsion=False).peak_force, rel=1e-12
+    )

@@ -32,6 +32,42 @@ def _slow_studies(d, sweep, fits, stop):
     return studies.studies(d, sweep, fits, stop)
 
 
+def _recorded(monkeypatch, fn, first, events=None) -> tuple:
+    """Record the jobs of ``fn`` the window submits; the first one runs ``first`` instead.
+
+    Returns the helix angle of each job's design, their futures and their outcomes by job
+    number (0, 1, ...) as they arrive, each arrival also noted in ``events`` as
+    ``"<fn> <k> in"`` if given.
+    """
+    submitted, futures, outcomes, submit = [], [], {}, jobs.submit
+
+    def recorded(lane, callback, f, *args, **kwargs):
+        if f is not fn:
+            return submit(lane, callback, f, *args, **kwargs)
+        k = len(submitted)
+        submitted.append(args[0].helix_angle)
+
+        def arrived(outcome):
+            outcomes[k] = outcome
+            if events is not None:
+                events.append(f"{fn.__name__} {k} in")
+            callback(outcome)
+
+        future = submit(lane, arrived, first if k == 0 else f, *args, **kwargs)
+        futures.append(future)
+        return future
+
+    monkeypatch.setattr(jobs, "submit", recorded)
+    return submitted, futures, outcomes
+
+
+def _cutting_raised(qtbot, w) -> None:
+    """Raise the Cutting dock's tab and wait until it shows an analysis and computes nothing."""
+    w.docks["cutting"].raise_()
+    qtbot.waitUntil(lambda: on_screen(w.cutting) and w.cutting.shown is not None, timeout=30000)
+    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=30000)
+
+
 def _outcome(qtbot, outcomes):
     qtbot.waitUntil(lambda: bool(outcomes), timeout=60000)
     assert outcomes[0].error is None
@@ -71,25 +107,9 @@ def test_a_held_designs_studies_give_up_when_another_designs_are_wanted(
 ):
     w = window
     settle(w)
-    submitted, stops = [], []
-    submit, stop = jobs.submit, jobs.stop
-
-    def recorded(lane, callback, fn, *args, **kwargs):
-        if fn is studies.studies:
-
-            def arrived(outcome):
-                outcomes[args[0].helix_angle] = outcome
-                callback(outcome)
-
-            submitted.append(args[0].helix_angle)
-            slow = len(submitted) == 1  # the held design's, still running when 39's are wanted
-            future = submit(lane, arrived, _slow_studies if slow else fn, *args, **kwargs)
-            futures.append(future)
-            return future
-        return submit(lane, callback, fn, *args, **kwargs)
-
-    outcomes, futures = {}, []
-    monkeypatch.setattr(jobs, "submit", recorded)
+    # the held design's studies slowed: still running when 39's are wanted
+    submitted, futures, outcomes = _recorded(monkeypatch, studies.studies, _slow_studies)
+    stops, stop = [], jobs.stop
     monkeypatch.setattr(jobs, "stop", lambda lane: (stops.append(lane), stop(lane)))
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
@@ -103,9 +123,9 @@ def test_a_held_designs_studies_give_up_when_another_designs_are_wanted(
     assert frame.design.helix_angle == 39.0
     assert submitted == [37.0, 39.0]
     assert stops == ["studies"]
-    qtbot.waitUntil(lambda: 37.0 in outcomes, timeout=20000)
-    assert outcomes[37.0].value == (None, None)  # given up before its parts
-    assert outcomes[37.0].seconds < 5.0  # not after its pause of 10 s
+    qtbot.waitUntil(lambda: 0 in outcomes, timeout=20000)  # 37's
+    assert outcomes[0].value == (None, None)  # given up before its parts
+    assert outcomes[0].seconds < 5.0  # not after its pause of 10 s
     spec = w.versus.sweep(frame.design)  # the study on screen, the released design's
     np.testing.assert_allclose(
         frame.sweep["i1"], studies.versus(frame.design, spec.field, spec.values)["i1"], rtol=1e-12
@@ -122,32 +142,15 @@ def test_an_analysis_started_at_a_rest_gives_up_when_the_slider_moves_on(
     window, qtbot, settle, monkeypatch
 ):
     w = window
-    w.docks["cutting"].raise_()
-    qtbot.waitUntil(lambda: on_screen(w.cutting) and w.cutting.shown is not None, timeout=30000)
-    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=30000)
-    submitted, outcomes, futures, submit = [], {}, [], jobs.submit
-
-    def recorded(lane, callback, fn, *args, **kwargs):
-        if fn is analyse:
-            angle = args[0].helix_angle
-
-            def arrived(outcome):
-                outcomes[angle] = outcome
-                callback(outcome)
-
-            submitted.append(angle)
-            slow = len(submitted) == 1  # the held design's, still running when the slider moves
-            future = submit(lane, arrived, _slow_analyse if slow else fn, *args, **kwargs)
-            futures.append(future)
-            return future
-        return submit(lane, callback, fn, *args, **kwargs)
+    _cutting_raised(qtbot, w)
+    # the held design's analysis slowed: still running when the slider moves
+    submitted, futures, outcomes = _recorded(monkeypatch, analyse, _slow_analyse)
 
     def stopped(lane):  # with the design the viewport shows at the time
         stops.append((lane, w.rebuilder.last.design.helix_angle))
         stop(lane)
 
     stops, stop = [], jobs.stop
-    monkeypatch.setattr(jobs, "submit", recorded)
     monkeypatch.setattr(jobs, "stop", stopped)
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
@@ -155,10 +158,10 @@ def test_an_analysis_started_at_a_rest_gives_up_when_the_slider_moves_on(
     qtbot.waitUntil(lambda: submitted == [37.0], timeout=20000)  # held still: analysed
     qtbot.waitUntil(lambda: futures[0].running(), timeout=20000)  # in the cutting process
     slider.setValue(39.0)  # moved on: the held design's analysis is stale
-    qtbot.waitUntil(lambda: 37.0 in outcomes, timeout=20000)
-    assert outcomes[37.0].error is None
-    assert outcomes[37.0].value is None  # given up before its parts
-    assert outcomes[37.0].seconds < 5.0  # not after its pause of 10 s
+    qtbot.waitUntil(lambda: 0 in outcomes, timeout=20000)  # 37's
+    assert outcomes[0].error is None
+    assert outcomes[0].value is None  # given up before its parts
+    assert outcomes[0].seconds < 5.0  # not after its pause of 10 s
     assert stops[0] == ("cutting", 37.0)  # at the step, before 39's frame (or rest) came
     slider.setSliderDown(False)
     d = settle(w).design
@@ -181,23 +184,8 @@ def test_a_rest_on_a_design_whose_given_up_studies_still_run_waits_for_its_own(
 ):
     w = window
     settle(w)
-    events, submitted, futures, submit = [], [], [], jobs.submit
-
-    def recorded(lane, callback, fn, *args, **kwargs):
-        if fn is studies.studies:
-            k = len(submitted)
-            submitted.append(args[0].helix_angle)
-
-            def arrived(outcome):
-                events.append(f"studies {k} in")
-                callback(outcome)
-
-            future = submit(lane, arrived, _stubborn_studies if k == 0 else fn, *args, **kwargs)
-            futures.append(future)
-            return future
-        return submit(lane, callback, fn, *args, **kwargs)
-
-    monkeypatch.setattr(jobs, "submit", recorded)
+    events = []
+    submitted, futures, _ = _recorded(monkeypatch, studies.studies, _stubborn_studies, events)
     w.rebuilder.resting.connect(lambda d: events.append(f"resting {d.helix_angle}"))
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
@@ -218,21 +206,8 @@ def test_an_analysis_stopped_by_other_work_in_its_lane_starts_again(
     window, qtbot, settle, monkeypatch
 ):
     w = window
-    w.docks["cutting"].raise_()
-    qtbot.waitUntil(lambda: on_screen(w.cutting) and w.cutting.shown is not None, timeout=30000)
-    qtbot.waitUntil(lambda: not w.cutting.busy, timeout=30000)
-    submitted, futures, submit = [], [], jobs.submit
-
-    def recorded(lane, callback, fn, *args, **kwargs):
-        if fn is analyse:
-            submitted.append(args[0].helix_angle)
-            slow = len(submitted) == 1
-            future = submit(lane, callback, _slow_analyse if slow else fn, *args, **kwargs)
-            futures.append(future)
-            return future
-        return submit(lane, callback, fn, *args, **kwargs)
-
-    monkeypatch.setattr(jobs, "submit", recorded)
+    _cutting_raised(qtbot, w)
+    submitted, futures, _ = _recorded(monkeypatch, analyse, _slow_analyse)
     slider = w.panel.editors["helix_angle"].slider
     slider.setSliderDown(True)
     slider.setValue(39.0)

@@ -12,7 +12,7 @@ frames it again from the same direction (`auto_frame`, View ▸ Re-frame on size
 The viewport is a native window of its own (``WA_NativeWindow``). Its ``QOpenGLWidget`` is then
 composited into this window only: without it the whole main window switches to OpenGL
 composition, and under a software renderer (Xvfb, llvmpipe) every repaint of any widget (a
-slider step, a label, a plot) redrew and swapped the full 1600×1000 window, 15-45 ms a pass.
+slider step, a label, a plot) redrew and swapped the full window.
 
 A software renderer's time goes with the pixels, not the triangles: preview frames (a drag)
 are rendered at `PREVIEW_SCALE` of the viewport's pixels per side and stretched to it by the

@@ -31,7 +31,7 @@ ENVELOPE_RESOLUTION = (96, 64)  # (around, along) samples of the envelope surfac
 # meshes carry the model's accuracy (volume, slices). A pixel of a 1000-pixel view of an 80 mm
 # tool is about 0.1 mm. Full: polygon tolerance 0.01 mm, chord sag between rings
 # rho·dpsi²/8 <= 0.011 mm (rho = 6 mm), a tenth of a pixel (at 0.006 and 0.005 mm, 56 % more
-# triangles: the same picture within FXAA's noise, 14 ms more to build, 7 to draw). Preview
+# triangles to build and draw: the same picture within FXAA's noise). Preview
 # (while dragging, drawn at half the pixels per side: a pixel is about 0.2 mm): 0.03 mm and
 # 0.07 mm, a third of the triangles fewer than at 0.02 and 0.03 mm (the neck held half of
 # them), which a software renderer draws, and the frames process builds, in proportion.

@@ -159,7 +159,7 @@ class SectionView(QWidget):
                 size = label.minimumSize()  # the text's box, what the legend's layout uses
                 label.setText(text)
                 resized |= label.minimumSize() != size
-        if resized:  # the same sizes keep the legend's layout (a refit costs ~3 ms)
+        if resized:  # the same sizes keep the legend's layout: no refit
             self.plot.fit_legend()
         self._show_profile(frame)
         if self._radius is None or not math.isclose(radius, self._radius, rel_tol=0.05):

@@ -307,8 +307,8 @@ def _rule_of_thumb(d: ToolDesign, name: str, values: np.ndarray, valid: np.ndarr
     """π(0.8·R_K)⁴/4 (mm⁴, thesis ch. 1.4) of ``d`` with ``name`` at each value; NaN if invalid.
 
     ``valid`` (bool per value) is what the sweep found. R_K = D/2 changes with the diameter
-    only: another swept field leaves ``d``'s, with no design to validate per value (~3-8 ms
-    each on the UI thread).
+    only: another swept field leaves ``d``'s, with no design to validate per value (on the UI
+    thread).
     """
     out = np.full(len(values), math.nan)
     for k in np.flatnonzero(valid):

@@ -359,8 +359,8 @@ def _properties(polygon, n: int) -> SectionProperties:
     poly = _as_polygons(polygon)
     if poly.ndim != 2:
         raise DesignError(f"properties needs one (M, 2) polygon, got {poly.shape}", ())
-    # `_green_sums` with a turned last edge, written for one polygon: its (..., M) indexing
-    # costs 0.7 µs a call, 6 % of this function, which the thesis comparison times
+    # `_green_sums` with a turned last edge, written for one polygon (no (..., M) indexing:
+    # the thesis comparison calls this for every section it times)
     z0 = np.ascontiguousarray(poly).view(np.complex128).ravel()
     z1 = np.empty_like(z0)  # the next vertex; after the last, the next tooth's first
     z1[:-1] = z0[1:]

@@ -120,7 +120,7 @@ def cpu_ms(funcs, warm: int = 3) -> tuple[float, float]:
 def studies_ms(repeat: int = 20) -> dict[str, tuple[float, float]]:
     """(min, median) CPU ms of the studies job and of a design's validation, new designs.
 
-    The studies job (`work.studies.studies`: inertia over 2..8 flutes and the three fits) of
+    The studies jobs (`work.studies.versus` over 2..8 flutes, `splines`: the three fits) of
     the default design with a new helix angle each time; its caches warm from the designs
     before, as in the worker process. Validation: `ToolDesign.with_changes` of the default
     design, a new value each call; a helix step, a core step (the flute profile built and
@@ -133,7 +133,7 @@ def studies_ms(repeat: int = 20) -> dict[str, tuple[float, float]]:
     core = [0.55 + 0.0005 * i for i in range(10 * repeat + 3)]
     return {
         "studies job, new design (flutes 2..8, fits)": cpu_ms(
-            [lambda d=d: studies.studies(d, sweep, True) for d in designs]
+            [lambda d=d: (studies.versus(d, *sweep), studies.splines(d)) for d in designs]
         ),
         "with_changes(helix_angle), validated": cpu_ms(
             [lambda h=h: d0.with_changes(helix_angle=h) for h in helix]

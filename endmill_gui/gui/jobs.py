@@ -1,33 +1,45 @@
-"""Slow pure work in worker processes, off the UI thread's interpreter lock.
+"""Slow pure work in worker processes, off the UI thread's interpreter lock: the lanes.
 
 Python threads share one interpreter lock, so work computed on a thread holds up the UI
-thread for as long as it runs. The window's frames (`frame_parts.frame_parts`), its studies
-(`studies.studies`) and the Cutting dock's analysis run in worker processes instead: one
+thread for as long as it runs. The window's work runs in worker processes instead: one
 process per `LANES` entry, shared by every window of the application, started with
 multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is unsafe) and warmed
-by importing what its lane runs at its start (`Lane.warms`, `worker_process.warm`). `start`
-starts lanes: the application the frame lanes first (`FRAME_LANES`, what a window's first
-frame waits for), the window the others behind its first frame; a lane not started yet starts
-with its first job. A lane keeps its process, so the
-caches of the work it runs (the model's per design, the torsion constant per section shape,
-the beam per design) stay warm across jobs; after a release the three lanes share the
-machine's two cores, the UI thread ahead, then the frame (`LANES`' niceness). A process that
-died is replaced by the lane's next job.
+by importing what its lane runs (`Lane.warms`, `worker_process.warm`). `start` starts lanes:
+the application the frame lanes first (`FRAME_LANES`, what a window's first frame waits for),
+the window the others behind its first frame; a lane not started yet starts with its first
+job. A lane keeps its process, so the caches of its work (the model's per design, the torsion
+constant per section shape) stay warm; a process that died is replaced by the lane's next job.
 
-`submit` returns the `concurrent.futures.Future`; its `Outcome` is delivered to a callback on
-the UI thread through a queued Qt signal. A cancelled job delivers nothing, nor does a job
-whose callback is a method of a QObject deleted meanwhile (a window gone). A running job
-is not interrupted, so a `Slot` keeps one job of a kind in its lane and lets the latest of the
-requests made meanwhile follow it (a drag through a combo box runs two sweeps, not ten); a job
-written to give up between its parts takes a `stop_token`, and `stop` ends it at its next part.
-`shutdown` (at the application's ``aboutToQuit`` and at exit) cancels waiting jobs, stops the
-running ones and joins the processes; a UI process killed before it could do so takes its
-workers with it (`worker_process.exit_with_parent`).
+Work is asked for through a `Slot`: latest wins (one run at a time, a newer request waits for
+it and replaces any older one waiting), each run has a number and, if the slot ``stops``, a
+stop token that a newer request sets (the run gives up at its next part), and results are kept
+by their inputs (``kept``: the same key again is answered without running). Every lane's
+contract (each runs one job at a time, in the order submitted):
+
+- "frames" and "outlines" (niceness 3: below the UI thread, whose software rendering wants
+  both cores): the two halves of a frame at once (`frame_parts.body_part`, `outline_part`),
+  one `Slot` per window (`rebuild.Rebuilder`). A request supersedes the frame computing, which
+  runs on and is shown as a step of the drag (``stale``); nothing is kept.
+- "studies" (niceness 7: after the frame): a frame's versus study and its edge-spline fits
+  (`studies.versus`, `studies.splines`), a `Slot` each, kept by the fields they read
+  (`studies.sweep_key`, `spline_key`); a newer design's supersedes them, the fits stop at their
+  next method, and a superseded result is kept, not shown. Also the parameter panel's slider
+  ranges, one field per run, nothing kept.
+- "cutting" (niceness 7): the Cutting dock's analysis, then its torsion (one `Slot`, stopped
+  between its parts, kept by design and conditions: a rest's analysis is its release's), and
+  its versus study, a chunk of values per run (another `Slot`; a chunk runs to its end).
+
+`submit` is the bare call underneath: the `concurrent.futures.Future`, whose `Outcome` goes to
+a callback on the UI thread through a queued Qt signal; nothing is delivered to a method of a
+QObject deleted meanwhile (a window gone). `shutdown` (at the application's ``aboutToQuit`` and
+at exit) cancels waiting jobs, ends the running ones and joins the processes; a UI process
+killed before it could do so takes its workers with it (`worker_process.exit_with_parent`).
 """
 
 from __future__ import annotations
 
 import atexit
+import dataclasses
 import functools
 import multiprocessing
 import sys
@@ -43,26 +55,20 @@ import shiboken6
 from PySide6.QtCore import QCoreApplication, QObject, Qt, Signal
 
 from ..work import process as worker_process
+from ..work import tunings
 
 
 @dataclass(frozen=True)
 class Lane:
-    """A lane's worker process: its niceness and the modules it imports at its start (`warm`)."""
+    """A lane's worker process: its niceness and the modules it imports at its start (`warm`).
+
+    The frame lanes leave out the finite elements of torsion (a first frame waits for them).
+    """
 
     niceness: int
     warms: tuple[str, ...]
 
 
-# The UI thread's software rendering (llvmpipe) wants both cores; a frame computed beside it at
-# the same priority slowed it down (UI-thread CPU per drag frame 53-60 ms against 45-48 at
-# niceness 3, bench_gui at load 6-8). After a release the frame the user waits for first goes
-# ahead of the studies and the analysis (Linux weighs nice 3 and 7 at about 1/2 and 1/5 of
-# nice 0; at 19, 1/70, the studies of a release without a rest waited for the frame's paint:
-# release -> everything 136 -> 204 ms after a drag of 30 ms steps). A frame's two halves
-# ("frames": the body, "outlines": the rest, `frame_parts`) compute beside each other
-# (`submit_all`). Each process imports what its lane runs, the scipy modules the model
-# imports on first use included (no job pays for them); the frame lanes, whose warm-up a
-# window's first frame waits for, leave out the finite elements of torsion.
 LANES = {
     "frames": Lane(3, ("endmill_gui.work.frame_parts", "scipy.sparse.csgraph")),  # end_mesh
     "outlines": Lane(3, ("endmill_gui.work.frame_parts",)),
@@ -81,9 +87,8 @@ LANES = {
 }
 FRAME_LANES = ("frames", "outlines")  # what a window's first frame waits for
 START_METHOD = "spawn"
-# The pool's threads in the UI process (its queue feeder and result reader) wait for the UI
-# thread's interpreter lock to send a job and to take its result: at most this long (s; Python's
-# default 5 ms). A preview's submission to outcome, but the job's own time, 4.6-5.2 -> 3.4-3.9 ms.
+# s the UI process's threads (the pool's queue feeder and result reader) wait at most for the
+# UI thread's interpreter lock (Python's default 5 ms): the "switch_interval" tuning
 SWITCH_INTERVAL = 0.001
 
 
@@ -91,8 +96,9 @@ SWITCH_INTERVAL = 0.001
 class Outcome:
     """What a job gave: ``value`` or ``error`` (the exception, remote traceback as its cause).
 
-    ``pid`` is the worker process it ran in (``None`` if it failed), ``seconds`` its wall
-    time and ``cpu_seconds`` the CPU time it took there.
+    ``pid`` is the worker process it ran in (``None`` if it failed or was kept), ``seconds``
+    its wall time and ``cpu_seconds`` the CPU time it took there; ``run`` and ``key`` are the
+    `Slot` run's number and key.
     """
 
     value: Any = None
@@ -100,6 +106,8 @@ class Outcome:
     pid: int | None = None
     seconds: float = 0.0
     cpu_seconds: float = 0.0
+    run: int = 0
+    key: Any = None
 
 
 class _Relay(QObject):
@@ -136,7 +144,7 @@ def _alive(callback) -> bool:
 
 _executors: dict[str, ProcessPoolExecutor] = {}
 _relay: _Relay | None = None
-_counters: SharedMemory | None = None  # one int64 per lane: `stop` moves it on (`Stop`)
+_cells: SharedMemory | None = None  # the stop tokens' ring (`worker_process.Stop`)
 
 
 def start(lanes: tuple[str, ...] = tuple(LANES)) -> None:
@@ -150,14 +158,15 @@ def start(lanes: tuple[str, ...] = tuple(LANES)) -> None:
 
 
 def _open() -> None:
-    """The lanes' stop counters, the relay and the shutdown at quit and exit, once."""
-    global _relay, _counters
+    """The stop tokens' ring, the relay and the shutdown at quit and exit, once."""
+    global _relay, _cells
     if _relay is not None:
         return
-    sys.setswitchinterval(SWITCH_INTERVAL)
-    _counters = SharedMemory(create=True, size=8 * len(LANES))
-    atexit.register(_counters.unlink)
-    worker_process.open_counters(_counters.name)
+    if tunings.on("switch_interval"):
+        sys.setswitchinterval(SWITCH_INTERVAL)
+    _cells = SharedMemory(create=True, size=8 * worker_process.CELLS)
+    atexit.register(_cells.unlink)
+    worker_process.open_cells(_cells.name)
     _relay = _Relay()
     app = QCoreApplication.instance()
     if app is not None:
@@ -172,11 +181,16 @@ def _executor(lane: str) -> ProcessPoolExecutor:
             1,
             multiprocessing.get_context(START_METHOD),
             initializer=worker_process.warm,
-            initargs=(LANES[lane].niceness, _counters.name, LANES[lane].warms),
+            initargs=(niceness(lane), _cells.name, LANES[lane].warms),
         )
         executor.submit(int)  # starts the process, which warms up before its first job
         _executors[lane] = executor
     return executor
+
+
+def niceness(lane: str) -> int:
+    """What ``lane``'s process adds to its niceness: `Lane.niceness` (the "niceness" tuning)."""
+    return LANES[lane].niceness if tunings.on("niceness") else 0
 
 
 def _drop(lane: str) -> None:
@@ -206,20 +220,8 @@ def submit(lane: str, callback: Callable[[Outcome], None], fn, *args, **kwargs) 
     return future
 
 
-def stop_token(lane: str) -> worker_process.Stop:
-    """A `Stop` for a job about to be submitted to ``lane``: true once `stop` is called."""
-    _open()
-    return worker_process.stop_token(list(LANES).index(lane))
-
-
-def stop(lane: str) -> None:
-    """Stop the jobs submitted to ``lane`` with a `stop_token` so far, at their next part."""
-    _open()
-    worker_process.stop(list(LANES).index(lane))
-
-
 def submit_all(callback: Callable[[Outcome], None], *calls: tuple) -> list[Future]:
-    """Run every ``(lane, fn, args)`` of ``calls`` at once, each in its lane (`submit`).
+    """Run every ``(lane, fn, args[, kwargs])`` of ``calls`` at once, each in its lane (`submit`).
 
     ``callback`` gets one `Outcome` on the UI thread once all are in: ``value`` the tuple of
     their values, or the first failure's ``error``; ``pid`` the first call's process,
@@ -243,64 +245,153 @@ def submit_all(callback: Callable[[Outcome], None], *calls: tuple) -> list[Futur
         )
 
     return [
-        submit(lane, functools.partial(arrived, k), fn, *args)
-        for k, (lane, fn, args) in enumerate(calls)
+        submit(lane, functools.partial(arrived, k), fn, *args, **(kwargs[0] if kwargs else {}))
+        for k, (lane, fn, args, *kwargs) in enumerate(calls)
     ]
 
 
-class Kept(OrderedDict):
-    """The last ``size`` results of jobs, by what they depend on (a key of their inputs)."""
+@dataclass
+class _Run:
+    """One run of a `Slot`: its number, key and calls ``(lane, fn, args, kwargs)``."""
 
-    def __init__(self, size: int):
-        super().__init__()
-        self.size = size
+    number: int
+    key: Any
+    calls: tuple
+    token: worker_process.Stop | None = None
+    dropped: bool = False  # `Slot.cancel`: its outcome goes nowhere (its value is still kept)
 
-    def keep(self, key, value) -> None:
-        """Keep ``value`` under ``key``, dropping the oldest beyond ``size``."""
-        self[key] = value
-        self.move_to_end(key)
-        while len(self) > self.size:
-            self.popitem(last=False)
+    @property
+    def stopped(self) -> bool:
+        return self.token is not None and self.token()
 
 
 class Slot:
-    """One job at a time of one kind in ``lane``: a request while one runs waits, latest wins."""
+    """Runs of one kind: latest wins, each numbered, stopped by its token, kept by its key.
 
-    def __init__(self, lane: str):
-        self.lane = lane
-        self._running: Future | None = None
-        self._waiting: tuple | None = None
+    Parameters
+    ----------
+    lane : str
+        Where `submit` runs (`submit_all` names each call's lane).
+    done : callable (Outcome) -> None
+        Gets the outcome of the latest run, on the UI thread (at once for a key kept).
+    stale : callable (Outcome) -> None, optional
+        Gets the outcome of a run that a newer one superseded (default: dropped).
+    kept : int
+        How many values to keep by their run's key, the most recent (0: none). A run's
+        value is kept on arrival, superseded or not, unless it failed or gave up (``None``).
+    stops : bool
+        Whether each run gets ``stop=`` its token (`worker_process.Stop`), set when a newer
+        run supersedes it or `cancel` drops it: a run that asks it gives up at its next part.
+    """
+
+    def __init__(
+        self,
+        lane: str,
+        done: Callable[[Outcome], None],
+        *,
+        stale: Callable[[Outcome], None] | None = None,
+        kept: int = 0,
+        stops: bool = False,
+    ):
+        self.lane, self.done, self.stale, self.stops = lane, done, stale, stops
+        self.run = 0  # the latest run's number
+        self._size = kept
+        self._kept: OrderedDict = OrderedDict()
+        self._running: _Run | None = None
+        self._waiting: _Run | None = None
+        self._due: _Run | None = None  # the latest run until its outcome is delivered
 
     @property
     def busy(self) -> bool:
-        """Whether a job of this slot runs or waits."""
-        return self._running is not None or self._waiting is not None
+        """Whether the latest run's outcome is still to come."""
+        return self._due is not None
 
-    def submit(self, callback: Callable[[Outcome], None], fn, *args, **kwargs) -> None:
-        """`submit` ``fn`` now if the slot is free, else after the running job.
+    @property
+    def key(self) -> Any:
+        """The key of the run whose outcome is still to come (``None`` if none)."""
+        return None if self._due is None else self._due.key
 
-        A request waiting is replaced; ``callback`` gets its `Outcome` as `submit`'s does.
+    def result(self, key) -> Any:
+        """The value kept under ``key``, or ``None``."""
+        return self._kept.get(key)
+
+    def submit(self, fn, *args, key=None, **kwargs) -> int:
+        """Run ``fn(*args, **kwargs)`` in ``lane`` as the latest run (`submit_all`)."""
+        return self.submit_all((self.lane, fn, args, kwargs), key=key)
+
+    def submit_all(self, *calls: tuple, key=None) -> int:
+        """Run every ``(lane, fn, args[, kwargs])`` of ``calls`` at once as the latest run.
+
+        The run computing is superseded (its token set, its outcome to ``stale``) and this one
+        follows it, replacing any run waiting. A ``key`` (hashable, of the inputs) kept is
+        answered at once; the key of the run computing, not stopped, makes it the latest
+        again. ``fn`` and the arguments must pickle. Returns the latest run's number.
         """
-        self._waiting = (callback, fn, args, kwargs)
-        if self._running is None:
-            self._next()
+        running = self._running
+        if key is not None and running is not None and running.key == key and not running.stopped:
+            self._waiting, self._due, running.dropped = None, running, False
+            return running.number
+        self._cancel()
+        self.run += 1
+        run = _Run(self.run, key, tuple((*call, {})[:4] for call in calls))
+        if key is not None and key in self._kept:
+            self._kept.move_to_end(key)
+            _call(self.done, Outcome(self._kept[key], run=run.number, key=key))
+            return run.number
+        self._waiting = self._due = run
+        if running is None:
+            self._start()
+        return run.number
 
     def cancel(self) -> None:
-        """Forget the waiting request; the running job's outcome is still delivered."""
-        self._waiting = None
+        """Drop the run waiting and stop the one computing: no outcome comes (values are kept)."""
+        self._cancel()
+        if self._running is not None:
+            self._running.dropped = True
 
-    def _next(self) -> None:
-        callback, fn, args, kwargs = self._waiting
-        self._waiting = None
+    def _cancel(self) -> None:
+        self._waiting = self._due = None
+        if self._running is not None and self._running.token is not None:
+            self._running.token.set()
 
-        def done(outcome: Outcome) -> None:
-            self._running = None
-            if self._waiting is not None:
-                self._next()
-            if _alive(callback):
-                callback(outcome)
+    def _start(self) -> None:
+        _open()
+        run, self._waiting = self._waiting, None
+        self._running = run
+        calls = run.calls
+        if self.stops:
+            run.token = worker_process.stop_token()
+            calls = tuple(
+                (lane, fn, args, {**kw, "stop": run.token}) for lane, fn, args, kw in calls
+            )
+        arrived = functools.partial(self._arrived, run)
+        if len(calls) == 1:
+            lane, fn, args, kwargs = calls[0]
+            submit(lane, arrived, fn, *args, **kwargs)
+        else:
+            submit_all(arrived, *calls)
 
-        self._running = submit(self.lane, done, fn, *args, **kwargs)
+    def _arrived(self, run: _Run, outcome: Outcome) -> None:
+        self._running = None
+        outcome = dataclasses.replace(outcome, run=run.number, key=run.key)
+        if self._size and run.key is not None and outcome.error is None:
+            if outcome.value is not None:
+                self._kept[run.key] = outcome.value
+                self._kept.move_to_end(run.key)
+                while len(self._kept) > self._size:
+                    self._kept.popitem(last=False)
+        if self._waiting is not None:
+            self._start()
+        if run is self._due:
+            self._due = None
+            _call(self.done, outcome)
+        elif not run.dropped and self.stale is not None:
+            _call(self.stale, outcome)
+
+
+def _call(callback: Callable[[Outcome], None], outcome: Outcome) -> None:
+    if _alive(callback):
+        callback(outcome)
 
 
 def shutdown() -> None:

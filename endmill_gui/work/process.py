@@ -3,10 +3,11 @@
 A call's result comes back as a `Parcel`: its large arrays in shared memory, so the pool's
 pipe carries only a small pickle (through the pipe, 64 kB at a time and each read waiting for
 the UI process's interpreter lock, a full frame's 3 MB took tens of ms under load). A job that
-may be given up takes a `Stop`: it asks it between its parts, and the UI process stops it by
-moving its lane's counter on (`jobs.stop`; the counters are one block of shared memory). Nothing
-here imports Qt or PyVista (an import-linter contract): a worker process loads only the model,
-the mechanics, the display arrays and what they use.
+may be given up takes a `Stop`, its run's token: it asks it between its parts, and the UI
+process sets it when the run is superseded (`jobs.Slot`). The tokens are cells of one block of
+shared memory, a ring of `CELLS` int64 that every process opens (`open_cells`). Nothing here
+imports Qt or PyVista (an import-linter contract): a worker process loads only the model, the
+mechanics, the display arrays and what they use.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import ctypes
 import ctypes.util
 import functools
 import importlib
+import itertools
 import os
 import pickle
 import threading
@@ -22,26 +24,30 @@ import time
 from dataclasses import dataclass
 from multiprocessing.shared_memory import SharedMemory
 
+from . import tunings
+
 SHARED_BYTES = 256 * 1024  # results whose arrays hold less go through the pipe whole
 PARENT_CHECK = 0.25  # s between two looks at whether the UI process is still there
+CELLS = 256  # stop tokens in the ring: a run outlived by this many newer tokens reads as stopped
 # glibc's `mallopt` parameters and the values `keep_freed_memory` sets (bytes)
 _M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3
 _HEAP = {_M_TRIM_THRESHOLD: 1 << 30, _M_TOP_PAD: 64 << 20, _M_MMAP_THRESHOLD: 64 << 20}
 
 
-def warm(niceness: int = 0, counters: str | None = None, modules: tuple[str, ...] = ()) -> None:
+def warm(niceness: int = 0, cells: str | None = None, modules: tuple[str, ...] = ()) -> None:
     """Import ``modules``, what the jobs use, once at the process's start (no job pays for it).
 
     ``niceness`` is added to the process's (lower priority: its work may wait for another's).
     The process ends with the UI process (`exit_with_parent`), keeps the memory it frees
-    (`keep_freed_memory`) and opens the lanes' stop counters, the shared memory block named
-    ``counters`` (`open_counters`).
+    (`keep_freed_memory`, the "allocator" tuning) and opens the stop tokens' ring, the shared
+    memory block named ``cells`` (`open_cells`).
     """
     exit_with_parent(os.getppid())
     os.nice(niceness)
-    keep_freed_memory()
-    if counters is not None:
-        open_counters(counters)
+    if tunings.on("allocator"):
+        keep_freed_memory()
+    if cells is not None:
+        open_cells(cells)
     for module in modules:
         importlib.import_module(module)
 
@@ -83,41 +89,44 @@ def keep_freed_memory() -> bool:
     return all(libc.mallopt(option, value) == 1 for option, value in _HEAP.items())
 
 
-_counters: memoryview | None = None  # the lanes' stop counters (int64), once opened
-_block: SharedMemory | None = None  # their shared memory, kept open with the view
+_cells: memoryview | None = None  # the stop tokens' ring (int64), once opened
+_block: SharedMemory | None = None  # its shared memory, kept open with the view
+_marks = itertools.count(1)  # the UI process's next token
 
 
-def open_counters(name: str) -> None:
-    """View the lanes' stop counters in the shared memory block ``name`` (`jobs` made it)."""
-    global _block, _counters
+def open_cells(name: str) -> None:
+    """View the stop tokens' ring in the shared memory block ``name`` (`jobs` made it)."""
+    global _block, _cells
     _block = SharedMemory(name)
-    _counters = _block.buf.cast("q")
+    _cells = _block.buf.cast("q")
 
 
 @dataclass(frozen=True)
 class Stop:
-    """Whether the job that holds it is no longer wanted: call it (picklable, `jobs.stop_token`).
+    """Whether the run that holds it is no longer wanted: call it (picklable, `stop_token`).
 
-    True once the counter of lane number ``lane`` has moved on from ``count``, the value it had
-    when the job was submitted (`jobs.stop`); never in a process without the counters.
+    True once `set` (its cell no longer holds its ``mark``); never in a process without the ring.
     """
 
-    lane: int
-    count: int
+    cell: int
+    mark: int
 
     def __call__(self) -> bool:
         """Whether to give up now."""
-        return _counters is not None and _counters[self.lane] != self.count
+        return _cells is not None and _cells[self.cell] != self.mark
+
+    def set(self) -> None:
+        """Stop the run at its next part (the ring open)."""
+        if _cells[self.cell] == self.mark:
+            _cells[self.cell] = 0
 
 
-def stop_token(lane: int) -> Stop:
-    """A `Stop` for lane number ``lane`` as its counter stands (the counters open)."""
-    return Stop(lane, _counters[lane])
-
-
-def stop(lane: int) -> None:
-    """Move lane number ``lane``'s counter on: every `Stop` of it made so far turns true."""
-    _counters[lane] += 1
+def stop_token() -> Stop:
+    """A new `Stop`, not set: the next cell of the ring (the ring open)."""
+    mark = next(_marks)
+    token = Stop(mark % CELLS, mark)
+    _cells[token.cell] = mark
+    return token
 
 
 def call(fn, args: tuple, kwargs: dict) -> tuple:

@@ -60,7 +60,7 @@ def splines(d: ToolDesign, stop: Callable[[], bool] = _never) -> dict | None:
     """Per fit method (`SPLINE_METHODS`): control points, max error (mm) and pieces, or error.
 
     `edges.spline.fit` at the design's ``spline_tolerance``; a refused fit gives ``"error"``.
-    ``None`` if ``stop()`` turned true before a method (the job is given up, `jobs.stop`).
+    ``None`` if ``stop()`` turned true before a method (the run is superseded, `jobs.Slot`).
     """
     from ..model.edges import (
         spline as edge_spline,  # scipy's splines: not imported by the window's process
@@ -81,17 +81,3 @@ def splines(d: ToolDesign, stop: Callable[[], bool] = _never) -> dict | None:
             "pieces": (fit.pieces_torus, fit.pieces_cone),
         }
     return out
-
-
-def studies(
-    d: ToolDesign,
-    sweep: tuple[str, tuple[float, ...]] | None,
-    fits: bool,
-    stop: Callable[[], bool] = _never,
-) -> tuple:
-    """(`versus` over ``sweep`` = (field, values) or ``None``, `splines` or ``None``).
-
-    Each is ``None`` too if ``stop()`` turned true before it (a `jobs.stop_token`).
-    """
-    sweep_values = versus(d, *sweep) if sweep is not None and not stop() else None
-    return sweep_values, splines(d, stop) if fits else None

@@ -65,7 +65,7 @@ def test_dock_shows_the_model_numbers_of_the_current_design(window, qtbot):
 def test_the_dock_says_its_first_analysis_is_coming(qtbot, monkeypatch):
     """On screen with no analysis in yet (here its job is held back), the bar under the plots
     is busy analysing the cut."""
-    monkeypatch.setattr(CuttingDock, "_submit", lambda *args, **kwargs: None)
+    monkeypatch.setattr(CuttingDock, "_start", lambda *args, **kwargs: None)
     w = MainWindow()
     qtbot.addWidget(w)
     w.show()
@@ -273,7 +273,8 @@ def test_a_held_slider_at_rest_is_analysed_and_kept_and_its_release_shows_it_at_
     slider.setValue(37.0)
     d = w.controller.design
     # held still: analysed, with its torsion, and kept; the dock still shows the released design
-    qtbot.waitUntil(lambda: (d, Operation()) in w.cutting._kept, timeout=30000)  # noqa: SLF001
+    steps = w.cutting._steps  # noqa: SLF001 -- what the rest computed, before the release
+    qtbot.waitUntil(lambda: steps.result(("torsion", d, Operation())) is not None, timeout=30000)
     assert w.viewport.frame.quality == "preview"
     assert analysed == [d]
     assert shown == []

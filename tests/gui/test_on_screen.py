@@ -45,9 +45,9 @@ def lanes(monkeypatch):
 
 
 def _studies(lanes):
-    """(design, sweep, fits) of each studies job (not the panel's range refinements, in that lane
-    too; nor the jobs' stop tokens)."""
-    return [args[:3] for name, args in lanes["studies"] if name == "studies"]
+    """(function name, args) of each study submitted (not the panel's range refinements, in that
+    lane too)."""
+    return [(name, args) for name, args in lanes["studies"] if name in ("versus", "splines")]
 
 
 def _release(w, name, value):
@@ -164,15 +164,14 @@ def test_the_studies_ask_for_what_is_on_screen_and_the_rest_when_it_comes(
     d = _release(w, "helix_angle", 33.0)
     frame = settle(w)
     spec = w.versus.sweep(d)
-    [(asked, sweep, fits)] = _studies(lanes)
-    assert (asked, sweep, fits) == (d, (spec.field, spec.values), False)
+    assert _studies(lanes) == [("versus", (d, spec.field, spec.values))]
     np.testing.assert_allclose(
         frame.sweep["i1"], studies.versus(d, spec.field, spec.values)["i1"], rtol=1e-12
     )
     assert frame.splines is None
     _raise_tab(qtbot, w, "spline")
     qtbot.waitUntil(lambda: w.frame.splines is not None and not w.rebuilder.busy, timeout=60000)
-    assert _studies(lanes)[1] == (d, None, True)
+    assert _studies(lanes)[1:] == [("splines", (d,))]
     assert w.frame.splines == studies.splines(d)
     assert w.spline.rows == studies.splines(d)
     assert w.frame.sweep is frame.sweep  # kept: not computed again

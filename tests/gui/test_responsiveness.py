@@ -453,9 +453,10 @@ def _release_events(w, qtbot, settle, monkeypatch, rest: bool):
         return studied and analysed and w.viewport.frame.scene is frame.scene
 
     def recorded(lane, callback, fn, *args, **kwargs):
-        if fn.__name__ != "field_range":  # the panel's range refinements, a moment later
-            events.append(fn.__name__)
-        if fn.__name__ == "versus":
+        name = "inertia versus" if fn is studies.versus else fn.__name__
+        if name != "field_range":  # the panel's range refinements, a moment later
+            events.append(name)
+        if name == "versus":  # the Cutting study's chunks
             shown_before.append(all_else_shown())
         return submit(lane, callback, fn, *args, **kwargs)
 
@@ -471,8 +472,8 @@ def _release_events(w, qtbot, settle, monkeypatch, rest: bool):
     slider.setValue(37.0)
     d = w.controller.design
     if rest:  # the preview painted, then the studies of the design held computed and kept
-        kept = w.rebuilder._kept  # noqa: SLF001 -- what the rest computed, before the release
-        qtbot.waitUntil(lambda: studies.spline_key(d) in kept, timeout=20000)
+        fits = w.rebuilder._studies[1]  # noqa: SLF001 -- what the rest computed, before the release
+        qtbot.waitUntil(lambda: fits.result(studies.spline_key(d)) is not None, timeout=20000)
         assert not w.rebuilder.busy  # a rest's studies are not waited for
     events = after
     slider.setSliderDown(False)
@@ -513,8 +514,9 @@ def test_a_release_at_once_starts_its_frame_and_analysis_the_studies_next_the_st
     assert before == ["body_part", "outline_part"]
     assert after.index("with_torsion") > after.index("analyse")
     order = [e for e in after if e != "with_torsion"]
-    assert order[:6] == [
-        "analyse", "body_part", "outline_part", "painted preview studied", "studies", "painted full"
+    assert order[:7] == [
+        "analyse", "body_part", "outline_part", "painted preview studied",
+        "inertia versus", "splines", "painted full"
     ]  # fmt: skip
     assert after.index("versus") > after.index("painted full")
     _check_everything_shown(window, d, shown_before)
@@ -527,10 +529,14 @@ def test_a_release_after_a_rest_finds_its_studies_computed_and_shows_them_with_t
     # held still, the design's studies started once its preview was painted (with the last
     # full frame's studies), its analysis once they were in
     order = [e for e in before if e != "with_torsion"]
-    assert order == ["body_part", "outline_part", "painted preview studied", "studies", "analyse"]
+    assert order == [
+        "body_part", "outline_part", "painted preview studied", "inertia versus", "splines",
+        "analyse"
+    ]  # fmt: skip
     # the release computes its frame, neither the studies nor the analysis again: the full
     # frame is painted once, with the studies
-    assert "studies" not in after
+    assert "inertia versus" not in after
+    assert "splines" not in after
     assert "analyse" not in after
     order = [e for e in after if e != "with_torsion"]
     assert order[:3] == ["body_part", "outline_part", "painted full studied"]

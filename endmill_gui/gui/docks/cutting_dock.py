@@ -9,16 +9,16 @@ with a busy bar, the finite-element torsion of the section (`with_torsion`, cach
 shape in that process). The versus study (`mechanics.study.versus`, the slowest) starts only
 once everything else of the design is shown, and runs `STUDY_CHUNK` values per job: when the
 design or the conditions change, the chunks not yet run are dropped, so the next design's work
-waits for one chunk at most. Each is one `jobs.Slot`: a newer request waits for the step
-running, replacing any older one that waits; results of stale requests are dropped.
+waits for one chunk at most. Each is one `jobs.Slot` in the "cutting" lane (latest wins): the
+analysis and its torsion kept by (design, conditions), a superseded step stopped at its next
+part (the torsion's between two finite-element sections, those solved staying cached in the
+worker); a study chunk runs to its end, its outcome dropped when the study is.
 
 A held slider at rest (`rebuild.Rebuilder.resting`, once its studies are in) has its design
 analysed too, and kept (`ahead`): its release finds the analysis in, or computing. During a
 drag the dock keeps showing the design released last, greyed and marked "for the released
-design" until the new numbers are in (`CuttingPlot.set_stale`). An analysis that a newer one
-supersedes, or one from a rest that the slider has moved on from, gives up at its next part
-(`jobs.stop`), its torsion step between two finite-element sections (those solved stay cached
-in the worker); a study chunk runs to its end.
+design" until the new numbers are in (`CuttingPlot.set_stale`); an analysis from a rest that
+the slider has moved on from is stopped.
 
 Work is done for what can be seen (`docks.on_screen`): while the dock is closed or a tab behind
 another, a request only remembers its design and conditions, and the analysis starts when the
@@ -28,7 +28,6 @@ stops (its chunks dropped) when it is not.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
 
 from PySide6.QtCore import Qt, Signal
@@ -70,16 +69,13 @@ class CuttingDock(QSplitter):
         self._design: ToolDesign | None = None
         self._current: ToolDesign | None = None  # the window's design now (a held slider's too)
         self._asked: tuple | None = None  # (design, operation) the window shows
-        self._computing: tuple | None = None  # the job whose steps run, of run number `_run`
-        self._run = 0
-        self._kept = jobs.Kept(ANALYSES_KEPT)  # job -> its analysis with torsion
-        self._steps = jobs.Slot("cutting")  # the analysis, then its torsion
+        # the analysis, then its torsion: keyed by (step, design, operation)
+        self._steps = jobs.Slot("cutting", self._step_done, kept=2 * ANALYSES_KEPT, stops=True)
         self.busy = False
         self.shown: tuple | None = None  # (design, operation) of the analysis on screen
         self.pids: dict[str, int] = {}  # the worker process each kind of step last ran in
         self._study_asked: tuple | None = None
-        self._study_serial = 0
-        self._study = jobs.Slot("cutting")
+        self._study = jobs.Slot("cutting", self._chunk_done)
         self._study_left: list[tuple] = []  # the chunks of values not yet submitted
         self._study_points: list = []  # the `study.CutPoint` of the chunks run
         self.study_busy = False
@@ -121,14 +117,15 @@ class CuttingDock(QSplitter):
             return
         self._asked = job
         self.drop_study()
-        if self._computing not in (None, job):
-            self._give_up()
-        kept = self._kept.get(job)
+        if self._steps.key is not None and self._steps.key[1:] != job:
+            self._steps.cancel()
+        kept = self._steps.result(("torsion", *job))
         if kept is not None:
             self._show(job, kept, final=True)
             return
         self.busy = True
-        if self._computing is None:
+        self.plot.set_busy(True, ANALYSIS_TEXT)
+        if not self._steps.busy:  # else computing it since a rest: shown as it comes
             self._start(job)
 
     def ahead(self, d: ToolDesign) -> None:
@@ -137,51 +134,27 @@ class CuttingDock(QSplitter):
         Only on screen, and never in place of the analysis the window shows.
         """
         job = (d, self.controller.operation)
-        if not docks.on_screen(self) or job in self._kept or job == self._asked:
+        if not docks.on_screen(self) or self._steps.result(("torsion", *job)) or job == self._asked:
             return
-        if self._computing is not None:
-            if self._computing in (job, self._asked):  # computing it, or the window's own first
-                return
-            self._give_up()
+        if self._steps.key is not None and self._steps.key[1:] in (job, self._asked):
+            return  # computing it, or the window's own first
         self._start(job)
 
-    def _give_up(self) -> None:
-        """The analysis computing gives up at its next part (`jobs.stop`), its outcome dropped."""
-        jobs.stop("cutting")
-        self._computing = None
-        self._run += 1
-
     def _start(self, job: tuple) -> None:
-        """Submit ``job``'s analysis (nothing else computing); the bar shows the window's own."""
-        self._run += 1
-        self._computing = job
-        token = jobs.stop_token("cutting")
-        self._submit(job, self._run, "analysis", analyse, *job, torsion=False, stop=token)
-        if job == self._asked:
-            self.plot.set_busy(True, ANALYSIS_TEXT)
+        """Submit ``job``'s analysis (first without torsion): it supersedes any other step."""
+        self._steps.submit(analyse, *job, torsion=False, key=("analysis", *job))
 
-    def _submit(self, job: tuple, run: int, step: str, fn, *args, **kwargs) -> None:
-        done = functools.partial(self._step_done, job, run, step)
-        self._steps.submit(done, fn, *args, **kwargs)
-
-    def _step_done(self, job: tuple, run: int, step: str, outcome: jobs.Outcome) -> None:
-        if run != self._run:
-            return  # given up for another job
-        if outcome.error is not None or outcome.value is None:  # failed, or given up
-            self._computing = None
-            if outcome.error is not None and job == self._asked:
+    def _step_done(self, outcome: jobs.Outcome) -> None:
+        step, *job = outcome.key
+        job = tuple(job)
+        if outcome.error is not None:
+            if job == self._asked:
                 self._failed(outcome.error)
-            elif job == self._asked:  # stopped by another window's work (the lane is shared)
-                self._start(job)
             return
         self.pids[step] = outcome.pid
         final = step == "torsion"
-        if final:
-            self._computing = None
-            self._kept.keep(job, outcome.value)
-        else:  # the torsion step starts before the UI thread draws the first numbers
-            token = jobs.stop_token("cutting")
-            self._submit(job, run, "torsion", with_torsion, *job, outcome.value, stop=token)
+        if not final:  # the torsion step starts before the UI thread draws the first numbers
+            self._steps.submit(with_torsion, *job, outcome.value, key=("torsion", *job))
         if job == self._asked:
             self._show(job, outcome.value, final)
 
@@ -216,8 +189,9 @@ class CuttingDock(QSplitter):
         self._mark_stale()
         if self.study_busy and self._study_asked[0] != d:
             self.drop_study()
-        if self._computing not in (None, self._asked) and self._computing[0] != d:
-            self._give_up()
+        key = self._steps.key
+        if key is not None and key[1:] != self._asked and key[1] != d:
+            self._steps.cancel()
 
     def _mark_stale(self) -> None:
         """Grey what is shown while it is not the window's design and conditions (`set_stale`)."""
@@ -226,7 +200,6 @@ class CuttingDock(QSplitter):
 
     def drop_study(self) -> None:
         """Stop the versus study: its chunks not yet run are dropped, a running one's result."""
-        self._study_serial += 1
         self._study_asked = None
         self._study_left = []
         self._study.cancel()
@@ -250,16 +223,13 @@ class CuttingDock(QSplitter):
         self._study_left = [values[i : i + STUDY_CHUNK] for i in range(0, len(values), STUDY_CHUNK)]
         self._study_points = []
         self.study_busy = True
-        self._next_chunk(job, self._study_serial)
+        self._next_chunk()
 
-    def _next_chunk(self, job: tuple, serial: int) -> None:
-        d, op, field, _ = job
-        done = functools.partial(self._chunk_done, job, serial)
-        self._study.submit(done, study.versus, d, op, field, self._study_left.pop(0))
+    def _next_chunk(self) -> None:
+        d, op, field, _ = self._study_asked
+        self._study.submit(study.versus, d, op, field, self._study_left.pop(0))
 
-    def _chunk_done(self, job: tuple, serial: int, outcome: jobs.Outcome) -> None:
-        if serial != self._study_serial:
-            return
+    def _chunk_done(self, outcome: jobs.Outcome) -> None:
         if outcome.error is not None:  # `study.versus` reports refusals; this is a failure
             self.study_busy = False
             self.plot.show_error(_message(outcome.error))
@@ -267,10 +237,10 @@ class CuttingDock(QSplitter):
         self.pids["study"] = outcome.pid
         self._study_points += outcome.value
         if self._study_left:
-            self._next_chunk(job, serial)
+            self._next_chunk()
             return
         self.study_busy = False
-        d, op, field, _ = job
+        d, op, field, _ = self._study_asked
         self.plot.versus.show_points(d, field, self._study_points)
         self.plot.versus.setToolTip(study.note(op, field) or "")
 
@@ -280,15 +250,12 @@ class CuttingDock(QSplitter):
         self.plot.show_error(_message(exc))
 
     def shutdown(self) -> None:
-        """Drop the analysis (window closing): waiting steps cancelled, later results ignored.
+        """Drop the analysis (window closing): later results ignored.
 
-        A step computing gives up at its next part (`jobs.stop`: a torsion step would solve
-        its sections for seconds more); another window's analysis starts again.
+        A step computing gives up at its next part (a torsion step would solve its sections
+        for seconds more).
         """
-        if self._computing is not None:
-            jobs.stop("cutting")
-        self._run += 1
-        self._asked = self._computing = None
+        self._asked = None
         self._steps.cancel()
         self.drop_study()
         self.plot.close()

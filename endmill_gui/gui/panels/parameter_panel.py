@@ -19,7 +19,6 @@ for the drag's end.
 
 from __future__ import annotations
 
-import functools
 import logging
 import math
 
@@ -351,8 +350,7 @@ class ParameterPanel(QScrollArea):
         self._refine_timer = QTimer(self, singleShot=True, interval=REFINE_DELAY_MS)
         self._refine_timer.timeout.connect(self._refine_next)
         self._to_refine: list[str] = []
-        self._refiner = jobs.Slot("studies")
-        self._refine_serial = 0  # of the last refinement scheduled; older results are dropped
+        self._refiner = jobs.Slot("studies", self._refined)  # keyed by (design, field)
         self._noted: ToolDesign | None = None  # the design `end_note` describes
         self._drag_refresh = qthrottled(
             self._refresh_now, timeout=DRAG_REFRESH_MS, leading=False, parent=self
@@ -407,7 +405,6 @@ class ParameterPanel(QScrollArea):
         self._to_refine = [
             n for n in REFINED if self.groups[ToolDesign.field_info(n).group].isExpanded()
         ]
-        self._refine_serial += 1
         self._refine_timer.start()
 
     @property
@@ -417,18 +414,16 @@ class ParameterPanel(QScrollArea):
 
     def _refine_next(self) -> None:
         """Refine the next field's range in the worker; the others follow one at a time."""
-        if self.controller.dragging or not self._to_refine:
+        if self.controller.dragging or not self._to_refine or self._refiner.busy:
             return
         d, name = self.controller.design, self._to_refine.pop(0)
-        done = functools.partial(self._refined, self._refine_serial, d, name)
-        self._refiner.submit(done, field_range, d, name, refine=True)
+        self._refiner.submit(field_range, d, name, refine=True, key=(d, name))
 
-    def _refined(self, serial: int, d: ToolDesign, name: str, outcome: jobs.Outcome) -> None:
-        if serial != self._refine_serial or d != self.controller.design:
-            return  # the design changed since: its refinement is scheduled anew
+    def _refined(self, outcome: jobs.Outcome) -> None:
+        d, name = outcome.key
         if outcome.error is not None:
             _log.error("slider range of %s not refined", name, exc_info=outcome.error)
-        else:
+        elif d == self.controller.design:  # else changed since: its refinement is scheduled anew
             self.editors[name].show_design(d, outcome.value)
         self._refine_next()
 

@@ -7,7 +7,7 @@ the UI thread's interpreter lock and beside each other: `body_part` (the display
 sweep, the end's boolean, the split and the normals) in the "frames" lane and `outline_part`
 (the edges, the envelope, the section and its properties, the curves along z) in the
 "outlines" lane; `assemble` joins them. The UI process only wraps the arrays into PolyData
-(`rebuild.Frame.from_parts`, ~1 ms). Nothing here imports Qt or PyVista (an import-linter
+(`rebuild.Frame.from_parts`). Nothing here imports Qt or PyVista (an import-linter
 contract).
 """
 

@@ -1,8 +1,8 @@
 """What a worker process of `jobs` runs in its own interpreter: its warm-up and each call.
 
 A call's result comes back as a `Parcel`: its large arrays in shared memory, so the pool's
-pipe carries only a small pickle (through the pipe, 64 kB at a time and each read waiting for
-the UI process's interpreter lock, a full frame's 3 MB took tens of ms under load). A job that
+pipe carries only a small pickle (through the pipe, a few kB at a time and each read waiting
+for the UI process's interpreter lock, a full frame's arrays were slow under load). A job that
 may be given up takes a `Stop`, its run's token: it asks it between its parts, and the UI
 process sets it when the run is superseded (`jobs.Slot`). The tokens are cells of one block of
 shared memory, a ring of `CELLS` int64 that every process opens (`open_cells`). Nothing here
@@ -77,10 +77,9 @@ def keep_freed_memory() -> bool:
 
     A frame allocates and frees tens of MB of temporary arrays. By default glibc gives blocks
     above 128 kB back to the system when they are freed (their own mappings, a trimmed heap),
-    and every page of the next frame's arrays is then faulted in afresh: a third of a full
-    frame's CPU time on a virtual machine (2500 faults per full frame; kept, 8). Every worker
-    process calls it at its start (`warm`): it keeps its peak (about 100 MB for the frames).
-    Not the UI process: there it made the UI thread's work per release dearer (bench_gui).
+    and every page of the next frame's arrays is then faulted in afresh. Every worker process
+    calls it at its start (`warm`, the "allocator" tuning): it keeps its peak. Not the UI
+    process: there it made the UI thread's work per release dearer.
     """
     name = ctypes.util.find_library("c")
     libc = ctypes.CDLL(name) if name else None

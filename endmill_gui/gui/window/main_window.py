@@ -220,7 +220,7 @@ class MainWindow(QMainWindow):
 
         Two turns of the event loop instead of one keep each UI-thread block short during a
         drag: in between, the loop delivers input and timers (a queued signal or a zero timer
-        ran in the same pass: the drag's longest block stayed 45-54 ms; with the timer, 30-38).
+        ran in the same pass, one long block).
         Of frames arriving meanwhile the plots draw the latest. A full frame's second delivery
         only adds its studies (versus plot, spline fits): they are shown at once, after any
         plots still to come, so the window is up to date when the rebuilder is no longer busy.

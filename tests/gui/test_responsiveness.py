@@ -387,7 +387,9 @@ def test_a_newer_design_replaces_an_older_ones_results(window, qtbot, settle):
     qtbot.waitUntil(lambda: not w.cutting.busy, timeout=90000)
     shown = []
     w.cutting.analysed.connect(lambda a: shown.append(a.diameter))
-    w.cutting.request(old)  # then at once the new one again: the old analysis is dropped
+    # a design never analysed (the old one's analysis may have been kept: it ran on to its end),
+    # then at once the new one again: the other's analysis is dropped
+    w.cutting.request(ToolDesign(diameter=10.5))
     w.cutting.request(new)
     qtbot.waitUntil(lambda: not w.cutting.busy, timeout=90000)
     assert shown == [11.0]  # kept from before: shown at once, with its torsion

@@ -229,7 +229,7 @@ def analyse(
     ``torsion=False`` skips the finite-element torsion analysis (seconds for a new section
     shape; the GUI runs it on a worker). ``None`` if ``stop()`` turned true before one of its
     parts (the forces; the deflections; the stress, at most about 30 ms apart): the analysis
-    is no longer wanted (the GUI's `jobs.stop`).
+    is no longer wanted (its run's stop token, set by the GUI's `jobs.Slot`).
     """
     check_fits(d, op)
     d_right, sign = right_handed(d)

@@ -725,9 +725,9 @@ def _state(w) -> str:
     r, c = w.rebuilder, w.controller
     frame = w.frame
     return (
-        f"rebuilder busy {r.busy} (computing {r._computing is not None}, pending "  # noqa: SLF001
-        f"{r._pending is not None}, wanted {r._wanted is not None}, running studies "  # noqa: SLF001
-        f"{r._running is not None}), dragging {c.dragging}, frame "  # noqa: SLF001
+        f"rebuilder busy {r.busy} (frame {r._frames.busy}, wanted "  # noqa: SLF001
+        f"{r._wanted is not None}, studies {[s.busy for s in r._studies]}), "  # noqa: SLF001
+        f"dragging {c.dragging}, frame "
         f"{None if frame is None else frame.quality}, of the current design "
         f"{frame is not None and frame.design == c.design}, wants {r.wants()}"
     )

@@ -1,14 +1,13 @@
 """Slow pure work in worker processes, off the UI thread's interpreter lock: the lanes.
 
-Python threads share one interpreter lock, so work computed on a thread holds up the UI
-thread for as long as it runs. The window's work runs in worker processes instead: one
-process per `LANES` entry, shared by every window of the application, started with
-multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is unsafe) and warmed
-by importing what its lane runs (`Lane.warms`, `worker_process.warm`). `start` starts lanes:
-the application the frame lanes first (`FRAME_LANES`, what a window's first frame waits for),
-the window the others behind its first frame; a lane not started yet starts with its first
-job. A lane keeps its process, so the caches of its work (the model's per design, the torsion
-constant per section shape) stay warm; a process that died is replaced by the lane's next job.
+Python threads share one interpreter lock (a thread's work holds up the UI thread): the
+window's work runs in worker processes instead, one per `LANES` entry, shared by every window,
+started with multiprocessing's ``"spawn"`` method (a fork of a process with Qt threads is
+unsafe) and warmed by importing what its lane runs (`Lane.warms`, `worker_process.warm`).
+`start` starts lanes: the application the frame lanes first (`FRAME_LANES`, what a first frame
+waits for), the window the others behind its first frame; a lane not started yet starts with
+its first job. A lane keeps its process, so the caches of its work stay warm (the model's per
+design, the torsion constant per section shape); a process that died is replaced.
 
 Work is asked for through a `Slot`: latest wins (one run at a time, a newer request waits for
 it and replaces any older one waiting), each run has a number and, if the slot ``stops``, a
@@ -178,22 +177,17 @@ def _open() -> None:
 
 
 def _executor(lane: str) -> ProcessPoolExecutor:
-    executor = _executors.get(lane)
+    executor, warms = _executors.get(lane), LANES[lane].warms
     if executor is None:
         executor = ProcessPoolExecutor(
             1,
             multiprocessing.get_context(START_METHOD),
             initializer=worker_process.warm,
-            initargs=(niceness(lane), _cells.name, LANES[lane].warms),
+            initargs=(LANES[lane].niceness if tunings.on("niceness") else 0, _cells.name, warms),
         )
         executor.submit(int)  # starts the process, which warms up before its first job
         _executors[lane] = executor
     return executor
-
-
-def niceness(lane: str) -> int:
-    """What ``lane``'s process adds to its niceness: `Lane.niceness` (the "niceness" tuning)."""
-    return LANES[lane].niceness if tunings.on("niceness") else 0
 
 
 def _drop(lane: str) -> None:
@@ -263,10 +257,6 @@ class _Run:
     token: worker_process.Stop | None = None
     dropped: bool = False  # `Slot.cancel`: its outcome goes nowhere (its value is still kept)
 
-    @property
-    def stopped(self) -> bool:
-        return self.token is not None and self.token()
-
 
 class Slot:
     """Runs of one kind: latest wins, each numbered, stopped by its token, kept by its key.
@@ -331,10 +321,11 @@ class Slot:
         again. ``fn`` and the arguments must pickle. Returns the latest run's number.
         """
         running = self._running
-        if key is not None and running is not None and running.key == key and not running.stopped:
+        stopped = running is not None and running.token is not None and running.token()
+        if key is not None and running is not None and running.key == key and not stopped:
             self._waiting, self._due, running.dropped = None, running, False
             return running.number
-        self._cancel()
+        self.cancel(drop=False)
         self.run += 1
         run = _Run(self.run, key, tuple((*call, {})[:4] for call in calls))
         if key is not None and key in self._kept:
@@ -346,16 +337,16 @@ class Slot:
             self._start()
         return run.number
 
-    def cancel(self) -> None:
-        """Drop the run waiting and stop the one computing: no outcome comes (values are kept)."""
-        self._cancel()
-        if self._running is not None:
-            self._running.dropped = True
+    def cancel(self, drop: bool = True) -> None:
+        """Drop the run waiting and stop the one computing: no outcome comes (values are kept).
 
-    def _cancel(self) -> None:
+        ``drop=False`` (a newer run supersedes it): the outcome of the one computing is stale.
+        """
         self._waiting = self._due = None
-        if self._running is not None and self._running.token is not None:
-            self._running.token.set()
+        if self._running is not None:
+            self._running.dropped = drop
+            if self._running.token is not None:
+                self._running.token.set()
 
     def _start(self) -> None:
         _open()
@@ -377,12 +368,11 @@ class Slot:
     def _arrived(self, run: _Run, outcome: Outcome) -> None:
         self._running = None
         outcome = dataclasses.replace(outcome, run=run.number, key=run.key)
-        if self._size and run.key is not None and outcome.error is None:
-            if outcome.value is not None:
-                self._kept[run.key] = outcome.value
-                self._kept.move_to_end(run.key)
-                while len(self._kept) > self._size:
-                    self._kept.popitem(last=False)
+        if self._size and run.key is not None and outcome.value is not None:  # not failed
+            self._kept[run.key] = outcome.value
+            self._kept.move_to_end(run.key)
+            while len(self._kept) > self._size:
+                self._kept.popitem(last=False)
         if self._waiting is not None:
             self._start()
         if run is self._due:

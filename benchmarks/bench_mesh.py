@@ -13,9 +13,7 @@ polylines, the section outline).
 Last, the worker processes' own figures: `frame_parts` and its two halves (`body_part`,
 `outline_part`, which the window computes in two processes at once) at preview and full (the
 full frame without `along_z`, which bench_end_sections times) and the bytes a frame's arrays
-carry to the UI (`worker_process.Parcel`'s shared memory). They first make this process keep
-the memory it frees (`worker_process.keep_freed_memory`), as every worker process does: those
-lines come last so that the others keep glibc's defaults.
+carry to the UI (`worker_process.Parcel`'s shared memory).
 
 "drag" runs build a new design each time (the helix angle stepped by 0.01°, as a slider drag
 does: nothing cached by design helps, only what depends on the cut planes alone); "same" runs
@@ -42,7 +40,6 @@ from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.render import mesh, scene
 from endmill_gui.work import frame_parts
-from endmill_gui.work import process as worker_process
 
 PREVIEW_EDGE_POINTS = EDGE_SAMPLES["preview"]  # points per side cutting edge in a preview
 
@@ -141,7 +138,6 @@ def _frame_lines(figures: Figures, d, designs: dict) -> None:
     outlines process) beside each other: its wait is the longer of the two.
     """
     z = d.flute_end / 2
-    worker_process.keep_freed_memory()
     for quality in ("preview", "full"):
         jobs = {
             "frame_parts": lambda x, q=quality: frame_parts.frame_parts(x, q, z),

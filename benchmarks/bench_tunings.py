@@ -1,7 +1,6 @@
 """The scheduler's tunings (`work.tunings`), each measured on and off: the median of each
 state over runs in new processes, on and off in turn, the tuning turned off by
-``ENDMILL_STUDIO_UNTUNED``. "allocator": a worker process's CPU time per full frame (new
-designs) after its warm-up. "niceness": the wall time of 20 ms of the UI thread's Python work
+``ENDMILL_STUDIO_UNTUNED``. "niceness": the wall time of 20 ms of the UI thread's Python work
 while both frame lanes compute full frames. "switch_interval": a preview body's submission to
 its outcome on the pool's thread, less the worker's own time, while the UI thread runs Python
 in 10 ms turns. "rests": a held slider's release (its preview in, a rest of `REST_S`) to its full
@@ -26,7 +25,6 @@ from endmill_gui.work.tunings import TUNINGS, UNTUNED_ENV
 PAIRS = 3  # on/off pairs of child processes per tuning
 REST_S = 0.1  # a held slider's rest before its release ("rests")
 UNITS = {
-    "allocator": "CPU ms per full frame in a worker",
     "niceness": "ms wall for 20 ms of UI work beside the frame lanes",
     "switch_interval": "ms from submission to outcome, the job's own time aside",
     "rests": "ms from release to the frame shown with its studies",
@@ -37,21 +35,6 @@ def _designs(n: int) -> list:
     from endmill_gui.model import ToolDesign
 
     return [ToolDesign(helix_angle=30.0 + (0.01 * k) % 20) for k in range(n)]
-
-
-def allocator_ms(runs: int = 12, warm: int = 3) -> float:
-    """Median CPU ms of a full frame (`frame_parts`) in a warmed-up worker process, new designs."""
-    from endmill_gui.work import frame_parts
-    from endmill_gui.work import process as worker_process
-
-    worker_process.warm(0)
-    times = []
-    for k, d in enumerate(_designs(runs + warm)):
-        start = time.process_time()
-        frame_parts.frame_parts(d, "full", 0.0)
-        if k >= warm:
-            times.append(time.process_time() - start)
-    return 1e3 * statistics.median(times)
 
 
 def _app():
@@ -172,7 +155,6 @@ def rests_ms(runs: int = 6) -> float:
 
 
 MEASURES = {
-    "allocator": allocator_ms,
     "niceness": niceness_ms,
     "switch_interval": switch_interval_ms,
     "rests": rests_ms,

@@ -28,8 +28,8 @@ contract (each runs one job at a time, in the order submitted):
   between its parts, kept by design and conditions: a rest's analysis is its release's), and
   its versus study, a chunk of values per run (another `Slot`; a chunk runs to its end).
 
-The niceness, the UI process's switch interval (`SWITCH_INTERVAL`), the worker processes'
-allocator and the rests ahead are tunings (`work.tunings`), each of which can be turned off.
+The niceness, the UI process's switch interval (`SWITCH_INTERVAL`) and the rests ahead are
+tunings (`work.tunings`), each of which can be turned off.
 
 `submit` is the bare call underneath: the `concurrent.futures.Future`, whose `Outcome` goes to
 a callback on the UI thread through a queued Qt signal; nothing is delivered to a method of a

@@ -12,9 +12,6 @@ mechanics, the display arrays and what they use.
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
-import functools
 import importlib
 import itertools
 import os
@@ -24,28 +21,20 @@ import time
 from dataclasses import dataclass
 from multiprocessing.shared_memory import SharedMemory
 
-from . import tunings
-
 SHARED_BYTES = 256 * 1024  # results whose arrays hold less go through the pipe whole
 PARENT_CHECK = 0.25  # s between two looks at whether the UI process is still there
 CELLS = 256  # stop tokens in the ring: a run outlived by this many newer tokens reads as stopped
-# glibc's `mallopt` parameters and the values `keep_freed_memory` sets (bytes)
-_M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3
-_HEAP = {_M_TRIM_THRESHOLD: 1 << 30, _M_TOP_PAD: 64 << 20, _M_MMAP_THRESHOLD: 64 << 20}
 
 
 def warm(niceness: int = 0, cells: str | None = None, modules: tuple[str, ...] = ()) -> None:
     """Import ``modules``, what the jobs use, once at the process's start (no job pays for it).
 
     ``niceness`` is added to the process's (lower priority: its work may wait for another's).
-    The process ends with the UI process (`exit_with_parent`), keeps the memory it frees
-    (`keep_freed_memory`, the "allocator" tuning) and opens the stop tokens' ring, the shared
-    memory block named ``cells`` (`open_cells`).
+    The process ends with the UI process (`exit_with_parent`) and opens the stop tokens' ring,
+    the shared memory block named ``cells`` (`open_cells`).
     """
     exit_with_parent(os.getppid())
     os.nice(niceness)
-    if tunings.on("allocator"):
-        keep_freed_memory()
     if cells is not None:
         open_cells(cells)
     for module in modules:
@@ -69,23 +58,6 @@ def exit_with_parent(parent: int, interval: float = PARENT_CHECK) -> threading.T
     thread = threading.Thread(target=watch, name="exit-with-parent", daemon=True)
     thread.start()
     return thread
-
-
-@functools.cache
-def keep_freed_memory() -> bool:
-    """Let this process's allocator keep the memory it frees (glibc only); whether it could.
-
-    A frame allocates and frees tens of MB of temporary arrays. By default glibc gives blocks
-    above 128 kB back to the system when they are freed (their own mappings, a trimmed heap),
-    and every page of the next frame's arrays is then faulted in afresh. Every worker process
-    calls it at its start (`warm`, the "allocator" tuning): it keeps its peak. Not the UI
-    process: there it made the UI thread's work per release dearer.
-    """
-    name = ctypes.util.find_library("c")
-    libc = ctypes.CDLL(name) if name else None
-    if libc is None or not hasattr(libc, "mallopt"):
-        return False
-    return all(libc.mallopt(option, value) == 1 for option, value in _HEAP.items())
 
 
 _cells: memoryview | None = None  # the stop tokens' ring (int64), once opened

@@ -11,7 +11,6 @@ import os
 
 UNTUNED_ENV = "ENDMILL_STUDIO_UNTUNED"
 TUNINGS = {
-    "allocator": "worker processes keep the memory they free (`process.keep_freed_memory`)",
     "niceness": "worker processes run below the UI thread (`jobs.Lane.niceness`)",
     "switch_interval": "the UI process's interpreter lock changes hands sooner (`jobs`)",
     "rests": "a held slider at rest has its studies and analysis computed ahead (`rebuild`)",

@@ -5,8 +5,9 @@ strip of the tip plane, a gash face ending inside a fraction of a micrometre), w
 system or a mesher downstream trips on. Areas from OpenCascade's own surface integral
 (`BRepGProp.SurfaceProperties_s`), independent of the model.
 
-The presets listed in `KNOWN` still have slivers; they are expected to fail (strictly: once
-one has none its entry must go).
+The end's cut planes are laid so that no such strip can exist: the column about the axis
+(`end.geometry.WEB`) wide enough, the land inside it the tooth before's front mirrored (the
+``web`` cut), the centre holes' sides chords from the edge's end.
 """
 
 from __future__ import annotations
@@ -20,12 +21,6 @@ from endmill_gui.model import ToolDesign
 
 SMALLEST = 1e-3  # mm²
 NAMES = ToolDesign.preset_names()
-KNOWN = {  # faces about the column at the axis, its size (`end.geometry.web_stop`) or less
-    "default": "4 faces of 5e-4 to 8e-4 mm² at the column and the centre holes",
-    "flat": "6 faces of 2e-4 to 1e-3 mm² at the column and the centre hole",
-    "bull-nose": "4 faces of 5e-4 to 1e-3 mm² at the column and the centre holes",
-    "thesis-table-4.3": "4 faces of 1.4e-4 to 8e-4 mm² at the column's walls",
-}
 
 
 def face_area(face) -> float:
@@ -42,14 +37,7 @@ def small_faces(name: str) -> dict[str, float]:
     return {n: a for n, a in areas.items() if a < SMALLEST}
 
 
-def cases():
-    for name in NAMES:
-        reason = KNOWN.get(name)
-        marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-        yield pytest.param(name, marks=marks, id=name)
-
-
-@pytest.mark.parametrize("name", cases())
+@pytest.mark.parametrize("name", NAMES)
 def test_every_face_is_at_least_a_thousandth_of_a_square_millimetre(name):
     assert small_faces(name) == {}
 

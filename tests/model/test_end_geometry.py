@@ -341,7 +341,7 @@ def test_the_centre_web_keeps_the_material_at_the_axis_one_piece(name):
         assert all(piece.distance(p) < reach for p in long_teeth), z
         if z > floor:
             hole = Point(0.0, 0.0).buffer(0.5 * (e.stop + e.gap), quad_segs=64)
-            assert hole.difference(shape).area > 0.1 * hole.area  # the centre holes are there
+            assert hole.difference(shape).area > 0.05 * hole.area  # the centre holes are there
 
 
 @pytest.mark.parametrize("name", ENDED)

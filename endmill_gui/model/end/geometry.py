@@ -30,8 +30,13 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
 - ``front``: ahead of the edge within the core radius below the plane
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
   floor has run out;
+- ``web``: behind the edge inside the column (x' <= W), below z = z_e(x') - y'·tan β2:
+  the tooth before's front mirrored in their mid-gap plane, so that the two meet there
+  without a step (a step of y'·(tan β2 - tan β1) above the land, a few µm high, would be a
+  sliver of a face);
 - ``centre``: for the teeth that do not cut to the centre, behind the edge within the
-  centre-gap radius (a 16-sided polygon) up to the gash depth, and not within the
+  centre-gap radius (8 chords of the circle from the edge's end to the mid-gap plane, so
+  that no side ends a fraction of a side from the edge) up to the gash depth, and not within the
   column's half-width W >= w of the axis (x' >= W): a centre hole there, so that only the
   centre-cutting teeth reach the axis. The web keeps the material at the centre one
   piece: centre cuts ending on the axis would leave the teeth's material meeting itself
@@ -42,7 +47,9 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
   (`web_stop`: the gash face leans back from the edge as it rises). With no
   centre-cutting tooth there is one centre hole for all (`centre_hole`): the whole
   centre-gap polygon up to the gash depth, since per-tooth holes would meet on the axis.
-  The teeth that do not cut to the centre stop at least 2w short of it (`check`).
+  The teeth that do not cut to the centre stop at least `MIN_GAP` · D short of it
+  (`check`). The column's walls are about W² in area: w = `WEB` · D keeps them above
+  1e-3 mm² on the presets.
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
 end with a large corner (R > `MAX_CORNER` · D), has no end teeth (`has_end`): the corner is
@@ -66,7 +73,7 @@ from ..errors import DesignError
 from ..section import flute
 from . import slices as cut_slices
 
-KINDS = ("land", "clearance", "gash", "front", "centre")
+KINDS = ("land", "clearance", "gash", "front", "web", "centre")
 _SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
 _REFINEMENTS = 5  # rounds of as many samples again placing it on the rake face (16⁻⁶ of the reach)
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
@@ -78,7 +85,8 @@ _MARGIN = 0.05  # box margin, a fraction of D
 # of overlap that thin break them.
 OVERLAP = 1e-6
 MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`end.ball`)
-WEB = 0.002  # web half-width w at the centre, a fraction of D (at most half the centre gap)
+WEB = 0.007  # web half-width w at the centre, a fraction of D (at most half the centre gap)
+MIN_GAP = 0.004  # the least centre-gap radius, a fraction of D, of teeth stopping short of the axis
 
 
 @dataclass(frozen=True)
@@ -301,11 +309,21 @@ def tooth_cuts(
             f.plane(1.0, 0.0, 0.0, core),  # within the core, where the flute is not
             ahead,
         ],
+        "web": [  # the front before mirrored behind the edge, in the column: z <= z_e - y'·tan β2
+            f.plane(e.dish, e.clearance, 1.0, edge_height),
+            f.plane(1.0, 0.0, 0.0, e.stop),
+            *behind,
+        ],
     }
     if not to_centre and e.gap > 0.0 and d.centre_teeth > 0:
-        sides = []
-        for a in np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1):
-            sides.append(f.plane(math.cos(a), -math.sin(a), 0.0, e.gap))
+        # chords of the centre-gap circle from the edge's end (x' = r_gap, y' = 0) back to
+        # the mid-gap plane: no side meets the edge's plane a fraction of a side from its end
+        corners = np.linspace(0.0, math.pi / d.flutes, _CENTRE_SIDES // 2 + 1)
+        half = 0.5 * (corners[1] - corners[0])
+        sides = [
+            f.plane(math.cos(a), -math.sin(a), 0.0, e.gap * math.cos(half))
+            for a in corners[:-1] + half
+        ]
         top = e.z0 + e.gash_depth
         web = f.plane(-1.0, 0.0, 0.0, -e.stop)  # x' >= W: the web stays (module docstring)
         planes["centre"] = [*sides, web, f.plane(0.0, 0.0, 1.0, top), *behind]
@@ -527,11 +545,11 @@ def check(d: ToolDesign) -> None:
             f"the middle of the end edge ({half_pitch:.3f} mm); make it narrower",
             ("end_land_ratio", "flutes", "diameter", "corner_radius"),
         )
-    if centre_cutting(d).sum() < d.flutes and e.gap < 2.0 * WEB * d.diameter:
+    if centre_cutting(d).sum() < d.flutes and e.gap < MIN_GAP * d.diameter:
         raise DesignError(
             f"centre_gap_ratio: the {d.flutes - centre_cutting(d).sum()} teeth that do not cut "
             f"to the centre must stop short of it; a centre gap of "
-            f"{e.gap:.3f} mm is below {2.0 * WEB * d.diameter:.3f} mm ({2.0 * WEB:g} × D)",
+            f"{e.gap:.3f} mm is below {MIN_GAP * d.diameter:.3f} mm ({MIN_GAP:g} × D)",
             ("centre_gap_ratio", "centre_teeth"),
         )
     if e.gap >= 0.5 * e.outer:

@@ -30,10 +30,6 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
 - ``front``: ahead of the edge within the core radius below the plane
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
   floor has run out;
-- ``web``: behind the edge inside the column (x' <= W), below z = z_e(x') - y'·tan β2:
-  the tooth before's front mirrored in their mid-gap plane, so that the two meet there
-  without a step (a step of y'·(tan β2 - tan β1) above the land, a few µm high, would be a
-  sliver of a face);
 - ``centre``: for the teeth that do not cut to the centre, behind the edge within the
   centre-gap radius (8 chords of the circle from the edge's end to the mid-gap plane, so
   that no side ends a fraction of a side from the edge) up to the gash depth, and not within the
@@ -73,7 +69,7 @@ from ..errors import DesignError
 from ..section import flute
 from . import slices as cut_slices
 
-KINDS = ("land", "clearance", "gash", "front", "web", "centre")
+KINDS = ("land", "clearance", "gash", "front", "centre")
 _SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
 _REFINEMENTS = 5  # rounds of as many samples again placing it on the rake face (16⁻⁶ of the reach)
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
@@ -308,11 +304,6 @@ def tooth_cuts(
             f.plane(0.0, -1.0, 0.0, 0.0),
             f.plane(1.0, 0.0, 0.0, core),  # within the core, where the flute is not
             ahead,
-        ],
-        "web": [  # the front before mirrored behind the edge, in the column: z <= z_e - y'·tan β2
-            f.plane(e.dish, e.clearance, 1.0, edge_height),
-            f.plane(1.0, 0.0, 0.0, e.stop),
-            *behind,
         ],
     }
     if not to_centre and e.gap > 0.0 and d.centre_teeth > 0:

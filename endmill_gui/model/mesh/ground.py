@@ -44,7 +44,6 @@ REGION_OF_KIND = {
     "clearance": solid.END_CLEARANCE,
     "gash": solid.GASH,
     "front": solid.GASH,
-    "web": solid.END_CLEARANCE,
     "centre": solid.END_CLEARANCE,
 }
 # The tip zone's resolution relative to the body's: its sections are simplified within

@@ -375,3 +375,36 @@ def test_tooltips_wait_for_the_drags_end_then_show_the_final_design(window, qtbo
     settle(w)
     lo, hi = field_range(d, "core_ratio", refine=True)
     qtbot.waitUntil(lambda: core.toolTip() == field_tooltip("core_ratio", core.info, d, (lo, hi)))
+
+
+def test_a_closed_window_filters_no_more_of_the_applications_events(window):
+    """The Edit menu's application-wide event filter goes with its window: a closed window that
+    lives on (a test's, a second window's) must not see every later event of the application."""
+    import sys
+
+    from PySide6.QtCore import QCoreApplication, QEvent, Qt
+    from PySide6.QtGui import QKeyEvent
+    from PySide6.QtWidgets import QWidget
+
+    from endmill_gui.gui.window.menus import EditState
+
+    seen = []
+
+    def calls(frame, event, _arg):
+        if event == "call" and frame.f_code is EditState.eventFilter.__code__:
+            seen.append(frame.f_locals["self"])
+
+    def filtered() -> bool:
+        seen.clear()
+        key = QKeyEvent(QEvent.Type.ShortcutOverride, Qt.Key.Key_A, Qt.KeyboardModifier.NoModifier)
+        sys.setprofile(calls)
+        try:
+            QCoreApplication.sendEvent(probe, key)
+        finally:
+            sys.setprofile(None)
+        return window.actions.edit in seen
+
+    probe = QWidget()
+    assert filtered()  # while the window is open it sees the application's events
+    window.close()
+    assert not filtered()

@@ -206,7 +206,11 @@ class EditState(QObject):
         QApplication.instance().installEventFilter(self)  # Qt drops it with this object
 
     def detach(self) -> None:
-        """Stop following the undo stack (the window closes; the stack may go first)."""
+        """Stop following the undo stack and filtering the application's events.
+
+        The window closes: its stack may go first, the window itself may live on.
+        """
+        QApplication.instance().removeEventFilter(self)
         history = self._window.controller.undo_stack
         history.indexChanged.disconnect(self.refresh)
         history.draftsChanged.disconnect(self.refresh)

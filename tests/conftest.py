@@ -9,6 +9,7 @@ import pytest
 
 os.environ.setdefault("QT_API", "pyside6")
 
+STEP_GROUPS = 2  # xdist groups of the STEP sweep's designs
 SCREEN = "1920x1080x24"  # a worker's own display: the one `make test` runs the suite on
 
 
@@ -45,7 +46,9 @@ def pytest_configure(config):
 
 def pytest_collection_modifyitems(items):
     """One xdist group per test module (its module-scoped fixtures are built once), and one
-    for all of tests/cad: its modules share the preset solids `probes.tool_solid` caches.
+    for all of tests/cad: its modules share the preset solids `probes.tool_solid` caches. The
+    sweep of swept designs (`STEP_GROUPS` groups, by design) shares nothing: both workers take
+    part of it.
 
     The groups that hold ``slow`` tests run first: xdist hands a worker the next group in
     collection order when it is free, so a long group left for last would run alone at the end
@@ -55,6 +58,8 @@ def pytest_collection_modifyitems(items):
     for item in items:
         path = item.path.relative_to(item.config.rootpath)
         group = "cad" if path.parts[:2] == ("tests", "cad") else str(path)
+        if path.name == "test_step_sweep.py" and hasattr(item, "callspec"):
+            group = f"{path}:{item.callspec.params['index'] % STEP_GROUPS}"
         item.add_marker(pytest.mark.xdist_group(group))
         group_of[item.nodeid] = group
         if item.get_closest_marker("slow") is not None:

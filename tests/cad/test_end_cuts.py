@@ -112,8 +112,8 @@ def test_the_web_joins_the_long_teeth_across_the_axis():
     curves = section_curves(ground("thesis-table-4.3").shape, z, 1e-3)
     pts = np.vstack(curves)
     near = pts[np.hypot(*pts.T) < 2.0 * e.gap]
-    # the web's two walls at ±w from the axis, nothing closer: no edge along the axis
-    assert np.hypot(*near.T).min() == pytest.approx(e.web, rel=1e-3)
+    # the column's two walls at ±W from the axis (`web_stop`), nothing closer: no edge along it
+    assert np.hypot(*near.T).min() == pytest.approx(e.stop, rel=1e-3)
 
 
 def test_end_faces_are_named_by_region():

@@ -69,27 +69,21 @@ def pytest_collection_modifyitems(items):
 
 @pytest.fixture(autouse=True)
 def _isolated_settings(tmp_path, request, monkeypatch):
-    """Every test gets its own QSettings and data folders (``QStandardPaths.AppDataLocation``:
-    autosaves), so a developer's configuration and work are never read or touched."""
-    if request.node.get_closest_marker("gui") is None:
-        yield
-        return
-    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
-    from PySide6.QtCore import QCoreApplication, QSettings
+    """Every GUI test gets its own QSettings and data folders (`helpers.isolate_settings`)."""
+    if request.node.get_closest_marker("gui") is not None:
+        from helpers import isolate_settings
 
-    QCoreApplication.setOrganizationName("endmill-studio-tests")
-    QCoreApplication.setApplicationName("EndMill Studio tests")
-    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
-    for scope in (QSettings.Scope.UserScope, QSettings.Scope.SystemScope):
-        QSettings.setPath(QSettings.Format.IniFormat, scope, str(tmp_path / "settings"))
-    yield
+        isolate_settings(monkeypatch, tmp_path)
 
 
 @pytest.fixture(autouse=True)
 def _close_plotters(request):
-    """Close every PyVista plotter a GUI test opened (VTK windows must not leak)."""
+    """Close every PyVista plotter a GUI test opened (VTK windows must not leak); a module
+    sharing a window (``SHARED_WINDOW``) closes them when its window goes."""
     yield
     if request.node.get_closest_marker("gui") is None:
+        return
+    if getattr(request.module, "SHARED_WINDOW", False):  # its window's, at the module's end
         return
     import pyvista
 

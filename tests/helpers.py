@@ -247,3 +247,16 @@ def reason(case: str) -> str:
         "missing folder": "does not exist",
         "read-only folder": "Permission denied",
     }[case]
+
+
+def isolate_settings(monkeypatch, folder: Path) -> None:
+    """QSettings and the data folders (``QStandardPaths.AppDataLocation``: autosaves) under
+    ``folder``, so that a developer's configuration and work are never read or touched."""
+    monkeypatch.setenv("XDG_DATA_HOME", str(folder / "data"))
+    from PySide6.QtCore import QCoreApplication, QSettings
+
+    QCoreApplication.setOrganizationName("endmill-studio-tests")
+    QCoreApplication.setApplicationName("EndMill Studio tests")
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    for scope in (QSettings.Scope.UserScope, QSettings.Scope.SystemScope):
+        QSettings.setPath(QSettings.Format.IniFormat, scope, str(folder / "settings"))

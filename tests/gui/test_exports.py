@@ -21,6 +21,7 @@ from endmill_gui.model.section import cut as section
 from endmill_gui.render import export as render_export
 
 pytestmark = pytest.mark.gui
+SHARED_WINDOW = True  # the window fixture: one window for the tests of this module
 
 
 @pytest.fixture(scope="module")

@@ -15,6 +15,7 @@ from endmill_gui.gui.window.status_text import StatusText
 from endmill_gui.model import ToolDesign
 
 pytestmark = pytest.mark.gui
+SHARED_WINDOW = True  # the window fixture: one window for the tests of this module
 
 
 def flute_sweep(i1, i2, errors=None) -> dict:

@@ -15,6 +15,7 @@ from endmill_gui.model.end import geometry as end_geometry
 from endmill_gui.model.section import cut as model_section
 
 pytestmark = pytest.mark.gui
+SHARED_WINDOW = True  # the window fixture: one window for the tests of this module
 
 
 def _tooth_tips(view) -> int:
@@ -377,7 +378,7 @@ def test_tooltips_wait_for_the_drags_end_then_show_the_final_design(window, qtbo
     qtbot.waitUntil(lambda: core.toolTip() == field_tooltip("core_ratio", core.info, d, (lo, hi)))
 
 
-def test_a_closed_window_filters_no_more_of_the_applications_events(window):
+def test_a_closed_window_filters_no_more_of_the_applications_events(qtbot, monkeypatch):
     """The Edit menu's application-wide event filter goes with its window: a closed window that
     lives on (a test's, a second window's) must not see every later event of the application."""
     import sys
@@ -404,6 +405,11 @@ def test_a_closed_window_filters_no_more_of_the_applications_events(window):
             sys.setprofile(None)
         return window.actions.edit in seen
 
+    from endmill_gui.gui.window.main_window import MainWindow
+
+    monkeypatch.setattr(MainWindow, "confirm_discard", lambda self: True)
+    window = MainWindow()  # its own: the module's tests share theirs
+    qtbot.addWidget(window)
     probe = QWidget()
     assert filtered()  # while the window is open it sees the application's events
     window.close()

@@ -16,6 +16,7 @@ from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
 pytestmark = pytest.mark.gui
 
 STEPS = 30
+SHARED_WINDOW = True  # the window fixture: one window for the tests of this module
 
 
 def _tip_view(w, qtbot, parallel: bool) -> None:

@@ -31,6 +31,7 @@ from ...work.sweeps import SweepSpec, default_range, sweep
 from ..rebuild import Frame
 from . import style
 
+DEFAULT_FIELD = "flutes"  # the thesis's Table 4.1: the field swept as the window opens
 _BAR_WIDTH = 0.38
 
 
@@ -83,7 +84,7 @@ class VersusPlot(QWidget):
         row = QHBoxLayout()
         row.setContentsMargins(6, 4, 6, 0)
         row.addWidget(QLabel("Sweep:"))
-        self.combo = style.field_combo(section_fields(), "flutes")
+        self.combo = style.field_combo(section_fields(), DEFAULT_FIELD)
         self.combo.setToolTip(
             "Fields that shape the reference section; the others (helix, neck, shank, spline"
             " settings…) leave it unchanged, so they are not offered"

@@ -381,3 +381,31 @@ def test_land_and_gash_faces_meet_on_the_end_edge(name):
         if cut.kind == "land":  # behind the gash face: the second plane, 0.1 mm below the edge
             below = line - [0.0, 0.0, 0.1] + 0.1 * e.rake * 0.5 * f.v
             assert (below @ cut.normals[1] <= cut.offsets[1]).all()
+
+
+@pytest.mark.parametrize("rake", [-10.0, -3.0, 0.0, 8.0])
+def test_the_cuts_take_everything_just_below_the_end_edge_at_any_gash_rake(rake):
+    """Points a little below the end edge, behind it, on it and ahead of it, from the axis to A,
+    lie in a cut: for a negative rake too, whose gash face below the edge leans back behind it.
+
+    A land bounded by that face left a sliver below the edge behind it in the column about
+    the axis (where no gash enters) on every tooth, all meeting on the axis: an edge on 14
+    faces in the B-rep of a 7-flute end.
+    """
+    d = ToolDesign.preset("flat").with_changes(gash_rake_angle=rake, dish_angle=3.0)
+    e = end_geometry.sizes(d)
+    cuts = end_geometry.cuts(d)
+    drop = 0.5 * e.land * (e.clearance - e.relief)  # above the clearance plane at the edge
+    reach = drop * max(abs(e.rake), 0.05)  # the gash face's lean at that depth, or a little
+    for theta in edges.tooth_angles(d):
+        f, x_a = end_geometry.edge_frame(d, float(theta))
+        x, y = (
+            g.ravel()
+            for g in np.meshgrid(
+                np.linspace(0.0, x_a, 40, endpoint=False), np.linspace(-reach, reach, 5)
+            )
+        )
+        z = e.z0 + (x_a - x) * e.dish - drop
+        points = x[:, None] * f.u + y[:, None] * f.v + z[:, None] * [0.0, 0.0, 1.0]
+        inside = np.any([c.contains(points) for c in cuts], axis=0)
+        assert inside.all(), points[~inside]

@@ -17,7 +17,10 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
 - ``land``: below the primary relief plane z = z_e(x') - y'·tan β1, behind the edge
   (-π/n <= angle <= 0 from the tooth, toward the mid-gap); bounded ahead by the gash face
   (not the edge's plane y' = 0), so that below the edge, outside the core, no wedge of
-  material hangs between the two;
+  material hangs between the two; for a negative gash rake, whose face leans back behind
+  the edge below it, by y' = 0 (the gash takes what lies ahead of its face there; bounded
+  by the face, the land left a sliver below the edge in the column about the axis, where
+  no gash enters, on every tooth, the slivers meeting on the axis);
 - ``clearance``: below the secondary plane z = z_e + b1·tan β1 + (-y' - b1)·tan β2 there,
   so the land is b1 wide, measured square to the edge;
 - ``gash``: ahead of the gash face y' = -(z - z_e)·tan γ (axial rake γ), behind the mid-gap
@@ -281,10 +284,11 @@ def tooth_cuts(
     ahead = f.plane(-s, c, 0.0, overlap * d.diameter)  # behind the mid-gap plane at π/n ahead
     core = d.core_radius * envelope.radius(d, d.tip_z) / d.reference_radius
     gash = e.gash_of(to_centre)
+    lean = max(e.rake, 0.0)  # the land's front: the gash face, or y' = 0 for a negative rake
     planes = {
         "land": [  # behind the gash face (ahead of the edge below it: no wedge hangs there)
             f.plane(e.dish, e.relief, 1.0, edge_height),
-            f.plane(-e.rake * e.dish, 1.0, e.rake, e.rake * edge_height + overlap * d.diameter),
+            f.plane(-lean * e.dish, 1.0, lean, lean * edge_height + overlap * d.diameter),
             behind[1],
         ],
         "clearance": [

@@ -161,6 +161,42 @@ def test_a_two_flute_end_the_fused_cuts_fail_on_is_ground_all_the_same(helix):
     _check_ground(d, body.tool_solid(d), rel=1e-4)
 
 
+# ends of a seeded sweep (`probes.step_sweep`) that OCC's exact cuts did not grind: 2 flutes
+# and no centre-cutting tooth (the faces the gash and the next land have on their common
+# mid-gap plane stayed as a shell of no thickness in every way but the overlapping cuts,
+# `end.grind`'s last); 3 flutes, one to the centre, the column half the centre gap wide
+# (the short teeth's centre holes closed to a line on the gash's corner, an edge on four
+# faces, until `end.geometry.COLUMN_CORNER`)
+SWEPT_ENDS = {
+    "two-flutes-no-centre": ToolDesign().with_changes(
+        end_type="flat", diameter=10.0, corner_radius=0.0, flute_length=22.0, helix_angle=38.0,
+        flutes=2, core_contact_angle=15.0, neck_runout_length=5.0, shank_diameter=10.0,
+        shank_length=40.0, dish_angle=5.410630547111367, centre_teeth=0,
+        centre_gap_ratio=0.016616646814414708, end_relief_angle=8.644476606385878,
+        end_clearance_angle=17.288953212771755, gash_angle=55.61792691897928,
+        gash_depth_ratio=0.36849164273121104, long_gash_depth_ratio=0.15,
+        gash_rake_angle=6.244683835240565,
+    ),
+    "three-flutes-narrow-gap": ToolDesign().with_changes(
+        end_type="flat", diameter=20.0, corner_radius=0.0, flute_length=30.0, helix_angle=30.0,
+        flutes=3, hand="left", core_ratio=0.7, core_contact_angle=10.0, rake_angle=12.0,
+        relief_angle=12.0, clearance_angle=30.0, rake_length_ratio=0.075,
+        land_length_ratio=0.05, neck_runout_length=10.0, shank_diameter=20.0,
+        shank_length=40.0, dish_angle=5.410630547111367, centre_teeth=1,
+        centre_gap_ratio=0.016616646814414708, end_relief_angle=6.0912361477086145,
+        end_clearance_angle=14.735712754094493, gash_angle=55.61792691897928,
+        gash_depth_ratio=0.36849164273121104, long_gash_depth_ratio=0.15,
+        gash_rake_angle=6.244683835240565,
+    ),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", SWEPT_ENDS)
+def test_swept_ends_the_exact_cuts_did_not_grind_are_sound(name):
+    d = SWEPT_ENDS[name]
+    _check_ground(d, body.tool_solid(d), rel=1e-4)
+
+
 def test_grinding_names_the_fields_to_move_when_every_way_fails(monkeypatch):
     def failing(*args, **kwargs):
         raise DesignError("the CAD solid is not sound: 12 edges not shared by two faces", ())

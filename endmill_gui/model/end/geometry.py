@@ -85,6 +85,7 @@ _MARGIN = 0.05  # box margin, a fraction of D
 OVERLAP = 1e-6
 MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`end.ball`)
 WEB = 0.007  # web half-width w at the centre, a fraction of D (at most half the centre gap)
+COLUMN_CORNER = 0.8  # the column's corner on a mid-gap plane, at most this share of r_gap
 MIN_GAP = 0.004  # the least centre-gap radius, a fraction of D, of teeth stopping short of the axis
 
 
@@ -149,8 +150,15 @@ class EndSizes:
 def sizes(d: ToolDesign) -> EndSizes:
     """The `EndSizes` of a design."""
     t = math.tan
+    gap = d.centre_gap_ratio * d.diameter
+    # the column's corner on a mid-gap plane, W / cos(π/n) from the axis, within
+    # `COLUMN_CORNER` · r_gap: at r_gap (W half the gap with three teeth) the next tooth's
+    # centre hole closes to a line there, on the gash's corner, an edge on four faces; with
+    # two teeth the column's walls run along the mid-gap plane
+    corner = math.cos(math.pi / d.flutes) if d.flutes > 2 else 1.0
+    most = gap * min(0.5, COLUMN_CORNER * corner)
     # no centre-cutting tooth, no material to join: one centre hole (`centre_hole`)
-    web = min(WEB * d.diameter, 0.5 * d.centre_gap_ratio * d.diameter) * (d.centre_teeth > 0)
+    web = min(WEB * d.diameter, most) * (d.centre_teeth > 0)
     dish, gash_slope = t(math.radians(d.dish_angle)), 1.0 / t(math.radians(d.gash_angle))
     rake = t(math.radians(d.gash_rake_angle))
     x_a = float(envelope.radius(d, d.tip_z))
@@ -162,7 +170,7 @@ def sizes(d: ToolDesign) -> EndSizes:
         relief=t(math.radians(d.end_relief_angle)),
         clearance=t(math.radians(d.end_clearance_angle)),
         land=d.end_land_ratio * d.diameter,
-        gap=d.centre_gap_ratio * d.diameter,
+        gap=gap,
         web=web,
         stop=web_stop(
             web,
@@ -170,7 +178,7 @@ def sizes(d: ToolDesign) -> EndSizes:
             slope=gash_slope + dish,
             lean=max(rake, 0.0),
             pitch=math.tan(math.pi / d.flutes),
-            most=0.5 * d.centre_gap_ratio * d.diameter,
+            most=most,
         ),
         gash_depth=d.gash_depth_ratio * d.diameter,
         long_gash_depth=d.long_gash_depth_ratio * d.diameter,
@@ -188,8 +196,8 @@ def web_stop(web: float, rise: float, slope: float, lean: float, pitch: float, m
     negative rake): a tooth's sector keeps its corner at the axis, joined to the column,
     only if the lean at the column's side (h = rise + W·``slope``, slope = 1/tan φ + tan δ)
     stays within W·tan(π/n) (``pitch``). So W = (w + lean·rise/pitch) / (1 - lean·slope/pitch)
-    with the web ``web`` (w) the least, and ``most`` (half the centre gap) the most. Without
-    a web (no centre-cutting tooth) 0.
+    with the web ``web`` (w) the least, and ``most`` (`sizes`: half the centre gap, less with
+    three teeth) the most. Without a web (no centre-cutting tooth) 0.
     """
     if web <= 0.0 or rise <= 0.0:
         return web

@@ -6,7 +6,8 @@
    face on the cap's top rows.
 2. Sewing into one shell, then one solid, oriented outward: the sweep.
 3. The solid of revolution of the neck's disk, the shank and the end face (`neck.meridian`),
-   fused on with an OCC boolean; the face names follow the boolean's history (`_follow`).
+   fused on with an OCC boolean, with a fuzzy value of `NECK_FUZZY` of the tolerance where
+   the exact one fails; the face names follow the boolean's history (`_follow`).
 4. Checks (`check`): BRepCheck valid, one solid, one shell, every edge on two faces (a
    degenerate edge at a ball's apex on one), positive volume.
 
@@ -36,6 +37,7 @@ from OCP.BRepPrimAPI import BRepPrimAPI_MakeRevol
 from OCP.collections import (
     IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as EdgeFaceMap,
 )
+from OCP.collections import List_TopoDS_Shape as ShapeList
 from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt
 from OCP.GProp import GProp_GProps
 from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SHELL, TopAbs_SOLID
@@ -49,6 +51,8 @@ from ..model.mesh.body import END_FACE, NECK, REGION_NAMES, SHANK, TIP
 from . import DEFAULT_TOLERANCE, TOLERANCE_RANGE, faces, neck, nurbs
 
 SEWING_TOLERANCE = 1e-4  # mm: faces closer than this are sewn
+# of the tolerance: the fuzzy value of the neck's fuse where the exact one fails (`build`)
+NECK_FUZZY = 0.4
 _VOLUME_EPS = 1e-7  # relative error of BRepGProp's adaptive integration per face (its fixed
 # Gauss rule is 0.8 % off on the rational flute faces)
 
@@ -196,11 +200,13 @@ def build(
     # 3. the revolution of disk and shank, fused on; names follow the boolean
     yield 0.5, "Fusing the neck's disk and the shank"
     revolved, revolved_named = _revolution(d, tolerance)
-    op = BRepAlgoAPI_Fuse(sweep, revolved)
-    fused = one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
-    kept, regions, names = _follow(op, named + revolved_named)
+    try:
+        fused, kept, regions, names = _neck_fuse(sweep, revolved, named + revolved_named)
+    except DesignError:  # OCC found no intersection (seen: a 2-flute tapered ball, 2 solids)
+        fused, kept, regions, names = _neck_fuse(
+            sweep, revolved, named + revolved_named, NECK_FUZZY * tolerance
+        )
     yield 0.7, "Checking the solid"
-    check(fused, expected_faces=len(kept))
     result = ToolSolid(fused, kept, regions, names, tolerance)
     # 5. the end's cuts
     if end_cuts and end_geometry.has_end(d):
@@ -209,6 +215,25 @@ def build(
         yield 0.8, "Grinding the end: land, clearance, gash"
         result = end.grind(result, d)
     return result
+
+
+def _neck_fuse(sweep, revolved, named: list, fuzzy: float = 0.0):
+    """The sweep and the revolution fused and checked: (solid, faces, regions, names).
+
+    ``fuzzy`` (mm): OCC's fuzzy value (0: exact).
+    """
+    op, args, tools = BRepAlgoAPI_Fuse(), ShapeList(), ShapeList()
+    args.Append(sweep)
+    tools.Append(revolved)
+    op.SetArguments(args)
+    op.SetTools(tools)
+    if fuzzy > 0.0:
+        op.SetFuzzyValue(fuzzy)
+    op.Build()
+    fused = one_solid(op, "fuse the neck's disk on the sweep", "the neck's fuse")
+    kept, regions, names = _follow(op, named)
+    check(fused, expected_faces=len(kept))
+    return fused, kept, regions, names
 
 
 def one_solid(op, doing: str, what: str):

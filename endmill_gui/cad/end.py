@@ -41,7 +41,8 @@ def cut_solid(c: end_geometry.Cut) -> TopoDS_Shape | None:
     """A `end.geometry.Cut` as a closed OCC solid of planar faces (mm), ``None`` if flat.
 
     Its corners are `mesh.ground.cut_vertices` (merged closer than 1e-7 mm); a face per plane
-    that holds three or more of them, its corners ordered by angle around their centroid.
+    that holds three or more of them (once for a plane given twice), its corners ordered by
+    angle around their centroid.
     Neighbouring cuts share their planes exactly, which OCC's booleans take well (grown
     cuts, overlapping in slabs of 1e-5 mm, break them).
     """
@@ -55,11 +56,15 @@ def cut_solid(c: end_geometry.Cut) -> TopoDS_Shape | None:
     pts = np.array(unique)
     scale = 1e-7 * (1.0 + np.abs(c.offsets).max())
     sewing = BRepBuilderAPI_Sewing(SEWING_TOLERANCE)
-    n_faces = 0
+    n_faces, seen = 0, []
     for normal, offset in zip(c.normals, c.offsets, strict=True):
         on = pts[np.abs(pts @ normal - offset) <= scale]
-        if len(on) < 3:
+        # one face per plane: a plane given twice (the column's wall x' >= 0 and the mid-gap
+        # plane of two teeth without a web) would be sewn twice, a shell of its own
+        twice = any(normal @ n > 1.0 - 1e-12 and abs(offset - b) <= scale for n, b in seen)
+        if len(on) < 3 or twice:
             continue
+        seen.append((normal, offset))
         centre = on.mean(axis=0)
         e1 = on[np.argmax(np.linalg.norm(on - centre, axis=1))] - centre
         e1 /= np.linalg.norm(e1)

@@ -190,6 +190,27 @@ def _shell(faces):
     return sewing.SewedShape()
 
 
+# a tapered 2-flute ball with a thin shank: OCC's exact fuse of the neck's disk on the sweep
+# finds no intersection and leaves both solids whole (`body.NECK_FUZZY`)
+TAPERED_BALL = ToolDesign().with_changes(
+    end_type="ball", diameter=15.444297335757788, corner_radius=7.729211632867079,
+    flute_length=25.577143345222712, taper_angle=2.449608242320363, flutes=2,
+    edge_law="constant-lead", core_ratio=0.6822489296368353, relief_angle=13.00045946707835,
+    clearance_angle=25.259351291748587, clearance_length_ratio=0.056393815280146566,
+    p3_radius_ratio=0.2588012475045278, p3_angle=-1.5995633408522394, w1=0.9726113632311807,
+    w3=0.05, w4=1.217461364924638, w5=1.0000011891126632, w6=2.6522234949244536,
+    neck_runout_length=6.27, shank_diameter=9.332794229578592, shank_length=39.15214813469445,
+    ball_centre_ratio=0.04546238400131958, spline_tolerance=0.012680424723913453,
+    taylor_order=6,
+)  # fmt: skip
+
+
+def test_a_neck_the_exact_fuse_misses_is_fused_all_the_same():
+    brep = tool_solid(TAPERED_BALL, end_cuts=False)
+    body.check(brep.shape, expected_faces=len(brep.faces))
+    assert brep.volume == pytest.approx(area_integral(TAPERED_BALL), rel=1e-4)
+
+
 def test_check_refuses_a_solid_from_an_open_shell():
     brep = built("flat")
     open_shell = _shell(brep.faces[1:])  # the first rake face left out

@@ -166,8 +166,22 @@ def test_a_two_flute_end_the_fused_cuts_fail_on_is_ground_all_the_same(helix):
 # mid-gap plane stayed as a shell of no thickness in every way but the overlapping cuts,
 # `end.grind`'s last); 3 flutes, one to the centre, the column half the centre gap wide
 # (the short teeth's centre holes closed to a line on the gash's corner, an edge on four
-# faces, until `end.geometry.COLUMN_CORNER`)
+# faces, until `end.geometry.COLUMN_CORNER`); a tapered 2-flute corner radius without a
+# centre-cutting tooth (its gash cut's column wall x' >= 0 and mid-gap plane are one plane,
+# sewn twice, until `end.cut_solid` took it once)
 SWEPT_ENDS = {
+    "tapered-two-flutes": ToolDesign().with_changes(
+        diameter=18.43602266810185, corner_radius=0.925766183104227,
+        flute_length=57.49885726237672, taper_angle=0.6920300827123494,
+        helix_angle=37.265711911469104, flutes=2, core_ratio=0.6424346103585351,
+        core_contact_angle=10.72679876310913, relief_angle=7.914630914456916,
+        clearance_angle=22.123780629364052, clearance_length_ratio=0.2,
+        land_length_ratio=0.07166666666666666, p3_angle=-1.5995633408522394, w3=0.05,
+        w5=2.7368805758013623, w6=0.05, neck_runout_length=8.352429651563508,
+        shank_diameter=16.704859303127016, shank_length=64.39699104674044, centre_teeth=0,
+        end_clearance_angle=22.190470958095077, gash_angle=44.0,
+        ball_centre_ratio=0.04158, spline_tolerance=0.013920716085939179, taylor_order=2,
+    ),
     "two-flutes-no-centre": ToolDesign().with_changes(
         end_type="flat", diameter=10.0, corner_radius=0.0, flute_length=22.0, helix_angle=38.0,
         flutes=2, core_contact_angle=15.0, neck_runout_length=5.0, shank_diameter=10.0,

@@ -12,8 +12,6 @@ land 1``, ``gash 2``, ...).
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
 from OCP.BRepBuilderAPI import (
@@ -84,13 +82,13 @@ def cut_solid(c: end_geometry.Cut) -> TopoDS_Shape | None:
     return sewn_solid(sewing, f"an end cut ({c.kind})")
 
 
-def cut_solids(d: ToolDesign, overlap: float = 0.0) -> list[tuple[TopoDS_Shape, int]]:
+def cut_solids(d: ToolDesign) -> list[tuple[TopoDS_Shape, int]]:
     """The end's cuts as OCC solids (`cut_solid`, the flat ones left out), with their regions.
 
-    Neighbours share their mid-gap planes exactly (`end.geometry.cuts` with no ``overlap``),
-    or reach ``overlap`` · D past them.
+    Neighbours share their mid-gap planes exactly (`end.geometry.cuts` with no overlap).
     """
-    made = [(cut_solid(c), end_mesh.REGION_OF_KIND[c.kind]) for c in end_geometry.cuts(d, overlap)]
+    exact = end_geometry.cuts(d, overlap=0.0)
+    made = [(cut_solid(c), end_mesh.REGION_OF_KIND[c.kind]) for c in exact]
     made = [(s, r) for s, r in made if s is not None]
     if not made:
         raise DesignError("the end's cuts are all flat", ())
@@ -144,11 +142,7 @@ def grind(solid: ToolSolid, d: ToolDesign) -> ToolSolid:
        solid (seen: a 2-flute end whose land and clearance share a mid-gap plane; OCC loses
        the flute's intersection with their merged face there and cuts nothing);
     5. the fused cuts on the whole solid with a fuzzy value of `FUZZY_SHARE` of the solid's
-       tolerance;
-    6. the fused cuts on the tip zone, each reaching `end.geometry.OVERLAP` · D past its
-       mid-gap planes, as the mesh's do (seen: 2-flute ends without a centre-cutting tooth,
-       where the faces of two cuts on their common mid-gap plane stay as a shell of no
-       thickness in every way before).
+       tolerance.
 
     ``solid`` itself when the design has no end teeth.
 
@@ -161,20 +155,18 @@ def grind(solid: ToolSolid, d: ToolDesign) -> ToolSolid:
         return solid
     made = cut_solids(d)
     below = end_geometry.zone_top(d) + SPLIT_MARGIN * d.diameter
-    fused = functools.cache(lambda: end_tool(d, made))
-    separate = functools.cache(lambda: _separate(made))
-    overlapping = functools.cache(lambda: end_tool(d, cut_solids(d, end_geometry.OVERLAP)))
+    fused = end_tool(d, made)
+    separate = _separate(made)
     ways = (
         (fused, {"below": below}),
         (fused, {}),
         (separate, {"below": below}),
         (separate, {}),
         (fused, {"fuzzy": FUZZY_SHARE * solid.tolerance}),
-        (overlapping, {"below": below}),
     )
     for tool, options in ways:
         try:
-            return cut_regions(solid, *tool(), **options)
+            return cut_regions(solid, *tool, **options)
         except DesignError as error:
             last = error
     raise DesignError(

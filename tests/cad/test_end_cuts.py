@@ -161,14 +161,12 @@ def test_a_two_flute_end_the_fused_cuts_fail_on_is_ground_all_the_same(helix):
     _check_ground(d, body.tool_solid(d), rel=1e-4)
 
 
-# ends of a seeded sweep (`probes.step_sweep`) that OCC's exact cuts did not grind: 2 flutes
-# and no centre-cutting tooth (the faces the gash and the next land have on their common
-# mid-gap plane stayed as a shell of no thickness in every way but the overlapping cuts,
-# `end.grind`'s last); 3 flutes, one to the centre, the column half the centre gap wide
-# (the short teeth's centre holes closed to a line on the gash's corner, an edge on four
-# faces, until `end.geometry.COLUMN_CORNER`); a tapered 2-flute corner radius without a
-# centre-cutting tooth (its gash cut's column wall x' >= 0 and mid-gap plane are one plane,
-# sewn twice, until `end.cut_solid` took it once)
+# ends of a seeded sweep (`probes.step_sweep`) that OCC's cuts did not grind: 2 flutes and
+# no centre-cutting tooth, flat and tapered (the gash cut's column wall x' >= 0 is its
+# mid-gap plane, sewn twice until `end.cut_solid` took it once: a shell of no thickness on
+# the tool, or a cut of two shells); 3 flutes, one to the centre, the column half the
+# centre gap wide (the short teeth's centre holes closed to a line on the gash's corner, an
+# edge on four faces, until `end.geometry.COLUMN_CORNER`)
 SWEPT_ENDS = {
     "tapered-two-flutes": ToolDesign().with_changes(
         diameter=18.43602266810185, corner_radius=0.925766183104227,

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import functools
+from unittest import mock
 
 import numpy as np
 from helpers import gauss_legendre
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import seed as hypothesis_seed
 from hypothesis import strategies as st
+from hypothesis.internal.conjecture import providers
 from OCP.BRepAdaptor import BRepAdaptor_Curve
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Section
 from OCP.GCPnts import GCPnts_AbscissaPoint
@@ -236,7 +238,12 @@ def step_sweep(count: int, seed: int) -> list[ToolDesign]:
         if len(drawn) < count and d not in drawn:
             drawn.append(d)
 
-    draw()
+    # Hypothesis also draws numbers it finds in the modules loaded so far (its "local
+    # constants"): under pytest those are every collected test module, so the same seed would
+    # give other designs in `make test` than in `make sweep`. Drawn without them, the designs
+    # depend on the seed alone.
+    with mock.patch.object(providers, "_get_local_constants", providers.Constants):
+        draw()
     if len(drawn) < count:
         raise RuntimeError(f"the sweep drew {len(drawn)} different designs, not {count}")
     return drawn

@@ -13,7 +13,6 @@ from endmill_gui.mechanics import Operation
 from endmill_gui.model import ToolDesign
 
 pytestmark = pytest.mark.gui
-SHARED_WINDOW = True  # the window fixture: one window for the tests of this module
 
 CUTTING_IN_FRONT = True  # the window fixture raises the Cutting dock's tab
 

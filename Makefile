@@ -18,7 +18,7 @@ run: $(STAMP) $(SYSDEPS)
 	$(XRUN) $(PY) main.py
 
 test: lint
-	QT_API=pyside6 $(XRUN) $(PY) -m pytest -n 2 --dist loadgroup
+	QT_API=pyside6 $(XRUN) $(PY) -m pytest -n 2 --dist loadgroup --no-loadscope-reorder
 
 lint: $(STAMP) $(SYSDEPS)
 	$(VENV)/bin/ruff check .

@@ -51,8 +51,9 @@ def pytest_collection_modifyitems(items):
     part of it.
 
     The groups that hold ``slow`` tests run first: xdist hands a worker the next group in
-    collection order when it is free, so a long group left for last would run alone at the end
-    while the other worker idles.
+    collection order when it is free (``make test`` passes ``--no-loadscope-reorder``, without
+    which xdist orders the groups by their number of tests), so a long group left for last
+    would run alone at the end while the other worker idles.
     """
     group_of, slow = {}, set()
     for item in items:

@@ -414,3 +414,22 @@ def test_a_closed_window_filters_no_more_of_the_applications_events(qtbot, monke
     assert filtered()  # while the window is open it sees the application's events
     window.close()
     assert not filtered()
+
+
+def test_a_closed_window_leaves_no_plot_export_dialog_open(qtbot, monkeypatch):
+    """A plot's Export… dialog (its context menu's) is a window of its own: it closes with the
+    main window instead of living on over plots that are gone."""
+    from endmill_gui.gui.window.main_window import MainWindow
+
+    monkeypatch.setattr(MainWindow, "confirm_discard", lambda self: True)
+    window = MainWindow()  # its own: the module's tests share theirs
+    qtbot.addWidget(window)
+    window.show()
+    scenes = [window.along_z.plot.scene(), window.cutting.plot.forces.scene()]
+    for scene in scenes:
+        scene.contextMenuItem = scene.items()[0]
+        scene.showExportDialog()
+    dialogs = [scene.exportDialog for scene in scenes]
+    assert all(dialog.isVisible() for dialog in dialogs)
+    window.close()
+    assert not any(dialog.isVisible() for dialog in dialogs)

@@ -6,6 +6,7 @@ import logging
 import os
 from pathlib import Path
 
+import pyqtgraph as pg
 from PySide6.QtCore import QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QGuiApplication
 from PySide6.QtWidgets import (
@@ -390,6 +391,9 @@ class MainWindow(QMainWindow):
         self.controller.undo_stack.cleanChanged.disconnect()
         self.actions.edit.detach()
         self.rebuilder.shutdown()
+        for view in self.findChildren(pg.GraphicsView):  # a plot's Export… is a window of its own
+            if view.scene().exportDialog is not None:
+                view.scene().exportDialog.close()
         self.cutting.shutdown()
         self.viewport.close()
         for plot in (self.section_view, self.along_z, self.versus):

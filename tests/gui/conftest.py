@@ -80,6 +80,7 @@ def _refresh(qtbot, w) -> None:
 
     from endmill_gui.gui.plots import cutting_versus, versus
     from endmill_gui.gui.window import menus
+    from endmill_gui.gui.window.main_window import opening_section_z
 
     for widget in QApplication.topLevelWidgets():
         if widget is not w and widget.isVisible() and not isinstance(widget, QDockWidget):
@@ -88,8 +89,7 @@ def _refresh(qtbot, w) -> None:
     w.actions.parallel.setChecked(False)
     w.resize(1400, 900)
     menus.default_layout(w)
-    d = w.controller.design
-    w.set_section_z(0.5 * (d.tip_z + d.flute_end))
+    w.set_section_z(opening_section_z(w.controller.design))
     w.viewport.camera("iso")
     for plot, field in (
         (w.versus, versus.DEFAULT_FIELD),

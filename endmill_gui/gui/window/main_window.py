@@ -50,6 +50,11 @@ DEFAULT_SIZE = (1600, 1000)  # pixels, on a screen with room for it (`fit_to_scr
 PLOTS_AFTER_MS = 1  # the plots follow the viewport's frame a turn of the event loop later
 
 
+def opening_section_z(d: ToolDesign) -> float:
+    """The height (mm) of the section a window opens on: mid-flute."""
+    return 0.5 * (d.tip_z + d.flute_end)
+
+
 class MainWindow(QMainWindow):
     """Main window; ``frameApplied(Frame)`` after every frame reached the views."""
 
@@ -66,7 +71,7 @@ class MainWindow(QMainWindow):
         self._closed = False
         self._fitted = False  # to the screen, once shown (`showEvent`)
         d = self.controller.design
-        self.section_z = 0.5 * (d.tip_z + d.flute_end)
+        self.section_z = opening_section_z(d)
 
         # --- central: error banner over the viewport ---------------------------------------
         central = QWidget()

@@ -24,6 +24,8 @@ from pathlib import Path
 
 from figures import FIGURES_ENV, read
 
+from endmill_gui.mechanics.kept import FOLDER_ENV as FE_CACHE_ENV
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 RESULTS = HERE / "results.json"
@@ -97,17 +99,24 @@ def run(script: Path) -> tuple[dict, list[dict]]:
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "figures.json"
         start = time.perf_counter()
-        code = subprocess.call([sys.executable, str(script)], cwd=ROOT, env=_env(path))
+        env = _env(path, Path(folder) / "torsion")
+        code = subprocess.call([sys.executable, str(script)], cwd=ROOT, env=env)
         seconds = time.perf_counter() - start
         figures = read(path) if path.exists() else []
     entry = {"script": script.name, "method": method(script), "exit_code": code, "seconds": seconds}
     return entry, [{"script": script.name, **f} for f in figures]
 
 
-def _env(figures: Path) -> dict:
-    """A script's environment: where to write its figures; this checkout's code first."""
+def _env(figures: Path, solutions: Path) -> dict:
+    """A script's environment: where to write its figures, an empty folder of kept
+    finite-element solutions (it times the solves); this checkout's code first."""
     paths = [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]
-    return {**os.environ, FIGURES_ENV: str(figures), "PYTHONPATH": os.pathsep.join(paths)}
+    return {
+        **os.environ,
+        FIGURES_ENV: str(figures),
+        FE_CACHE_ENV: str(solutions),
+        "PYTHONPATH": os.pathsep.join(paths),
+    }
 
 
 def write_atomically(results: dict, path: Path) -> None:

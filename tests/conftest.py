@@ -1,9 +1,11 @@
-"""Shared fixtures: isolated QSettings for every test, VTK into the Xvfb display, and under
-pytest-xdist an X server of each worker's own."""
+"""Shared fixtures: isolated QSettings for every test, VTK into the Xvfb display, under
+pytest-xdist an X server of each worker's own, and one folder of kept finite-element solutions
+for the whole run."""
 
 import os
 import shutil
 import subprocess
+import tempfile
 
 import pytest
 
@@ -14,6 +16,26 @@ SCREEN = "1920x1080x24"  # a worker's own display: the one `make test` runs the 
 
 
 def pytest_configure(config):
+    """The run's kept finite-element solutions (`_share_solutions`); a worker's X server
+    (`_own_display`)."""
+    _share_solutions(config)
+    _own_display(config)
+
+
+def _share_solutions(config):
+    """Every process of the run (the xdist workers, the windows and lanes they start) keeps its
+    finite-element solutions in one folder, empty at the start (`mechanics.kept`): a shape is
+    solved once a run, whichever process needs it first."""
+    from endmill_gui.mechanics.kept import FOLDER_ENV
+
+    if FOLDER_ENV in os.environ:  # an xdist worker: the controller's folder
+        return
+    folder = tempfile.mkdtemp(prefix="endmill-solutions-")
+    os.environ[FOLDER_ENV] = folder
+    config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
+
+
+def _own_display(config):
     """An xdist worker shows its windows on an Xvfb of its own, started before Qt connects.
 
     Two workers on one display would see each other's windows in their screen grabs and take

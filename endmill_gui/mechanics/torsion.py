@@ -19,6 +19,9 @@ there the elastic shear stress of a sharp corner is infinite and a finite-elemen
 grows as the mesh is refined. The neck's finite elements round those corners to the fillet
 `WHEEL_EDGE_RADIUS` (the grinding wheel's edge radius, which the design does not give), so
 J and the peak converge; the fillet adds about 0.1 % to J.
+
+The unit shapes' solutions are kept on disk as well (`kept`): a shape solved by any process
+before is not solved again.
 """
 
 from __future__ import annotations
@@ -26,6 +29,8 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -34,6 +39,7 @@ from ..model import inertia
 from ..model.design.tool import ToolDesign
 from ..model.section import cut as section
 from ..model.section import flute, neck
+from . import kept
 
 POLYGON_TOLERANCE = 3e-3  # mm at R_K = 1: the section polygon handed to the FE mesher
 MESH_CELLS = 50  # largest triangle = area / MESH_CELLS
@@ -125,14 +131,35 @@ def filleted(polygon, radius: float, segments: int = FILLET_SEGMENTS):
     return Polygon(ring[keep])
 
 
+@functools.cache
+def _solver() -> str:
+    """The solver's identity: this module's source and the version of sectionproperties (`kept`)."""
+    return kept.identity(Path(__file__), metadata.version("sectionproperties"))
+
+
+def _kept(kind: bytes, key: bytes, solve: Callable[[], Torsion]) -> Torsion:
+    """``solve()`` of a unit shape (``kind``, its polygon's bytes ``key``), kept on disk."""
+
+    def flat() -> list[float]:
+        t = solve()
+        return [t.j, t.shear_per_torque, *t.peak]
+
+    j, shear, x, y = kept.solution(kind + key, _solver(), flat)
+    return Torsion(j, shear, (x, y))
+
+
+def _unit(key: bytes, count: int) -> np.ndarray:
+    return np.frombuffer(key, dtype=float).reshape(count, 2)
+
+
 @functools.lru_cache(maxsize=32)
 def _unit_torsion(key: bytes, count: int) -> Torsion:
-    return torsion(np.frombuffer(key, dtype=float).reshape(count, 2))
+    return _kept(b"section", key, lambda: torsion(_unit(key, count)))
 
 
 @functools.lru_cache(maxsize=64)
 def _unit_neck_torsion(key: bytes, count: int) -> Torsion:
-    return torsion(filleted(np.frombuffer(key, dtype=float).reshape(count, 2), WHEEL_EDGE_RADIUS))
+    return _kept(b"neck", key, lambda: torsion(filleted(_unit(key, count), WHEEL_EDGE_RADIUS)))
 
 
 def reference_torsion(d: ToolDesign) -> Torsion:

@@ -166,7 +166,10 @@ def test_a_two_flute_end_the_fused_cuts_fail_on_is_ground_all_the_same(helix):
 # mid-gap plane, sewn twice until `end.cut_solid` took it once: a shell of no thickness on
 # the tool, or a cut of two shells); 3 flutes, one to the centre, the column half the
 # centre gap wide (the short teeth's centre holes closed to a line on the gash's corner, an
-# edge on four faces, until `end.geometry.COLUMN_CORNER`)
+# edge on four faces, until `end.geometry.COLUMN_CORNER`); gash rakes within a few 1e-4
+# degrees of 0, a gash face nearly the land's and front's plane y' = 0 (sound solids 2 % off
+# their volume), and a clearance 6e-5 degrees steeper than the relief (13 free edges), until
+# `end.geometry.SAME_SLOPE`
 SWEPT_ENDS = {
     "tapered-two-flutes": ToolDesign().with_changes(
         diameter=18.43602266810185, corner_radius=0.925766183104227,
@@ -199,6 +202,19 @@ SWEPT_ENDS = {
         end_clearance_angle=14.735712754094493, gash_angle=55.61792691897928,
         gash_depth_ratio=0.36849164273121104, long_gash_depth_ratio=0.15,
         gash_rake_angle=6.244683835240565,
+    ),
+    "three-flutes-nearly-flat-rake": ToolDesign().with_changes(
+        flutes=3, dish_angle=5.0, centre_gap_ratio=0.05196609491506547,
+        end_relief_angle=14.175480289162687, end_clearance_angle=33.99326077082465,
+        gash_angle=69.0, gash_depth_ratio=0.2273437590596915,
+        long_gash_depth_ratio=0.3216851321153178, gash_rake_angle=3e-4,
+    ),
+    "six-flutes-clearance-nearly-the-relief": ToolDesign().with_changes(
+        flutes=6, hand="left", dish_angle=1.3109253109356586e-278, centre_teeth=0,
+        centre_gap_ratio=0.014578231500003211, end_relief_angle=12.124858084519921,
+        end_clearance_angle=12.124919119676171, gash_angle=65.09657183107328,
+        gash_depth_ratio=0.18705530020625535, long_gash_depth_ratio=0.15,
+        gash_rake_angle=16.197098246685186,
     ),
 }  # fmt: skip
 

@@ -87,6 +87,11 @@ MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`end.
 WEB = 0.007  # web half-width w at the centre, a fraction of D (at most half the centre gap)
 COLUMN_CORNER = 0.8  # the column's corner on a mid-gap plane, at most this share of r_gap
 MIN_GAP = 0.004  # the least centre-gap radius, a fraction of D, of teeth stopping short of the axis
+# an end plane's slope (a tangent) within this of the slope of a plane it meets is that one:
+# the gash face's rake and the edge's plane y' = 0 of the land and front cuts, the clearance
+# and the land's relief. Planes so close to coinciding make OpenCascade's booleans cut the end
+# wrong (seen: rakes 1e-5 to 3e-4 degrees from 0, clearance 6e-5 degrees above the relief)
+SAME_SLOPE = 1e-4
 
 
 @dataclass(frozen=True)
@@ -132,7 +137,7 @@ class EndSizes:
     z0: float  # end of the tool, -R (mm)
     dish: float  # tan δ
     relief: float  # tan β1
-    clearance: float  # tan β2
+    clearance: float  # tan β2, tan β1 within `SAME_SLOPE` of it
     land: float  # b1 (mm)
     gap: float  # centre-gap radius (mm)
     web: float  # web half-width w (mm), the least of `stop`
@@ -140,7 +145,7 @@ class EndSizes:
     gash_depth: float  # h_g (mm), of the teeth that do not cut to the centre
     long_gash_depth: float  # h_gL (mm), of the centre-cutting (long) teeth
     gash_slope: float  # 1 / tan φ
-    rake: float  # tan γ
+    rake: float  # tan γ, 0 within `SAME_SLOPE` of it
 
     def gash_of(self, to_centre: bool) -> float:
         """The gash depth (mm) of a tooth that cuts to the centre (h_gL) or not (h_g)."""
@@ -160,15 +165,16 @@ def sizes(d: ToolDesign) -> EndSizes:
     # no centre-cutting tooth, no material to join: one centre hole (`centre_hole`)
     web = min(WEB * d.diameter, most) * (d.centre_teeth > 0)
     dish, gash_slope = t(math.radians(d.dish_angle)), 1.0 / t(math.radians(d.gash_angle))
-    rake = t(math.radians(d.gash_rake_angle))
+    rake = _snapped(t(math.radians(d.gash_rake_angle)), 0.0)
+    relief = t(math.radians(d.end_relief_angle))
     x_a = float(envelope.radius(d, d.tip_z))
     core = d.core_radius * x_a / d.reference_radius
     return EndSizes(
         outer=d.fillet_center_radius,
         z0=d.tip_z,
         dish=dish,
-        relief=t(math.radians(d.end_relief_angle)),
-        clearance=t(math.radians(d.end_clearance_angle)),
+        relief=relief,
+        clearance=_snapped(t(math.radians(d.end_clearance_angle)), relief),
         land=d.end_land_ratio * d.diameter,
         gap=gap,
         web=web,
@@ -185,6 +191,11 @@ def sizes(d: ToolDesign) -> EndSizes:
         gash_slope=gash_slope,
         rake=rake,
     )
+
+
+def _snapped(slope: float, to: float) -> float:
+    """``slope``, or ``to`` when within `SAME_SLOPE` of it."""
+    return to if abs(slope - to) < SAME_SLOPE else slope
 
 
 def web_stop(web: float, rise: float, slope: float, lean: float, pitch: float, most: float):

@@ -126,8 +126,9 @@ class CutAnalysis:
             "max_form_error_mm": float(np.abs(self.form_error).max()),
             "max_bending_stress_MPa": self.max_stress,
             "z_max_bending_stress_mm": self.z_max_stress,
-            "equivalent_diameter_mm": self.equivalent_diameter,
-            "equivalent_ratio": self.equivalent_ratio,
+            # none (JSON null) when there is no tip deflection to match
+            "equivalent_diameter_mm": _finite(self.equivalent_diameter),
+            "equivalent_ratio": _finite(self.equivalent_ratio),
             "coefficients": dict(f.coefficients._asdict()),
         }
         if self.shear_stress is not None:
@@ -188,6 +189,10 @@ def _stress_gradient(rec, m) -> tuple[np.ndarray, np.ndarray]:
     gx = (ixc * m[:, 0] - ixyc * m[:, 1]) / det  # J⁻¹ m, J = [[iyc, ixyc], [ixyc, ixc]]
     gy = (iyc * m[:, 1] - ixyc * m[:, 0]) / det
     return np.stack([gx, gy], -1), rec.cx * gx + rec.cy * gy
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
 
 
 def _equivalent_diameter(d, op, beam_nodes_z, slice_z, loads, target) -> float:

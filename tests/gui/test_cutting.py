@@ -8,7 +8,13 @@ import pytest
 from PySide6.QtCore import Qt
 
 from endmill_gui.gui.docks.cutting_dock import CuttingDock
-from endmill_gui.gui.plots.cutting import ANALYSIS_TEXT, STALE_COLOR, STALE_TEXT
+from endmill_gui.gui.plots.cutting import (
+    ANALYSIS_TEXT,
+    NO_EDGE_TEXT,
+    STALE_COLOR,
+    STALE_TEXT,
+    key_numbers,
+)
 from endmill_gui.gui.window.dock_layout import on_screen
 from endmill_gui.gui.window.main_window import MainWindow
 from endmill_gui.mechanics import Operation, analyse
@@ -112,6 +118,24 @@ def test_every_key_number_line_is_the_mechanics_own(window, qtbot):
     shown = w.cutting.plot.numbers.text().split("\n")
     expected = _key_lines(d, op, analyse(d, op))
     assert sorted(shown) == sorted(expected)
+
+
+def test_a_cut_that_reaches_no_edge_says_so_and_shows_no_infinity():
+    """A ball's tip 0.1 mm deep, 3 mm in from the outer radius: its edges there are 1 mm from
+    the axis, inside the cut's 2 mm, so no edge cuts; the numbers say it, with no NaN or inf
+    in the dock or the CLI's JSON."""
+    d = ToolDesign.preset("ball")
+    a = analyse(d, Operation(axial_depth=0.1, radial_depth=3.0), torsion=False)
+    assert a.peak_force == 0.0
+    lines = key_numbers(a).split("\n")
+    assert lines[0] == NO_EDGE_TEXT
+    assert not any(word in line for line in lines for word in ("inf", "nan"))
+    assert "D_eq/D: none" in key_numbers(a)
+    summary = json.loads(json.dumps(a.summary(), allow_nan=False))
+    assert summary["equivalent_ratio"] is None
+    reached = analyse(d, Operation(axial_depth=2.0, radial_depth=3.0), torsion=False)
+    assert NO_EDGE_TEXT not in key_numbers(reached)
+    assert f"D_eq/D = {reached.equivalent_ratio:.3f}" in key_numbers(reached)
 
 
 def test_typing_a_condition_is_one_undo_step_on_the_window_stack(window, qtbot):

@@ -7,6 +7,8 @@ tool's own.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QGridLayout, QLabel, QProgressBar, QTabWidget, QWidget
@@ -17,6 +19,7 @@ from . import style
 from .cutting_versus import CuttingVersus
 
 STALE_COLOR = "#8a8a8a"
+NO_EDGE_TEXT = "no cutting edge in the cut: a deeper a_p or a wider a_e reaches the edges"
 STALE_TEXT = "for the released design: the new numbers come when it is analysed"
 TORSION_TEXT = "torsion: J of the section by finite elements…"
 ANALYSIS_TEXT = "analysing the cut: forces, deflection and stress…"
@@ -29,13 +32,22 @@ FORCE_CURVES = (
 
 
 def key_numbers(a: CutAnalysis) -> str:
-    """The dock's key numbers, one per line (N, µm, MPa, mm, N·m, W or kW)."""
-    lines = [
+    """The dock's key numbers, one per line (N, µm, MPa, mm, N·m, W or kW).
+
+    A cut that reaches no cutting edge (a ball's tip below a shallow a_p, outside a narrow
+    a_e) says so first.
+    """
+    lines = [NO_EDGE_TEXT] if a.peak_force == 0.0 else []
+    lines += [
         f"peak force {a.peak_force:.1f} N",
         f"max tip deflection {1e3 * a.max_tip_deflection:.2f} µm",
         f"wall form error up to {1e3 * np.abs(a.form_error).max():.2f} µm",
         f"max bending stress {a.max_stress:.1f} MPa at z = {a.z_max_stress:.1f} mm",
-        f"D_eq/D = {a.equivalent_ratio:.3f} (rule 0.8)",
+        (
+            f"D_eq/D = {a.equivalent_ratio:.3f} (rule 0.8)"
+            if math.isfinite(a.equivalent_ratio)
+            else "D_eq/D: none, no tip deflection to match (rule 0.8)"
+        ),
         f"peak torque {three_digits(np.abs(a.forces.torque).max())} N·m",
         f"mean power {power_text(a.forces.power.mean())}",
     ]

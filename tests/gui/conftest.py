@@ -12,10 +12,19 @@ import pyvista  # noqa: E402
 pyvista.OFF_SCREEN = False
 
 
-def pytest_collection_modifyitems(items):
+@pytest.hookimpl(wrapper=True)
+def pytest_collection_modifyitems(config, items):
+    """Mark the GUI tests ``gui`` (before ``-m`` selects); then, of what is selected, leave the
+    monkey's short day out of a run of its long day, whose first steps are the short day's."""
     for item in items:
         if "tests/gui" in str(item.fspath):
             item.add_marker(pytest.mark.gui)
+    yield
+    days = {item.name: item for item in items if item.path.name == "test_monkey.py"}
+    if "test_a_long_day" in days and "test_a_short_day" in days:
+        items.remove(days["test_a_short_day"])
+        config.hook.pytest_deselected(items=[days["test_a_short_day"]])
+    return None
 
 
 def _open(qtbot, w) -> None:

@@ -69,8 +69,8 @@ from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 
 pytestmark = pytest.mark.gui
 
-SHORT_SECONDS, SHORT_SEED = 30.0, 20261225
-LONG_SECONDS, LONG_SEED = 180.0, 5150
+SEED = 20261225  # of both days: the long one takes the short one's steps first, then goes on
+SHORT_SECONDS, LONG_SECONDS = 30.0, 180.0
 WARM_UP = 1 / 3  # of the run (30 s at most): caches and pools fill before memory is measured
 MAX_GROWTH_MB = 50.0
 MEASURED_AT = (1400, 900)  # window size (px) while memory is measured, the docks in place
@@ -663,8 +663,15 @@ def monkey_window(qtbot, monkeypatch):
     w.close()
 
 
-def run_monkey(w, qtbot, seed: int, seconds: float | None = None, steps: int | None = None):
-    """Run the monkey for ``seconds`` (or ``steps``), then check the window; fails with the log."""
+def run_monkey(
+    w, qtbot, seed: int, seconds: float | None = None, steps: int | None = None,
+    open_growth: str | None = None,
+):  # fmt: skip
+    """Run the monkey for ``seconds`` (or ``steps``), then check the window; fails with the log.
+
+    ``open_growth``: a known open defect of memory growth; a run whose only failure is the UI
+    process's growth xfails with it.
+    """
     from endmill_gui.mechanics import Operation
     from endmill_gui.model import ToolDesign
 
@@ -709,6 +716,8 @@ def run_monkey(w, qtbot, seed: int, seconds: float | None = None, steps: int | N
     warnings = sorted(journal.qt_warnings.items(), key=lambda kv: -kv[1])[:8]
     print(summary, *(f"Qt warning ×{n}: {m}" for m, n in warnings), *report, sep="\n")
     failures = journal.problems + [line for line in report if line.startswith("FAIL")]
+    if open_growth and failures and all(f.startswith("FAIL memory: UI") for f in failures):
+        pytest.xfail(f"{open_growth}: {failures[0]}")
     if failures:
         tail = "\n".join(monkey.log[-40:])
         pytest.fail(
@@ -854,15 +863,15 @@ OPEN = "the UI process grows by some 0.09 MB a step over three minutes (open)"
 
 
 def test_a_short_day(monkey_window, qtbot):
-    """`make test`'s seeded run: half a minute of everything."""
-    run_monkey(monkey_window, qtbot, SHORT_SEED, seconds=SHORT_SECONDS)
+    """Half a minute of everything: the run without the slow tests (``-m "not slow"``); a run
+    with `test_a_long_day` leaves it out (the long day's first steps are its steps)."""
+    run_monkey(monkey_window, qtbot, SEED, seconds=SHORT_SECONDS)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason=OPEN, strict=False)
 def test_a_long_day(monkey_window, qtbot):
-    """Three minutes of everything, a seed of its own."""
-    run_monkey(monkey_window, qtbot, LONG_SEED, seconds=LONG_SECONDS)
+    """Three minutes of everything: the short day's steps, then on."""
+    run_monkey(monkey_window, qtbot, SEED, seconds=LONG_SECONDS, open_growth=OPEN)
 
 
 @pytest.mark.skipif("MONKEY_SEED" not in os.environ, reason="replays a run: set MONKEY_SEED")

@@ -5,7 +5,7 @@ drag) and over one design repeated.
 The model's meshes (`mesh.body.sweep`: the rings alone; `mesh.body.body_mesh`, preview and full),
 the same with the end ground (`mesh.ground.tool_mesh`: the tip zone minus the end's cut volumes),
 the display meshes the viewport draws (`render.mesh.display_mesh` + `display_polydata`: split by
-region, with normals, end ground), the end cutting edges (`end.geometry.end_edges`) and the pieces
+region, with normals, end ground), the end cutting edges (`end.cutting_edges`) and the pieces
 of the window's preview frame (`render.scene.scene_data` at preview, which
 `work.frame_parts.frame_parts` builds in the frames process: display mesh, its arrays, the edges'
 polylines, the section outline).
@@ -35,7 +35,7 @@ from figures import Figures
 
 from endmill_gui.gui.rebuild import EDGE_SAMPLES
 from endmill_gui.model import ToolDesign
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.render import mesh, scene
@@ -106,7 +106,7 @@ def main(repeats: int = 21) -> Figures:
                 f"{len(body.triangles)} triangles, {len(body.ring_z)} rings ({note})",
                 TOOL_MESH_TARGETS_MS[quality] if build is end_mesh.tool_mesh else None,
             )
-    _line(figures, "end_edges", end_geometry.end_edges, designs, "40 points per tooth")
+    _line(figures, "end_edges", cutting_edges.end_edges, designs, "40 points per tooth")
     preview = mesh.display_mesh(d, "preview")
     z = d.flute_end / 2
     pieces = (  # the preview frame's scene and its pieces

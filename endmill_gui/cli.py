@@ -40,6 +40,7 @@ from .model.edges import spline as edge_spline
 from .model.end import ball as ball_end
 from .model.end import edge_spline as end_edge_spline
 from .model.end import geometry as end_geometry
+from .model.end import sizes as end_sizes
 from .model.errors import DesignError
 from .model.export import tool_library
 from .model.export.tables import check_writable, design_name, write_inertia, write_versus
@@ -128,7 +129,7 @@ def _end_report(d) -> dict:
             "flank_pieces_per_tooth": ball_end.flank_pieces(d),
             "tip_zone_top": end_geometry.zone_top(d),
         }
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     splines = end_edge_spline.fit(d, d.spline_tolerance)
     return {
         "centre_cutting_teeth": int(end_geometry.centre_cutting(d).sum()),

@@ -21,6 +21,7 @@ import numpy as np
 
 from .design.tool import ToolDesign
 from .end import geometry as end_geometry
+from .end import sizes as end_sizes
 from .errors import DesignError
 from .section.flute import automatic_value, profile
 from .section.flute_check import CONTROL_FIELDS
@@ -39,7 +40,7 @@ def _corner_radius(d: ToolDesign) -> Limits:
         (d.ball_radius, True) if d.ball_radius <= d.flute_length else (d.flute_length, False)
     )
     # the gash below the end of the flutes: h_g < L + R·(1 - sin α), where the end has teeth
-    lo = (end_geometry.deepest_gash(d) - d.flute_length) / (1.0 - math.sin(d.taper_rad))
+    lo = (end_sizes.deepest_gash(d) - d.flute_length) / (1.0 - math.sin(d.taper_rad))
     return max(lo, 0.0), hi, True, hi_open
 
 
@@ -57,7 +58,7 @@ def _diameter(d: ToolDesign) -> Limits:
     # the gash below the end of the flutes, h_g < L + R - Ls, unless the corner is the end
     fluted = d.flute_length + d.corner_radius - d.tangency_offset
     no_end = d.corner_radius / end_geometry.MAX_CORNER
-    gash_hi = max(fluted / end_geometry.deepest_gash_ratio(d), no_end)
+    gash_hi = max(fluted / end_sizes.deepest_gash_ratio(d), no_end)
     hi, hi_open = (gash_hi, True) if gash_hi < hi else (hi, False)
     if d.end_type == "corner-radius":
         return 2.0 * d.corner_radius * cos_a, hi, True, hi_open
@@ -83,7 +84,7 @@ def _flute_length(d: ToolDesign) -> Limits:
         if tan_a == 0.0
         else (_runout_radius(d) + d.flute_length * tan_a - d.reference_radius) / tan_a
     )
-    gash = end_geometry.deepest_gash(d) - d.corner_radius + d.tangency_offset
+    gash = end_sizes.deepest_gash(d) - d.corner_radius + d.tangency_offset
     if end_geometry.has_end(d) and gash >= d.corner_radius:
         return gash, hi, True, False
     return d.corner_radius, hi, False, False

@@ -19,7 +19,7 @@ from ..model.design.keyed import cached_on
 from ..model.design.tool import ToolDesign
 from ..model.edges import curves as edges
 from ..model.edges import envelope
-from ..model.end import geometry as end_geometry
+from ..model.end import cutting_edges
 from ..model.end import sections as end_section
 from ..model.errors import DesignError
 from ..model.mesh import body as solid
@@ -220,7 +220,7 @@ def polylines(curves: list, closed: bool = False) -> Lines:
 def edge_lines(d: ToolDesign, n_points: int = EDGE_POINTS) -> tuple[list, Lines]:
     """(the cutting edges, eq. 2.4; `Lines` of them and then the end cutting edges)."""
     cutting = edges.cutting_edges(d, n_points)
-    return cutting, polylines(cutting + end_geometry.end_edges(d))
+    return cutting, polylines(cutting + cutting_edges.end_edges(d))
 
 
 @cached_on(ENVELOPE_FIELDS, maxsize=16)

@@ -33,6 +33,7 @@ from strategies import end_designs
 from endmill_gui.cad import body, end, exchange
 from endmill_gui.model import DesignError, ToolDesign
 from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import sizes as end_sizes
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.model.mesh.body import END_CLEARANCE, END_LAND, GASH, REGION_NAMES
 
@@ -98,7 +99,7 @@ def test_tip_zone_sections_lie_on_the_clipped_sections(name):
     """Sections through the teeth, the gash and the web against `end.sections`, both ways."""
     d = ToolDesign.preset(name)
     top = end_geometry.zone_top(d)
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     centre = e.z0 + e.outer * e.dish  # the end edges meet the axis here
     heights = [d.tip_z + 0.2, centre + 0.1, *np.linspace(centre + 0.5, top - 0.05, 3)]
     _check_tip_sections(d, ground(name).shape, heights)
@@ -107,7 +108,7 @@ def test_tip_zone_sections_lie_on_the_clipped_sections(name):
 def test_the_web_joins_the_long_teeth_across_the_axis():
     """2 of 4 centre-cutting: the section through the centre holes is one piece at the axis."""
     d = ToolDesign.preset("thesis-table-4.3")
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     z = e.z0 + 0.5 * e.gash_depth
     curves = section_curves(ground("thesis-table-4.3").shape, z, 1e-3)
     pts = np.vstack(curves)
@@ -166,10 +167,10 @@ def test_a_two_flute_end_the_fused_cuts_fail_on_is_ground_all_the_same(helix):
 # mid-gap plane, sewn twice until `end.cut_solid` took it once: a shell of no thickness on
 # the tool, or a cut of two shells); 3 flutes, one to the centre, the column half the
 # centre gap wide (the short teeth's centre holes closed to a line on the gash's corner, an
-# edge on four faces, until `end.geometry.COLUMN_CORNER`); gash rakes within a few 1e-4
+# edge on four faces, until `end.sizes.COLUMN_CORNER`); gash rakes within a few 1e-4
 # degrees of 0, a gash face nearly the land's and front's plane y' = 0 (sound solids 2 % off
 # their volume), and a clearance 6e-5 degrees steeper than the relief (13 free edges), until
-# `end.geometry.SAME_SLOPE`
+# `end.sizes.SAME_SLOPE`
 SWEPT_ENDS = {
     "tapered-two-flutes": ToolDesign().with_changes(
         diameter=18.43602266810185, corner_radius=0.925766183104227,
@@ -263,5 +264,5 @@ def test_grinding_names_the_fields_to_move_when_every_way_fails(monkeypatch):
 def test_swept_end_fields_give_sound_ground_solids(d):
     brep = body.tool_solid(d)
     _check_ground(d, brep, rel=1e-3)
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     _check_tip_sections(d, brep.shape, [d.tip_z + 0.2, e.z0 + 0.6 * e.gash_depth])

@@ -6,7 +6,7 @@ system or a mesher downstream trips on. Areas from OpenCascade's own surface int
 (`BRepGProp.SurfaceProperties_s`), independent of the model.
 
 The end's cut planes are laid so that no such strip can exist: the column about the axis
-(`end.geometry.WEB`) wide enough for its walls (about W² in area), the centre holes' sides
+(`end.sizes.WEB`) wide enough for its walls (about W² in area), the centre holes' sides
 chords from the edge's end.
 """
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.end import geometry as end_geometry
 from endmill_gui.model.end import sections as end_section
 from endmill_gui.model.mesh import body as solid
@@ -91,7 +92,7 @@ def test_a_slider_drag_shows_previews_of_the_ground_end(window, qtbot, settle):
         assert {solid.END_LAND, solid.END_CLEARANCE, solid.GASH} <= set(regions.tolist())
     assert any(f.quality == "preview" for f in previews)
     # the end edges drawn (after the side edges) rise from the corner at the new dish angle
-    ends = end_geometry.end_edges(frame.design)
+    ends = cutting_edges.end_edges(frame.design)
     drawn = np.asarray(w.viewport.edges.points)[-sum(len(e) for e in ends) :]
     np.testing.assert_allclose(drawn, np.vstack(ends))
     edge = drawn[: len(ends[0])]

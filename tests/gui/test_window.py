@@ -11,7 +11,7 @@ from endmill_gui.gui.files import export
 from endmill_gui.model import DesignError, ToolDesign
 from endmill_gui.model.edges import curves as edges
 from endmill_gui.model.edges import envelope
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.section import cut as model_section
 
 pytestmark = pytest.mark.gui
@@ -46,7 +46,7 @@ def test_window_opens_with_everything_populated(window, qtbot):
     assert f.design == ToolDesign()
     assert len(f.body.triangles) > 1000
     assert w.viewport.body.n_cells == len(f.body.triangles)
-    ends = end_geometry.end_edges(f.design)  # drawn after the side edges
+    ends = cutting_edges.end_edges(f.design)  # drawn after the side edges
     assert w.viewport.edges.n_points == 4 * len(f.edges[0]) + sum(len(e) for e in ends)
     assert _tooth_tips(w.section_view) == 4
     x, y = w.along_z.curves["ix"].getData()

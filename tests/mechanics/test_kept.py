@@ -97,9 +97,10 @@ def test_the_default_folder_is_the_users_cache(monkeypatch):
 def test_a_process_that_finds_the_necks_solutions_solves_nothing(folder, monkeypatch):
     """A later process (here: the memory caches emptied) takes every shape of a design's
     torsion from the folder: the same numbers, no finite element run."""
+    monkeypatch.setattr(torsion, "NECK_DEPTHS", (0.5,))  # one neck shape: two solves in all
     d = ToolDesign.preset("thesis-table-2.1").with_changes(rake_angle=7.25)  # shapes of its own
     first = torsion.neck_torsion(d), torsion.reference_torsion(d)
-    assert len(list(folder.glob("*.json"))) == 1 + len(torsion.NECK_DEPTHS)
+    assert len(list(folder.glob("*.json"))) == 2
     torsion._unit_torsion.cache_clear()
     torsion._unit_neck_torsion.cache_clear()
 

@@ -14,8 +14,10 @@ from endmill_gui.model import ToolDesign
 from endmill_gui.model.edges import curves as edges
 from endmill_gui.model.end import ball as ball_end
 from endmill_gui.model.end import corner as corner_end
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.end import geometry as end_geometry
 from endmill_gui.model.end import sections as end_section
+from endmill_gui.model.end import sizes as end_sizes
 from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.model.section import cut as section
@@ -54,7 +56,7 @@ def test_ball_chisel_starts_on_the_side_edge_and_lies_on_the_ground_body(name):
     z_c, r_c = ball_end.centre_z(d), ball_end.centre_radius(d)
     assert r_c == pytest.approx(0.02 * d.diameter)  # ball_centre_ratio 0.04 = 2·r_c / D
     assert math.hypot(r_c, z_c) == pytest.approx(d.corner_radius, rel=1e-12)  # on the ball
-    chisels = end_geometry.end_edges(d, 21)
+    chisels = cutting_edges.end_edges(d, 21)
     side = edges.cutting_edges(d, 3)
     # the ball's side edges above the chisel: no cut grinds them
     assert _corner_edge_depth(d, 600, math.asin(z_c / d.corner_radius)) < tol
@@ -99,7 +101,7 @@ def test_two_ball_edges_and_the_chisel_make_an_s_seen_from_the_end():
     d = ToolDesign.preset("ball")
     z = np.linspace(ball_end.centre_z(d), 0.0, 200)
     half = [edges.turned(edges.edge_points(d, z), float(a)) for a in edges.tooth_angles(d)]
-    chisel = end_geometry.end_edges(d, 11)
+    chisel = cutting_edges.end_edges(d, 11)
     # tooth 0 from its outer end in to the centre, then tooth 1 out: one curve
     curve = np.vstack([half[0][::-1], chisel[0][1:], chisel[1][::-1][1:], half[1][1:]])
     xy = curve[:, :2]
@@ -217,7 +219,7 @@ def test_the_end_edge_runs_on_into_the_corner_edge_for_every_large_corner(corner
     d = ToolDesign.preset("bull-nose").with_changes(corner_radius=corner)
     tol = 1e-3 * d.diameter
     assert _corner_edge_depth(d) < tol  # no cut grinds the corner edge
-    ends = end_geometry.end_edges(d, 15)
+    ends = cutting_edges.end_edges(d, 15)
     z = d.corner_radius * np.sin(np.linspace(-math.pi / 2, -math.pi / 2 + 0.6, 25))
     for k, theta in enumerate(edges.tooth_angles(d)):
         corner_edge = edges.turned(edges.edge_points(d, z), float(theta))
@@ -225,7 +227,7 @@ def test_the_end_edge_runs_on_into_the_corner_edge_for_every_large_corner(corner
         # the ground tool's edge goes on from A: the corner edge above A is on its faces
         assert _on_the_clipped_body(d, corner_edge[1:], tol).max() < tol
         # the end edge's straight part (on y' = 0; where it follows the rake face just
-        # inside A, `end.geometry.end_edges` puts it on the land's plane, which a rake face
+        # inside A, `end.cutting_edges.end_edges` puts it on the land's plane, which a rake face
         # set back by more than the land width leaves for the clearance's)
         frame = np.array([math.cos(theta), math.sin(theta)])
         straight = ends[k][np.abs(ends[k][:, :2] @ [-frame[1], frame[0]]) < 1e-12][:-1]
@@ -292,7 +294,7 @@ def test_ends_with_end_teeth_keep_their_cuts_exactly(name, overlap):
 def test_a_corner_end_has_a_few_flank_pieces_per_tooth(name, pieces):
     """Chord tolerance: the sag R·Δη²/8 within the land's drop b1·tan β1 (≤ 6 pieces)."""
     d = ToolDesign.preset(name)
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     eta = corner_end.meridian_angles(d, ball_end.flank_start(d))
     assert ball_end.flank_pieces(d) == pieces
     sag = d.corner_radius * (eta[1] - eta[0]) ** 2 / 8

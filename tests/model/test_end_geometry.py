@@ -17,8 +17,10 @@ from shapely.geometry import LineString, Point, Polygon
 from endmill_gui.model import DesignError, ToolDesign, inertia
 from endmill_gui.model.design.migrations import END_DEFAULTS
 from endmill_gui.model.edges import curves as edges
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.end import geometry as end_geometry
 from endmill_gui.model.end import sections as end_section
+from endmill_gui.model.end import sizes as end_sizes
 from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.model.section import cut as section
@@ -44,7 +46,7 @@ def test_a_version_4_file_keeps_one_gash_for_every_tooth():
 
 def test_only_the_long_teeth_gash_reaches_the_long_depth():
     d = ToolDesign.preset("thesis-table-4.3")  # h_g 3 mm, h_gL 4.5 mm, teeth 0 and 2 long
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     gashes = {c.tooth: c for c in end_geometry.cuts(d) if c.kind == "gash"}
     long = end_geometry.centre_cutting(d)
     assert long.tolist() == [True, False, True, False]
@@ -69,7 +71,7 @@ def test_a_version_3_file_opens_with_the_default_end(tmp_path):
 
 def test_end_edge_closed_form_and_it_meets_the_side_edge():
     d = ToolDesign.preset("thesis-table-4.3")
-    e = end_geometry.end_edges(d, 11)
+    e = cutting_edges.end_edges(d, 11)
     assert len(e) == 4
     straight = e[0][e[0][:, 0] < 8.0]  # inside the rake face's reach: the straight edge
     # tooth 0 along +x: z = (Rs - x)·tan δ from the corner (10, 0, 0) to the axis
@@ -88,7 +90,7 @@ def test_end_edge_closed_form_and_it_meets_the_side_edge():
 def test_end_edges_lie_on_the_cut_faces_and_in_the_section(name):
     d = ToolDesign.preset(name)
     tol = 1e-3 * d.diameter
-    for edge in end_geometry.end_edges(d, 25):
+    for edge in cutting_edges.end_edges(d, 25):
         inner = edge[1:-1]
         for cut in end_geometry.cuts(d):
             # no edge point lies more than tol inside a cut (the wheel leaves it)
@@ -241,7 +243,7 @@ def test_without_a_centre_cutting_tooth_one_hole_clears_the_centre():
     """The hole is the centre-gap polygon (inradius r_gap) up to the gash depth, then solid."""
     d = ToolDesign.preset("flat").with_changes(centre_teeth=0, centre_gap_ratio=0.05)
     assert [c.tooth for c in end_geometry.cuts(d) if c.kind == "centre"] == [0]
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     corner = e.gap / math.cos(math.pi / 16)  # the polygon's circumradius
     for z in np.linspace(e.z0 + 0.1 * e.gash_depth, e.z0 + 0.9 * e.gash_depth, 4):
         nearest = end_section.shape_at(d, float(z)).distance(Point(0.0, 0.0))
@@ -317,8 +319,8 @@ def test_the_centre_web_keeps_the_material_at_the_axis_one_piece(name):
     point up, every section holds the column's inscribed circle, and is one piece there.
     """
     d = ToolDesign.preset(name)
-    e = end_geometry.sizes(d)
-    assert e.web == pytest.approx(end_geometry.WEB * d.diameter)
+    e = end_sizes.sizes(d)
+    assert e.web == pytest.approx(end_sizes.WEB * d.diameter)
     core = d.core_radius * d.fillet_center_radius / d.reference_radius
     floor = e.z0 + e.gash_depth - core * e.gash_slope  # the gash floor at the axis
     centre = e.z0 + e.outer * e.dish  # the end edges meet the axis here
@@ -369,7 +371,7 @@ def test_land_and_gash_faces_meet_on_the_end_edge(name):
     tip plane.
     """
     d = ToolDesign.preset(name)
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     for cut in end_geometry.cuts(d):
         if cut.kind not in ("land", "gash"):
             continue
@@ -393,7 +395,7 @@ def test_the_cuts_take_everything_just_below_the_end_edge_at_any_gash_rake(rake)
     faces in the B-rep of a 7-flute end.
     """
     d = ToolDesign.preset("flat").with_changes(gash_rake_angle=rake, dish_angle=3.0)
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     cuts = end_geometry.cuts(d)
     drop = 0.5 * e.land * (e.clearance - e.relief)  # above the clearance plane at the edge
     reach = drop * max(abs(e.rake), 0.05)  # the gash face's lean at that depth, or a little

@@ -13,7 +13,7 @@ from scipy.spatial import cKDTree
 from endmill_gui.model import ToolDesign
 from endmill_gui.model.edges import curves as edges
 from endmill_gui.model.edges import envelope
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.export import tables as exports
 
 
@@ -42,7 +42,7 @@ def test_edge_csv_rows_are_points_of_eq_2_4_then_the_end_edges():
     table = np.array(list(csv.reader(io.StringIO(text)))[1:], float)
     rows, ends = table[table[:, 4] == 0, :4], table[table[:, 4] == 1, :4]
     assert np.bincount(rows[:, 0].astype(int)).tolist() == [50, 50]
-    for k, edge in enumerate(end_geometry.end_edges(d, 50)):
+    for k, edge in enumerate(cutting_edges.end_edges(d, 50)):
         np.testing.assert_array_equal(ends[ends[:, 0] == k, 1:], edge)
     tooth, x, y, z = rows.T
     r, angle = envelope.radius(d, z), edges.lag_angle(d, z) + 2 * math.pi * tooth / d.flutes
@@ -60,7 +60,7 @@ def test_end_edge_splines_follow_the_end_edges_from_the_side_edges_end(name):
     assert [e["tooth"] for e in ends] == list(range(d.flutes))
     u = np.linspace(0.0, 1.0, 4001)
     corners = edges.edge_points(d, [d.tip_z] * d.flutes)
-    for e, edge in zip(ends, end_geometry.end_edges(d, 4000), strict=True):
+    for e, edge in zip(ends, cutting_edges.end_edges(d, 4000), strict=True):
         t = np.linspace(0.0, 1.0, 20, endpoint=False)[:, None, None]
         dense = np.vstack([(edge[:-1] + t * np.diff(edge, axis=0)).reshape(-1, 3), edge[-1:]])
         curve = BSpline(np.array(e["knots"]), np.array(e["control_points"]), e["degree"])

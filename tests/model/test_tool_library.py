@@ -10,7 +10,7 @@ import pytest
 
 from endmill_gui.model import ToolDesign
 from endmill_gui.model.edges import curves as edges
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.export import tool_library
 
 
@@ -81,7 +81,7 @@ def test_fctb_shapes_and_parameters(name, shape, corner, tmp_path):
 
 def _inner_end_radius(d) -> float:
     """Smallest distance (mm) from the axis that an end cutting edge reaches."""
-    return min(float(np.hypot(e[:, 0], e[:, 1]).min()) for e in end_geometry.end_edges(d, 200))
+    return min(float(np.hypot(e[:, 0], e[:, 1]).min()) for e in cutting_edges.end_edges(d, 200))
 
 
 @pytest.mark.parametrize(

@@ -8,7 +8,7 @@ import pyvista as pv
 from helpers import closed_and_oriented, integrated_volume, removed_by_sections
 
 from endmill_gui.model import DesignError, ToolDesign
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.render import mesh
@@ -70,7 +70,7 @@ def test_scene_data_clips_the_section_and_counts_edge_points():
     data = scene_data(d, "preview", section_z=1e3, edge_points=50)
     assert data.section_z == pytest.approx(d.shank_end)
     assert np.allclose(data.section.points[:, 2], d.shank_end)
-    ends = end_geometry.end_edges(d)
+    ends = cutting_edges.end_edges(d)
     assert data.edges.n_points == 50 * d.flutes + sum(len(e) for e in ends)
     assert data.edges.n_cells == d.flutes + len(ends)
     assert data.body.n_cells == len(data.mesh.triangles)

@@ -12,7 +12,7 @@ import pyvista as pv
 
 from endmill_gui.model import ToolDesign
 from endmill_gui.model.edges import curves as edges
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.mesh import body as solid
 from endmill_gui.model.mesh import ground as end_mesh
 from endmill_gui.render import export, mesh
@@ -48,7 +48,7 @@ def test_edges_envelope_and_section_polydata():
     lines = mesh.edges_polydata(d, 50)
     assert lines.n_cells == 2 * d.flutes  # the side edges, then the end edges
     assert np.allclose(lines.points[:50], edges.cutting_edges(d, 50)[0])
-    assert np.allclose(lines.points[50 * d.flutes :][:40], end_geometry.end_edges(d)[0])
+    assert np.allclose(lines.points[50 * d.flutes :][:40], cutting_edges.end_edges(d)[0])
     env = mesh.envelope_polydata(d)
     r = np.hypot(env.points[:, 0], env.points[:, 1])
     assert r.max() == pytest.approx(d.reference_radius)

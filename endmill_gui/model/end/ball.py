@@ -29,7 +29,7 @@ which near the tip is along the ball's surface). Its cuts (`cuts`):
 
 The end edges (`end_edges`) are the chisel halves, from A_c (where they meet the ball's
 side edges) to the axis; where the line y' = 0 lies ahead of the rake face just inside A_c
-they follow the rake face, as a flat end's do (`end.geometry.end_edges`).
+they follow the rake face, as a flat end's do (`end.cutting_edges.end_edges`).
 """
 
 from __future__ import annotations
@@ -42,7 +42,9 @@ import numpy as np
 from ..design.tool import ToolDesign
 from ..edges import curves as edges
 from . import corner as corner_end
+from . import cutting_edges
 from . import geometry as end_geometry
+from . import sizes as end_sizes
 
 _MARGIN = 0.05  # reach below the tip, a fraction of D
 
@@ -98,7 +100,7 @@ def _frame(d: ToolDesign, angle: float) -> tuple[np.ndarray, np.ndarray]:
 @functools.lru_cache(maxsize=16)
 def _tooth_cuts(d: ToolDesign, overlap: float) -> tuple:
     """(kind, normals, offsets) of tooth 0's centre cuts (module docstring)."""
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     a_c = _centre_point(d)
     angle = math.atan2(a_c[1], a_c[0])
     z_c = float(a_c[2])
@@ -154,7 +156,7 @@ def cuts(d: ToolDesign, overlap: float) -> list[end_geometry.Cut]:
 
 def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     """The chisel halves, one (n_points, 3) array per tooth (mm), from A_c to the axis."""
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     a_c = _centre_point(d)
     u, v = _frame(d, math.atan2(a_c[1], a_c[0]))
     r_c = centre_radius(d)
@@ -163,5 +165,5 @@ def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
     pts[:, 2] = a_c[2]
     pts[0] = a_c
     reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))
-    pts[1:] = end_geometry._onto_body(d, pts[1:], v, reach[1:])
+    pts[1:] = cutting_edges.onto_body(d, pts[1:], v, reach[1:])
     return [edges.turned(pts, float(theta)) for theta in edges.tooth_angles(d)]

@@ -44,6 +44,7 @@ from ..design.tool import ToolDesign
 from ..edges import curves as edges
 from ..edges import envelope
 from . import geometry as end_geometry
+from . import sizes as end_sizes
 
 MAX_PIECES = 6  # pieces per tooth along the corner (each is 2 cuts: the mesh's cost)
 _MARGIN = 0.05  # outward reach beyond the envelope, a fraction of D
@@ -60,7 +61,7 @@ def meridian_angles(d: ToolDesign, start: float) -> np.ndarray:
     b1·tan β1 (module docstring), 2 to `MAX_PIECES`.
     """
     top = -d.taper_rad
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     step = math.sqrt(8.0 * e.land * e.relief / d.corner_radius)
     count = int(np.clip(math.ceil((top - start) / step), 2, MAX_PIECES))
     return np.linspace(start, top, count + 1)
@@ -102,7 +103,7 @@ class Station:
 
 def station(d: ToolDesign, eta: float, g: float) -> Station:
     """The `Station` at meridian angle ``eta`` with blend ``g`` (module docstring)."""
-    e = end_geometry.sizes(d)
+    e = end_sizes.sizes(d)
     p = _edge(d, [eta])[0]
     psi = math.atan2(p[1], p[0])
     m, normal = _meridian(eta, psi)

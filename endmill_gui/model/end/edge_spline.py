@@ -1,11 +1,11 @@
 """The end cutting edges as B-splines, for export like the side edges (`edges.spline`).
 
 Each distinct end edge (a centre-cutting one and, if any, one that stops at the centre gap;
-the other teeth are turned copies) is sampled densely (`end.geometry.end_edges`, `SAMPLES`
+the other teeth are turned copies) is sampled densely (`end.cutting_edges.end_edges`, `SAMPLES`
 points), parameterised by chord length u in [0, 1] from the corner inward, and fitted by a
 clamped least-squares B-spline (degree 3), doubling the interior knots until every sample lies
 within the tolerance. Where the edge leaves the rake face for the straight line on centre
-(`end.geometry.end_edges`: just inside the corner A), and where it comes back to it, it has
+(`end.cutting_edges.end_edges`: just inside the corner A), and where it comes back to it, it has
 a corner: a knot of multiplicity 3 at the first sample past it lets the spline turn; the
 knots are uniform between those. The first and last control points are the edge's ends (a
 clamped spline passes through them), so the spline starts exactly where the side or corner
@@ -23,6 +23,7 @@ from scipy.interpolate import BSpline, make_lsq_spline
 from ..design.tool import ToolDesign
 from ..edges import curves as edges
 from ..errors import DesignError
+from . import cutting_edges
 from . import geometry as end_geometry
 
 SAMPLES = 1000  # points of each end edge the fit runs through
@@ -105,7 +106,7 @@ def fit(d: ToolDesign, tol: float | None = None) -> list[EndEdgeFit]:
         by default.
     """
     tol = d.spline_tolerance if tol is None else tol
-    curves = end_geometry.end_edges(d, SAMPLES)
+    curves = cutting_edges.end_edges(d, SAMPLES)
     if not curves:
         return []
     centre = end_geometry.centre_cutting(d)

@@ -10,7 +10,7 @@ clockwise seen from +z for a right-hand tool), x' = p·u, y' = p·v. With x_A = 
 z0 = -R the end of the tool and δ the dish angle, the end cutting edge is "on centre": the
 line y' = 0, z = z_e(x') = z0 + (x_A - x')·tan δ, from A to the axis (centre-cutting teeth)
 or to the centre-gap radius; near A, where the side rake face (radial rake α1) leans
-behind that line, the edge follows the rake face (`end_edges`). The wedges "behind" and
+behind that line, the edge follows the rake face (`end.cutting_edges`). The wedges "behind" and
 "ahead" are bounded by the radial mid-gap planes at ±π/n from θ_k, moved `OVERLAP` · D past
 them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts of tooth k:
 
@@ -26,9 +26,9 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
 - ``gash``: ahead of the gash face y' = -(z - z_e)·tan γ (axial rake γ), behind the mid-gap
   plane at π/n ahead, below z0 + h_g and below the floor z = z0 + h_g - (r0 - x')/tan φ
   (φ from the axis, r0 the core radius at the end), not beyond x' = x_A and not within
-  the column x' < W about the axis (`web_stop`): the gash wheel enters from the flute,
+  the column x' < W about the axis (`end.sizes.web_stop`): the gash wheel enters from the flute,
   reaching h_g up it at the core, and its floor runs down toward the centre. A
-  centre-cutting (long) tooth's gash reaches its own depth h_gL (`EndSizes.gash_of`): with
+  centre-cutting (long) tooth's gash reaches its own depth h_gL (`end.sizes.EndSizes.gash_of`): with
   2 of 4 long teeth gashed deeper the end is two-fold;
 - ``front``: ahead of the edge within the core radius below the plane
   z = z_e(x') + y'·tan β2, so that nothing ahead of the edge stands below it where the gash
@@ -43,11 +43,11 @@ them so that the cuts of neighbouring teeth overlap (not for OpenCascade). Cuts 
   solid can have); with them and the gashes stopped at x' = W the centre-cutting teeth are
   joined by a column about the axis, as on a ground tool. W is the web w where the gash
   floors meet the axis below the end edges, wider where they meet it above them
-  (`web_stop`: the gash face leans back from the edge as it rises). With no
+  (`end.sizes.web_stop`: the gash face leans back from the edge as it rises). With no
   centre-cutting tooth there is one centre hole for all (`centre_hole`): the whole
   centre-gap polygon up to the gash depth, since per-tooth holes would meet on the axis.
   The teeth that do not cut to the centre stop at least `MIN_GAP` · D short of it
-  (`check`). The column's walls are about W² in area: w = `WEB` · D keeps them above
+  (`check`). The column's walls are about W² in area: w = `end.sizes.WEB` · D keeps them above
   1e-3 mm² on the presets.
 
 Every cut is also bounded by the tip zone's box (`zone_top`). A ball end, and a corner-radius
@@ -69,12 +69,10 @@ from ..design.tool import ToolDesign
 from ..edges import curves as edges
 from ..edges import envelope
 from ..errors import DesignError
-from ..section import flute
 from . import slices as cut_slices
+from .sizes import MIN_GAP, deepest_gash, sizes
 
 KINDS = ("land", "clearance", "gash", "front", "centre")
-_SEARCH = 16  # samples along the land looking for the rake face behind an end-edge point
-_REFINEMENTS = 5  # rounds of as many samples again placing it on the rake face (16⁻⁶ of the reach)
 _CENTRE_SIDES = 16  # sides of the polygon that stands for the centre-gap circle
 _MARGIN = 0.05  # box margin, a fraction of D
 # the cuts of neighbouring teeth overlap by this fraction of D across their common mid-gap
@@ -84,14 +82,6 @@ _MARGIN = 0.05  # box margin, a fraction of D
 # of overlap that thin break them.
 OVERLAP = 1e-6
 MAX_CORNER = 0.1  # R / D above which the corner is the end: no end teeth (`end.ball`)
-WEB = 0.007  # web half-width w at the centre, a fraction of D (at most half the centre gap)
-COLUMN_CORNER = 0.8  # the column's corner on a mid-gap plane, at most this share of r_gap
-MIN_GAP = 0.004  # the least centre-gap radius, a fraction of D, of teeth stopping short of the axis
-# an end plane's slope (a tangent) within this of the slope of a plane it meets is that one:
-# the gash face's rake and the edge's plane y' = 0 of the land and front cuts, the clearance
-# and the land's relief. Planes so close to coinciding make OpenCascade's booleans cut the end
-# wrong (seen: rakes 1e-5 to 3e-4 degrees from 0, clearance 6e-5 degrees above the relief)
-SAME_SLOPE = 1e-4
 
 
 @dataclass(frozen=True)
@@ -127,107 +117,6 @@ class Cut:
         """
         s = cut_slices.slices(cut_slices.polyhedra([self.normals], [self.offsets]), [z])
         return s.points if len(s.level) else None
-
-
-@dataclass(frozen=True)
-class EndSizes:
-    """The end geometry's sizes in mm and radians (from the design's fields)."""
-
-    outer: float  # Rs: the edge's outer end (mm)
-    z0: float  # end of the tool, -R (mm)
-    dish: float  # tan δ
-    relief: float  # tan β1
-    clearance: float  # tan β2, tan β1 within `SAME_SLOPE` of it
-    land: float  # b1 (mm)
-    gap: float  # centre-gap radius (mm)
-    web: float  # web half-width w (mm), the least of `stop`
-    stop: float  # half-width W >= w (mm) of the column no gash or centre cut enters (`web_stop`)
-    gash_depth: float  # h_g (mm), of the teeth that do not cut to the centre
-    long_gash_depth: float  # h_gL (mm), of the centre-cutting (long) teeth
-    gash_slope: float  # 1 / tan φ
-    rake: float  # tan γ, 0 within `SAME_SLOPE` of it
-
-    def gash_of(self, to_centre: bool) -> float:
-        """The gash depth (mm) of a tooth that cuts to the centre (h_gL) or not (h_g)."""
-        return self.long_gash_depth if to_centre else self.gash_depth
-
-
-def sizes(d: ToolDesign) -> EndSizes:
-    """The `EndSizes` of a design."""
-    t = math.tan
-    gap = d.centre_gap_ratio * d.diameter
-    # the column's corner on a mid-gap plane, W / cos(π/n) from the axis, within
-    # `COLUMN_CORNER` · r_gap: at r_gap (W half the gap with three teeth) the next tooth's
-    # centre hole closes to a line there, on the gash's corner, an edge on four faces; with
-    # two teeth the column's walls run along the mid-gap plane
-    corner = math.cos(math.pi / d.flutes) if d.flutes > 2 else 1.0
-    most = gap * min(0.5, COLUMN_CORNER * corner)
-    # no centre-cutting tooth, no material to join: one centre hole (`centre_hole`)
-    web = min(WEB * d.diameter, most) * (d.centre_teeth > 0)
-    dish, gash_slope = t(math.radians(d.dish_angle)), 1.0 / t(math.radians(d.gash_angle))
-    rake = _snapped(t(math.radians(d.gash_rake_angle)), 0.0)
-    relief = t(math.radians(d.end_relief_angle))
-    x_a = float(envelope.radius(d, d.tip_z))
-    core = d.core_radius * x_a / d.reference_radius
-    return EndSizes(
-        outer=d.fillet_center_radius,
-        z0=d.tip_z,
-        dish=dish,
-        relief=relief,
-        clearance=_snapped(t(math.radians(d.end_clearance_angle)), relief),
-        land=d.end_land_ratio * d.diameter,
-        gap=gap,
-        web=web,
-        stop=web_stop(
-            web,
-            rise=deepest_gash(d) - core * gash_slope - x_a * dish,
-            slope=gash_slope + dish,
-            lean=max(rake, 0.0),
-            pitch=math.tan(math.pi / d.flutes),
-            most=most,
-        ),
-        gash_depth=d.gash_depth_ratio * d.diameter,
-        long_gash_depth=d.long_gash_depth_ratio * d.diameter,
-        gash_slope=gash_slope,
-        rake=rake,
-    )
-
-
-def _snapped(slope: float, to: float) -> float:
-    """``slope``, or ``to`` when within `SAME_SLOPE` of it."""
-    return to if abs(slope - to) < SAME_SLOPE else slope
-
-
-def web_stop(web: float, rise: float, slope: float, lean: float, pitch: float, most: float):
-    """Half-width W (mm) of the column about the axis that no gash or centre cut enters.
-
-    Where the gash floor meets the axis ``rise`` mm above the end edges' meeting point
-    (z0 + h_g - r0/tan φ - x_A·tan δ) it has cut the teeth apart there, and at the height
-    h above the edge the gash face leans back from it by h·tan γ (``lean`` = tan γ, 0 for a
-    negative rake): a tooth's sector keeps its corner at the axis, joined to the column,
-    only if the lean at the column's side (h = rise + W·``slope``, slope = 1/tan φ + tan δ)
-    stays within W·tan(π/n) (``pitch``). So W = (w + lean·rise/pitch) / (1 - lean·slope/pitch)
-    with the web ``web`` (w) the least, and ``most`` (`sizes`: half the centre gap, less with
-    three teeth) the most. Without a web (no centre-cutting tooth) 0.
-    """
-    if web <= 0.0 or rise <= 0.0:
-        return web
-    shrink = 1.0 - lean * slope / pitch
-    if shrink <= 0.0:
-        return most
-    return min(max(web, (web + lean * rise / pitch) / shrink), most)
-
-
-def deepest_gash_ratio(d: ToolDesign) -> float:
-    """The deepest gash of the end's teeth, a multiple of D: h_gL only where a tooth is long."""
-    if d.centre_teeth > 0:
-        return max(d.gash_depth_ratio, d.long_gash_depth_ratio)
-    return d.gash_depth_ratio
-
-
-def deepest_gash(d: ToolDesign) -> float:
-    """The deepest gash of the end's teeth (mm), `deepest_gash_ratio` · D."""
-    return deepest_gash_ratio(d) * d.diameter
 
 
 def cutting_side(d: ToolDesign) -> float:
@@ -436,108 +325,6 @@ def _read_only(cuts: tuple[Cut, ...]) -> tuple[Cut, ...]:
         cut.normals.setflags(write=False)
         cut.offsets.setflags(write=False)
     return cuts
-
-
-def _inside_body(d: ToolDesign, points: np.ndarray) -> np.ndarray:
-    """Whether each point (N, 3) of the fluted part lies inside its section (`polygon_at`).
-
-    The fluted section at z is the reference section scaled by S(z) and turned by ψ(z)
-    (eq. 4.37): the points are turned and scaled back onto the reference section instead.
-    """
-    import shapely
-
-    from ..section import neck
-
-    z = points[:, 2]
-    back = d.reference_radius / neck.outer_radius(d, z)
-    turn = np.exp(-1j * edges.lag_angle(d, z)) * back
-    q = (points[:, 0] + 1j * points[:, 1]) * turn
-    return shapely.contains_xy(_reference_ring(d), q.real, q.imag)
-
-
-@cached_on(flute.SECTION_FIELDS, maxsize=16)
-def _reference_ring(d: ToolDesign):
-    """The reference section (`section.flute.reference_polygon`) as a prepared shapely Polygon."""
-    import shapely
-
-    ring = shapely.Polygon(flute.reference_polygon(d, flute.PROFILE_TOLERANCE))
-    shapely.prepare(ring)
-    return ring
-
-
-def _onto_body(d: ToolDesign, p: np.ndarray, v: np.ndarray, reach: np.ndarray) -> np.ndarray:
-    """Points ``p`` (N, 3) moved behind (-v) on the land plane onto the fluted body.
-
-    Each moves at most ``reach`` (N,) mm.
-    Per point the first of `_SEARCH` samples inside the section, then `_REFINEMENTS` rounds
-    that sample the bracket again as finely (all points at once, one `_inside_body` call a
-    round: its cost is per call, not per point), keeping the first sample inside; a point
-    itself where it lies on the body or no sample does.
-    """
-    relief = sizes(d).relief
-    fractions = np.linspace(0.0, 1.0, _SEARCH + 1)[:, None]
-
-    def inside(p: np.ndarray, t: np.ndarray) -> np.ndarray:
-        q = p - t[..., None] * v
-        q[..., 2] = p[:, 2] + t * relief
-        return _inside_body(d, q.reshape(-1, 3)).reshape(t.shape)
-
-    steps = fractions * reach[None, :]  # (S + 1, N)
-    hit = inside(p, steps)
-    first = np.argmax(hit, axis=0)  # the first sample inside (0: p itself)
-    cols = np.flatnonzero((first > 0) & hit.any(axis=0))
-    out = p.copy()
-    if not cols.size:
-        return out
-    p_sub = p[cols]
-    lo, hi = steps[first[cols] - 1, cols], steps[first[cols], cols]
-    every = np.arange(cols.size)
-    for _ in range(_REFINEMENTS):  # lo outside, hi inside
-        grid = lo[None, :] + fractions * (hi - lo)[None, :]
-        hit = inside(p_sub, grid[1:-1])
-        j = 1 + np.argmax(np.vstack([hit, np.ones((1, cols.size), bool)]), axis=0)
-        lo, hi = grid[j - 1, every], grid[j, every]
-    out[cols] = p_sub - hi[:, None] * v
-    out[cols, 2] = p_sub[:, 2] + hi * relief
-    return out
-
-
-def end_edges(d: ToolDesign, n_points: int = 40) -> list[np.ndarray]:
-    """The end cutting edges, one (n_points, 3) array per tooth (mm), from the corner inward.
-
-    Tooth k's runs on y' = 0, z = z_e(x') from A (the side or corner edge's end at z = -R)
-    to the axis or the centre-gap radius; where that line lies in the flute (just inside A,
-    ahead of a positive-rake side rake face) the edge is where the land plane meets the
-    rake face, found by bisection along the land. Without `has_end`: `end.ball.end_edges`.
-    """
-    return list(_end_edges(d, n_points))
-
-
-@functools.lru_cache(maxsize=16)
-def _end_edges(d: ToolDesign, n_points: int) -> tuple[np.ndarray, ...]:
-    """`end_edges`, read-only, once per design (the preview and the full frame share them)."""
-    if not has_end(d):
-        from .ball import end_edges as ball_edges
-
-        return tuple(ball_edges(d, n_points))
-    e = sizes(d)
-    f, x_a = edge_frame(d, 0.0)  # tooth 0's; the others are turned copies
-    kinds = sorted(set(centre_cutting(d).tolist()))  # to the centre or to the gap
-    x = np.array([np.linspace(x_a, 0.0 if to_centre else e.gap, n_points) for to_centre in kinds])
-    pts = x[..., None] * f.u
-    pts[..., 2] = e.z0 + (x_a - x) * e.dish
-    reach = np.maximum(e.land, x * math.sin(math.pi / d.flutes))  # within the wedge
-    # both kinds' points moved at once (one `_inside_body` call a round for all of them)
-    moved = _onto_body(d, pts[:, 1:].reshape(-1, 3), f.v, reach[:, 1:].ravel())
-    pts[:, 1:] = moved.reshape(len(kinds), n_points - 1, 3)
-    variants = dict(zip(kinds, pts, strict=True))
-    out = tuple(
-        edges.turned(variants[bool(c)], float(theta))
-        for c, theta in zip(centre_cutting(d), edges.tooth_angles(d), strict=True)
-    )
-    for curve in out:
-        curve.setflags(write=False)
-    return out
 
 
 def check(d: ToolDesign) -> None:

@@ -18,7 +18,7 @@ import numpy as np
 from .. import inertia
 from ..design.tool import ToolDesign
 from ..edges import curves as edges
-from ..end import geometry as end_geometry
+from ..end import cutting_edges
 from ..files import atomic_write_text
 from ..section import cut as section
 
@@ -103,11 +103,11 @@ def edges_csv_text(d: ToolDesign, n_points: int = EDGE_POINTS) -> str:
     """Cutting-edge points (mm), columns ``tooth, x, y, z, end``.
 
     First every tooth's side (and corner) edge from the tip up (eq. 2.4, ``end`` 0), then its
-    end cutting edge from the corner inward (`end.geometry.end_edges`, ``end`` 1; none
+    end cutting edge from the corner inward (`end.cutting_edges.end_edges`, ``end`` 1; none
     without end teeth), ``n_points`` each.
     """
     curves = [(k, e, 0) for k, e in enumerate(edges.cutting_edges(d, n_points))]
-    curves += [(k, e, 1) for k, e in enumerate(end_geometry.end_edges(d, n_points))]
+    curves += [(k, e, 1) for k, e in enumerate(cutting_edges.end_edges(d, n_points))]
     rows = [np.column_stack([np.full(len(e), k), e, np.full(len(e), end)]) for k, e, end in curves]
     return _csv(["tooth", "x", "y", "z", "end"], np.vstack(rows))
 

@@ -9,7 +9,7 @@ import pytest
 from helpers import moved, same
 
 from endmill_gui.model import ToolDesign
-from endmill_gui.model.end import geometry as end_geometry
+from endmill_gui.model.end import cutting_edges
 from endmill_gui.model.section import flute, neck
 from endmill_gui.render import arrays
 
@@ -18,7 +18,7 @@ CACHED = {
     "gap_polyline": (flute.gap_polyline, (flute.PROFILE_TOLERANCE, None)),
     "labelled_reference_polygon": (flute.labelled_reference_polygon, (0.02, None)),
     "polar_reference": (neck.polar_reference, (flute.PROFILE_TOLERANCE,)),
-    "reference_ring": (end_geometry._reference_ring, ()),
+    "reference_ring": (cutting_edges._reference_ring, ()),
     "envelope_surface": (arrays.envelope_surface, (arrays.ENVELOPE_RESOLUTION,)),
 }
 BASES = ["default", "thesis-table-2.1", "ball", "thesis-table-4.3"]

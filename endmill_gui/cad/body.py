@@ -203,9 +203,16 @@ def build(
     try:
         fused, kept, regions, names = _neck_fuse(sweep, revolved, named + revolved_named)
     except DesignError:  # OCC found no intersection (seen: a 2-flute tapered ball, 2 solids)
-        fused, kept, regions, names = _neck_fuse(
-            sweep, revolved, named + revolved_named, NECK_FUZZY * tolerance
-        )
+        try:
+            fused, kept, regions, names = _neck_fuse(
+                sweep, revolved, named + revolved_named, NECK_FUZZY * tolerance
+            )
+        except DesignError as error:
+            raise DesignError(
+                f"OpenCascade could not fuse the neck's disk on the flutes ({error}); change the "
+                "neck run-out length or the shank diameter a little, or export the mesh",
+                _NECK_FIELDS,
+            ) from error
     yield 0.7, "Checking the solid"
     result = ToolSolid(fused, kept, regions, names, tolerance)
     # 5. the end's cuts
@@ -215,6 +222,10 @@ def build(
         yield 0.8, "Grinding the end: land, clearance, gash"
         result = end.grind(result, d)
     return result
+
+
+# what a designer moves when OpenCascade cannot fuse the neck: the disk's own fields
+_NECK_FIELDS = ("neck_runout_length", "shank_diameter")
 
 
 def _neck_fuse(sweep, revolved, named: list, fuzzy: float = 0.0):

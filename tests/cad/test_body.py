@@ -211,6 +211,22 @@ def test_a_neck_the_exact_fuse_misses_is_fused_all_the_same():
     assert brep.volume == pytest.approx(area_integral(TAPERED_BALL), rel=1e-4)
 
 
+def test_a_neck_no_fuse_can_make_names_the_fields_to_move(monkeypatch):
+    tries = []
+
+    def failing(*args):
+        tries.append(args[3:])  # the fuzzy value, when given
+        raise DesignError("the neck's fuse leaves 2 solids, not one", ())
+
+    monkeypatch.setattr(body, "_neck_fuse", failing)
+    with pytest.raises(DesignError, match="neck run-out length or the shank diameter") as raised:
+        body.tool_solid(ToolDesign.preset("flat"), end_cuts=False)
+    assert set(raised.value.fields) == {"neck_runout_length", "shank_diameter"}
+    assert "leaves 2 solids" in str(raised.value)
+    assert [len(t) for t in tries] == [0, 1]  # exact, then fuzzy
+    assert tries[1][0] > 0.0
+
+
 def test_check_refuses_a_solid_from_an_open_shell():
     brep = built("flat")
     open_shell = _shell(brep.faces[1:])  # the first rake face left out

@@ -117,7 +117,7 @@ class CuttingDock(QSplitter):
             return
         self._asked = job
         self.drop_study()
-        if self._steps.key is not None and self._steps.key[1:] != job:
+        if self._computing not in (None, job):
             self._steps.cancel()
         kept = self._steps.result(("torsion", *job))
         if kept is not None:
@@ -136,9 +136,16 @@ class CuttingDock(QSplitter):
         job = (d, self.controller.operation)
         if not docks.on_screen(self) or self._steps.result(("torsion", *job)) or job == self._asked:
             return
-        if self._steps.key is not None and self._steps.key[1:] in (job, self._asked):
+        computing = self._computing
+        if computing is not None and computing in (job, self._asked):
             return  # computing it, or the window's own first
         self._start(job)
+
+    @property
+    def _computing(self) -> tuple | None:
+        """(design, operation) of the step computing or waiting (its key less the step)."""
+        key = self._steps.key
+        return None if key is None else key[1:]
 
     def _start(self, job: tuple) -> None:
         """Submit ``job``'s analysis (first without torsion): it supersedes any other step."""
@@ -189,8 +196,8 @@ class CuttingDock(QSplitter):
         self._mark_stale()
         if self.study_busy and self._study_asked[0] != d:
             self.drop_study()
-        key = self._steps.key
-        if key is not None and key[1:] != self._asked and key[1] != d:
+        computing = self._computing
+        if computing not in (None, self._asked) and computing[0] != d:
             self._steps.cancel()
 
     def _mark_stale(self) -> None:
